@@ -1,0 +1,105 @@
+//! Model-free adaptive control, the paper's baseline (eq 34):
+//!
+//! ```text
+//! u(k) = u(k−1) + ρ Φ̂ᵀ(k) [x_d(k+1) − x(k)] / (λ + ‖Φ̂(k)‖²)
+//! ```
+//!
+//! Φ̂ comes from the same estimator (eq 17) and reset rules as MFAPC (§4.1: "the reset
+//! algorithm for Φ̂(k) is kept consistent with the proposed control scheme"), so MFAC and
+//! MFAPC differ only in the control law. Signals are normalised (see [`super`]); the input is
+//! clamped to ±`u_limit` and the *applied* change enters the estimator, so there is no wind-up.
+
+use super::pjm::{PjmEstimator, PjmUpdate};
+use super::ControllerParams;
+use crate::core::Vec3;
+
+/// MFAC state.
+#[derive(Clone, Debug)]
+pub struct Mfac {
+    lambda: f64,
+    rho: f64,
+    u_limit: Vec3,
+    estimator: PjmEstimator,
+    u: Vec3,
+    du_prev: Vec3,
+    x_prev: Option<Vec3>,
+    last: PjmUpdate,
+}
+
+impl Mfac {
+    /// A controller with the shared parameters `p`; normalised inputs stay within ±`u_limit`.
+    pub fn new(p: &ControllerParams, u_limit: Vec3) -> Self {
+        Self {
+            lambda: p.lambda,
+            rho: p.rho,
+            u_limit,
+            estimator: PjmEstimator::new(p.mu, p.zeta, p.reset, p.phi_init_matrix()),
+            u: Vec3::zeros(),
+            du_prev: Vec3::zeros(),
+            x_prev: None,
+            last: PjmUpdate::default(),
+        }
+    }
+
+    /// The PJM estimator.
+    pub fn estimator(&self) -> &PjmEstimator {
+        &self.estimator
+    }
+
+    /// What the last estimator update did.
+    pub fn last_update(&self) -> &PjmUpdate {
+        &self.last
+    }
+
+    /// Δu(k−1) used by the next estimator update (the last applied change).
+    pub fn last_du(&self) -> &Vec3 {
+        &self.du_prev
+    }
+
+    /// One step: the normalised output `x` = x(k) and reference `x_d_next` = x_d(k+1) give
+    /// the normalised input u(k).
+    pub fn step(&mut self, x: &Vec3, x_d_next: &Vec3) -> Vec3 {
+        let dx = self.x_prev.map_or(Vec3::zeros(), |p| x - p);
+        self.x_prev = Some(*x);
+        self.last = self.estimator.update(&dx, &self.du_prev);
+        let phi = self.estimator.phi();
+        let gain = self.rho / (self.lambda + phi.norm_squared());
+        let du = phi.transpose() * (x_d_next - x) * gain;
+        let u_new = (self.u + du).zip_map(&self.u_limit, |v, lim| v.clamp(-lim, lim));
+        self.du_prev = u_new - self.u;
+        self.u = u_new;
+        u_new
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::Mat3;
+
+    #[test]
+    fn tracks_a_constant_reference_on_a_static_linear_plant() {
+        // y(k+1) = Φ u(k): the plant MFAC's compact-form data model describes exactly.
+        let phi = Mat3::new(1.0, 0.1, 0.0, 0.0, 0.8, 0.1, 0.05, 0.0, 1.2);
+        let mut c = Mfac::new(&ControllerParams::default(), Vec3::repeat(10.0));
+        let target = Vec3::new(0.5, -0.3, 0.2);
+        let mut y = Vec3::zeros();
+        for _ in 0..300 {
+            let u = c.step(&y, &target);
+            y = phi * u;
+        }
+        assert!((y - target).norm() < 1e-6, "{y}");
+    }
+
+    #[test]
+    fn input_is_clamped_without_wind_up() {
+        let mut c = Mfac::new(&ControllerParams::default(), Vec3::repeat(1.0));
+        for _ in 0..50 {
+            let u = c.step(&Vec3::zeros(), &Vec3::new(100.0, 0.0, 0.0));
+            assert!(u.x <= 1.0);
+        }
+        // Reverse the demand: the input leaves the limit at once.
+        let u = c.step(&Vec3::zeros(), &Vec3::new(-100.0, 0.0, 0.0));
+        assert!(u.x < 1.0);
+    }
+}

@@ -1,0 +1,314 @@
+//! Model-free adaptive predictive control (§3.3, eqs 13–15, 21–24).
+//!
+//! Each sample k, from the normalised output x̂(k) and references X_d(k+1):
+//!
+//! 1. f̂_d(k) and Φ̂(k) from the PJM estimator (eqs 12, 17, reset);
+//! 2. the AR model is updated and predicts Φ̂(k+1) … Φ̂(k+N_u−1) (eqs 18–20, reset);
+//! 3. N-step prediction (eqs 13–15):
+//!    X_N(k+1) = E x̂(k) + Ξ̂₁(k) ΔU_{N_u}(k) + F_N(k), with Ξ̂₁ the block lower-triangular
+//!    (N·m × N_u·m) matrix whose row i holds Φ̂(k) … Φ̂(k+min(i, N_u)−1);
+//! 4. ΔU_{N_u}(k) by eq 22 (Cholesky solve of (Ξ̂₁ᵀΞ̂₁ + λI) ΔU = Ξ̂₁ᵀ[X_d − E x̂ − F_N]) or
+//!    eq 23;
+//! 5. u(k) = u(k−1) + ρ gᵀ ΔU_{N_u}(k) (eq 24), clamped to the actuator limits; the applied
+//!    change is what the estimator sees next, so saturation causes no wind-up.
+//!
+//! # Readings of the printed equations
+//!
+//! * **Disturbance term.** Summing eq 13, x̂(k+i) contains f_d(k) + … + f_d(k+i−1); with
+//!   f_d held at its latest estimate (its change rate is bounded, Remark 2) row i of F_N is
+//!   i·f̂_d(k). Eq 15's F_N lists f_d(k+i−1) without the sum, and eq 22 leaves F_N out; we
+//!   keep it, cumulated like Ξ̂₁ (which eq 15 does cumulate).
+//! * **Block sizes.** Eq 15 labels Ξ₁ "N × N_u"; with m = 3 it is 3N × 3N_u.
+//! * **Structure.** Column block j of Ξ̂₁ appears in the rows i > j, so
+//!   (Ξ̂₁ᵀΞ̂₁)_{jl} = (N − max(j, l)) Φ̂ᵀ(k+j) Φ̂(k+l) and (Ξ̂₁ᵀ r)_j = Φ̂ᵀ(k+j) Σ_{i>j} r_i;
+//!   we build the normal equations from these sums, never forming Ξ̂₁.
+
+use nalgebra::{SMatrix, SVector};
+
+use super::ar::ArPredictor;
+use super::pjm::{PjmEstimator, PjmUpdate};
+use super::{ControlLaw, ControllerParams, ResetMask, MAX_N, MAX_NU};
+use crate::core::{Mat3, Vec3};
+
+const DIM: usize = 3 * MAX_NU;
+type MatU = SMatrix<f64, DIM, DIM>;
+type VecU = SVector<f64, DIM>;
+
+/// Numbers of the last step, for the teaching view (equation numbers in the field docs).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MfapcTrace {
+    /// Δx̂(k) = x̂(k) − x̂(k−1) (eq 12).
+    pub dx: Vec3,
+    /// Δu(k−1) (eq 17).
+    pub du_prev: Vec3,
+    /// Estimator update (eqs 12, 17, reset).
+    pub update: PjmUpdate,
+    /// Φ̂(k), Φ̂(k+1), …, Φ̂(k+N_u−1) after resets (eqs 17–20); entries ≥ N_u unused.
+    pub phis: [Mat3; MAX_NU],
+    /// Reset masks of the predicted PJMs (index 0 unused: that is `update.reset`).
+    pub predicted_resets: [ResetMask; MAX_NU],
+    /// The solution ΔU_{N_u}(k) (eq 22 or 23), 3·N_u entries used.
+    pub delta_u: [f64; DIM],
+    /// Applied input u(k) after eq 24 and saturation (normalised).
+    pub u: Vec3,
+    /// Horizons (N, N_u) of this step.
+    pub horizons: (usize, usize),
+}
+
+impl Default for MfapcTrace {
+    fn default() -> Self {
+        Self {
+            dx: Vec3::zeros(),
+            du_prev: Vec3::zeros(),
+            update: PjmUpdate::default(),
+            phis: [Mat3::zeros(); MAX_NU],
+            predicted_resets: [0; MAX_NU],
+            delta_u: [0.0; DIM],
+            u: Vec3::zeros(),
+            horizons: (0, 0),
+        }
+    }
+}
+
+/// MFAPC state.
+#[derive(Clone, Debug)]
+pub struct Mfapc {
+    lambda: f64,
+    rho: f64,
+    n: usize,
+    nu: usize,
+    law: ControlLaw,
+    u_limit: Vec3,
+    estimator: PjmEstimator,
+    ar: ArPredictor,
+    u: Vec3,
+    du_prev: Vec3,
+    x_prev: Option<Vec3>,
+    trace: MfapcTrace,
+}
+
+impl Mfapc {
+    /// A controller with the shared parameters `p`; normalised inputs stay within ±`u_limit`.
+    pub fn new(p: &ControllerParams, u_limit: Vec3) -> Self {
+        let phi1 = p.phi_init_matrix();
+        let nu = p.horizon_nu.clamp(1, MAX_NU);
+        Self {
+            lambda: p.lambda,
+            rho: p.rho,
+            n: p.horizon_n.clamp(nu, MAX_N),
+            nu,
+            law: p.law,
+            u_limit,
+            estimator: PjmEstimator::new(p.mu, p.zeta, p.reset, phi1),
+            ar: ArPredictor::new(p.ar_order, p.delta, &phi1),
+            u: Vec3::zeros(),
+            du_prev: Vec3::zeros(),
+            x_prev: None,
+            trace: MfapcTrace::default(),
+        }
+    }
+
+    /// Prediction horizon N: how many future references [`Mfapc::step`] reads.
+    pub fn horizon(&self) -> usize {
+        self.n
+    }
+
+    /// The PJM estimator.
+    pub fn estimator(&self) -> &PjmEstimator {
+        &self.estimator
+    }
+
+    /// The AR predictor.
+    pub fn predictor(&self) -> &ArPredictor {
+        &self.ar
+    }
+
+    /// Numbers of the last step.
+    pub fn trace(&self) -> &MfapcTrace {
+        &self.trace
+    }
+
+    /// One step: normalised output `x` = x̂(k) and references `x_d[i−1]` = x_d(k+i),
+    /// i = 1..=N (at least N entries), give the normalised input u(k).
+    pub fn step(&mut self, x: &Vec3, x_d: &[Vec3]) -> Vec3 {
+        let (n, nu) = (self.n, self.nu);
+        let dx = self.x_prev.map_or(Vec3::zeros(), |p| x - p);
+        self.x_prev = Some(*x);
+        let update = self.estimator.update(&dx, &self.du_prev);
+        let phi_k = *self.estimator.phi();
+        let f_d = *self.estimator.f_d();
+        self.ar.update(&phi_k);
+
+        // Φ̂(k), Φ̂(k+1), …, Φ̂(k+N_u−1).
+        let mut phis = [Mat3::zeros(); MAX_NU];
+        let mut predicted = [Mat3::zeros(); MAX_NU];
+        let pred_masks = self.ar.predict(
+            nu - 1,
+            self.estimator.reset_params(),
+            self.estimator.phi_init(),
+            &mut predicted,
+        );
+        phis[0] = phi_k;
+        phis[1..nu].copy_from_slice(&predicted[..nu - 1]);
+        let mut predicted_resets = [0; MAX_NU];
+        predicted_resets[1..nu].copy_from_slice(&pred_masks[..nu - 1]);
+
+        // Residuals r_i = x_d(k+i) − x̂(k) − i f̂_d(k), i = 1..=N, and for each column block j
+        // (0-based) the sum over the rows that contain it: S_j = Σ_{i ≥ j+1} r_i.
+        let mut suffix = [Vec3::zeros(); MAX_NU];
+        let mut acc = Vec3::zeros();
+        for i in (1..=n).rev() {
+            let r = x_d[i - 1] - x - f_d * i as f64;
+            acc += r;
+            if i <= nu {
+                suffix[i - 1] = acc;
+            }
+        }
+        let mut rhs = VecU::zeros();
+        for j in 0..nu {
+            let g = phis[j].transpose() * suffix[j];
+            rhs.fixed_rows_mut::<3>(3 * j).copy_from(&g);
+        }
+
+        let mut delta = VecU::zeros();
+        match self.law {
+            ControlLaw::Eq22 => {
+                let mut h = MatU::identity();
+                for j in 0..nu {
+                    for l in 0..nu {
+                        let count = (n - j.max(l)) as f64;
+                        let mut block = phis[j].transpose() * phis[l] * count;
+                        if j == l {
+                            block += Mat3::identity() * self.lambda;
+                        }
+                        h.fixed_view_mut::<3, 3>(3 * j, 3 * l).copy_from(&block);
+                    }
+                }
+                // λ > 0 makes H symmetric positive definite; a failed factorisation can only
+                // come from non-finite PJMs, which the reset rules exclude. Hold the input then.
+                if let Some(ch) = h.cholesky() {
+                    delta = ch.solve(&rhs);
+                }
+            }
+            ControlLaw::Eq23 => {
+                let mut norm2 = 0.0;
+                for (j, phi) in phis.iter().enumerate().take(nu) {
+                    norm2 += (n - j) as f64 * phi.norm_squared();
+                }
+                delta = rhs / (self.lambda + norm2);
+            }
+        }
+
+        let du = Vec3::new(delta[0], delta[1], delta[2]) * self.rho;
+        let mut u_new = (self.u + du).zip_map(&self.u_limit, |v, lim| v.clamp(-lim, lim));
+        if !u_new.iter().all(|v| v.is_finite()) {
+            u_new = self.u;
+        }
+        let du_prev = self.du_prev;
+        self.du_prev = u_new - self.u;
+        self.u = u_new;
+
+        let mut delta_u = [0.0; DIM];
+        delta_u.copy_from_slice(delta.as_slice());
+        self.trace = MfapcTrace {
+            dx,
+            du_prev,
+            update,
+            phis,
+            predicted_resets,
+            delta_u,
+            u: u_new,
+            horizons: (n, nu),
+        };
+        u_new
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params(n: usize, nu: usize, law: ControlLaw) -> ControllerParams {
+        ControllerParams {
+            horizon_n: n,
+            horizon_nu: nu,
+            law,
+            ..Default::default()
+        }
+    }
+
+    /// Builds Ξ̂₁ explicitly (dense) from the PJMs, to check the structured normal equations.
+    fn dense_solution(phis: &[Mat3], n: usize, nu: usize, lambda: f64, r: &[Vec3]) -> nalgebra::DVector<f64> {
+        let mut xi = nalgebra::DMatrix::zeros(3 * n, 3 * nu);
+        for i in 0..n {
+            for j in 0..nu.min(i + 1) {
+                xi.view_mut((3 * i, 3 * j), (3, 3)).copy_from(&phis[j]);
+            }
+        }
+        let mut rv = nalgebra::DVector::zeros(3 * n);
+        for i in 0..n {
+            rv.rows_mut(3 * i, 3).copy_from(&r[i]);
+        }
+        let h = xi.transpose() * &xi + nalgebra::DMatrix::identity(3 * nu, 3 * nu) * lambda;
+        h.lu().solve(&(xi.transpose() * rv)).unwrap()
+    }
+
+    #[test]
+    fn structured_eq22_matches_the_dense_formula() {
+        let (n, nu) = (6, 3);
+        let mut c = Mfapc::new(&params(n, nu, ControlLaw::Eq22), Vec3::repeat(1e9));
+        let x = Vec3::new(0.1, -0.2, 0.05);
+        let x_d: Vec<Vec3> = (1..=n).map(|i| Vec3::new(0.3 * i as f64, 0.1, -0.2)).collect();
+        c.step(&x, &x_d);
+        let t = *c.trace();
+        // First step: f̂_d = 0, PJMs are Φ̂(1) = I (the AR model predicts it unchanged).
+        let r: Vec<Vec3> = x_d.iter().map(|xd| xd - x).collect();
+        let dense = dense_solution(&t.phis[..nu], n, nu, 0.56, &r);
+        for k in 0..3 * nu {
+            assert!((dense[k] - t.delta_u[k]).abs() < 1e-12, "entry {k}: {} vs {}", dense[k], t.delta_u[k]);
+        }
+    }
+
+    #[test]
+    fn eq22_and_eq23_coincide_for_a_siso_plant_with_unit_horizons() {
+        // With N = N_u = 1 a SISO loop gets Δu = φ e / (λ + φ²) from both laws.
+        // The unused channels get a negligible gain (1e-8), so that ‖Φ̂‖² in eq 23 is φ².
+        let siso = |law| ControllerParams {
+            phi_init: [[1.0, 0.0, 0.0], [0.0, 1e-8, 0.0], [0.0, 0.0, 1e-8]],
+            reset: super::super::ResetParams {
+                beta1: 1e-9,
+                alpha: 1e10,
+                ..Default::default()
+            },
+            ..params(1, 1, law)
+        };
+        let mut a = Mfapc::new(&siso(ControlLaw::Eq22), Vec3::repeat(1e9));
+        let mut b = Mfapc::new(&siso(ControlLaw::Eq23), Vec3::repeat(1e9));
+        let mut y = Vec3::zeros();
+        let mut y2 = Vec3::zeros();
+        for k in 0..40 {
+            let target = [Vec3::new(if k < 20 { 0.5 } else { -0.2 }, 0.0, 0.0)];
+            let ua = a.step(&y, &target);
+            let ub = b.step(&y2, &target);
+            assert!((ua - ub).norm() < 1e-12, "step {k}: {ua} vs {ub}");
+            y = Vec3::new(0.9 * ua.x, 0.0, 0.0);
+            y2 = Vec3::new(0.9 * ub.x, 0.0, 0.0);
+        }
+    }
+
+    #[test]
+    fn tracks_a_constant_reference_on_a_static_linear_plant() {
+        let phi = Mat3::new(1.0, 0.1, 0.0, 0.0, 0.8, 0.1, 0.05, 0.0, 1.2);
+        for law in [ControlLaw::Eq22, ControlLaw::Eq23] {
+            let mut c = Mfapc::new(&params(4, 2, law), Vec3::repeat(10.0));
+            let target = Vec3::new(0.5, -0.3, 0.2);
+            let refs = [target; 4];
+            let mut y = Vec3::zeros();
+            for _ in 0..400 {
+                let u = c.step(&y, &refs);
+                y = phi * u;
+            }
+            assert!((y - target).norm() < 1e-4, "{law:?}: {y}");
+        }
+    }
+}

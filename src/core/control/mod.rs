@@ -1,0 +1,253 @@
+//! The data-driven controllers of §3: PJM estimation and prediction, MFAC (eq 34) and MFAPC
+//! (eqs 11–24). FMFAPC is MFAPC fed by the fuzzy state observer ([`crate::core::observer`]).
+//!
+//! All three are MIMO with m = 3: inputs u = τ = [F_u, F_v, M_r], outputs x = ν = [u, v, r].
+//!
+//! # Normalisation
+//!
+//! The paper's λ = 0.56, μ = 1 and ρ = 1 (Table 2) only mean something for signals of a known
+//! scale, which the paper does not state. The controllers therefore work in normalised units:
+//!
+//! * input  ū = τ ⊘ τ_s, with τ_s = the actuator limits τ_max, so |ū_i| ≤ 1;
+//! * output x̄ = ν ⊘ ν_s, with ν_s = T_s τ_max ⊘ diag(M) of the *nominal* vehicle by default:
+//!   the velocity change one full-scale input makes in one sample.
+//!
+//! With this choice the pseudo-Jacobian of each channel is of order one, so Φ̂(1) = I, the
+//! reset bounds β₁, αβ₁, β₂ and λ are comparable with Φ's entries, and the scale follows the
+//! sample time. Both scales can be set by hand (`controllers.normalisation`).
+//!
+//! # Matrix norm
+//!
+//! ‖·‖ in eqs 23 and 34 is the Frobenius norm (cheap, smooth, and for a diagonal Φ the sum of
+//! the squared channel gains), a documented choice: the paper does not say.
+
+pub mod ar;
+pub mod mfac;
+pub mod mfapc;
+pub mod pjm;
+
+use serde::{Deserialize, Serialize};
+
+use super::Mat3;
+
+/// Largest control horizon N_u supported (fixes the size of the eq 22 system: 3·5 = 15).
+pub const MAX_NU: usize = 5;
+/// Largest prediction horizon N.
+pub const MAX_N: usize = 50;
+/// Largest AR order n_p (Remark 3: usually 2 to 7).
+pub const MAX_AR_ORDER: usize = 7;
+
+/// Which MFAPC control law to use.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControlLaw {
+    /// Eq 22: ΔU = (Ξ̂₁ᵀΞ̂₁ + λI)⁻¹ Ξ̂₁ᵀ[X_d − E x̂ − F_N], solved by Cholesky factorisation.
+    #[default]
+    Eq22,
+    /// Eq 23: ΔU = Ξ̂₁ᵀ[X_d − E x̂ − F_N] / (λ + ‖Ξ̂₁‖²), the paper's cheap simplification.
+    Eq23,
+}
+
+/// Reset rule bounds of §3.2, applied to the estimated and the predicted PJM.
+///
+/// * diagonal φ_ii is reset to φ_ii(1) when |φ_ii| ≤ β₁, |φ_ii| ≥ αβ₁ or its sign differs
+///   from that of φ_ii(1);
+/// * off-diagonal φ_ij is reset to φ_ij(1) when |φ_ij| ≥ β₂ or its sign differs from that of
+///   φ_ij(1). An element whose initial value is 0 has no sign to keep: for it only the
+///   magnitude bound applies (otherwise every off-diagonal element starting at 0 would be
+///   pinned at 0 for ever and the estimator could not learn any coupling).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ResetParams {
+    /// Lower bound β₁ on |φ_ii| (> 0). Default 0.1.
+    pub beta1: f64,
+    /// Upper bound β₂ on |φ_ij|, i ≠ j (> 0). Default 0.5.
+    pub beta2: f64,
+    /// α ≥ 1: |φ_ii| must stay below αβ₁. Default 30 (upper bound 3).
+    pub alpha: f64,
+}
+
+impl Default for ResetParams {
+    fn default() -> Self {
+        Self {
+            beta1: 0.1,
+            beta2: 0.5,
+            alpha: 30.0,
+        }
+    }
+}
+
+/// Bit `3·i + j` is set when element (i, j) of a PJM was reset.
+pub type ResetMask = u16;
+
+impl ResetParams {
+    /// Applies the reset rules to `phi` in place, resetting towards `phi1` = Φ̂(1).
+    pub fn apply(&self, phi: &mut Mat3, phi1: &Mat3) -> ResetMask {
+        let mut mask = 0;
+        for i in 0..3 {
+            for j in 0..3 {
+                let (x, x1) = (phi[(i, j)], phi1[(i, j)]);
+                let sign_flipped = x1 != 0.0 && (x == 0.0 || (x > 0.0) != (x1 > 0.0));
+                let reset = if !x.is_finite() {
+                    true
+                } else if i == j {
+                    x.abs() <= self.beta1 || x.abs() >= self.alpha * self.beta1 || sign_flipped
+                } else {
+                    x.abs() >= self.beta2 || sign_flipped
+                };
+                if reset {
+                    phi[(i, j)] = x1;
+                    mask |= 1 << (3 * i + j);
+                }
+            }
+        }
+        mask
+    }
+}
+
+/// Input/output scales of the normalisation (see the module docs).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Normalisation {
+    /// Input scale τ_s = [F_u, F_v, M_r] in N, N, N·m (> 0); `null` = the actuator limits.
+    pub tau_scale: Option<[f64; 3]>,
+    /// Output scale ν_s = [u, v, r] in m/s, m/s, rad/s (> 0); `null` = T_s·τ_max ⊘ diag(M) of
+    /// the nominal vehicle.
+    pub nu_scale: Option<[f64; 3]>,
+}
+
+/// Which controllers run.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Enabled {
+    /// MFAC (eq 34). Default on.
+    pub mfac: bool,
+    /// MFAPC (eqs 11–24) on the delayed measurement. Default on.
+    pub mfapc: bool,
+    /// FMFAPC: MFAPC on the fuzzy state observer's estimate. Default on.
+    pub fmfapc: bool,
+}
+
+impl Default for Enabled {
+    fn default() -> Self {
+        Self {
+            mfac: true,
+            mfapc: true,
+            fmfapc: true,
+        }
+    }
+}
+
+/// Parameters shared by all controllers (config key `controllers`). Defaults are Table 2
+/// where the paper gives a value, documented choices otherwise.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ControllerParams {
+    /// Which controllers to run.
+    pub enabled: Enabled,
+    /// λ > 0, weight on input changes (eqs 21–23, 34). Default 0.56 (Table 2).
+    pub lambda: f64,
+    /// μ > 0, penalty of the PJM estimator (eqs 16–17). Default 1 (Table 2).
+    pub mu: f64,
+    /// ζ ∈ (0, 2], step of the PJM estimator (eq 17). Default 0.8 (Table 2).
+    pub zeta: f64,
+    /// ρ ∈ (0, 1], step factor of the control laws (eqs 24, 34). Default 1 (Table 2).
+    pub rho: f64,
+    /// Prediction horizon N ≥ N_u (eqs 13–15). Default 5 (the paper gives none).
+    pub horizon_n: usize,
+    /// Control horizon N_u in 1..=5 (eqs 15, 22). Default 2.
+    pub horizon_nu: usize,
+    /// AR order n_p in 1..=7 (eq 18, Remark 3 suggests 2–7). Default 3.
+    pub ar_order: usize,
+    /// δ ∈ (0, 1], penalty of the AR coefficient update (eqs 19–20). Default 1.
+    pub delta: f64,
+    /// Reset rule bounds (§3.2).
+    pub reset: ResetParams,
+    /// Initial PJM Φ̂(1), row-major, in normalised units. Default the identity.
+    pub phi_init: [[f64; 3]; 3],
+    /// MFAPC control law. Default eq 22.
+    pub law: ControlLaw,
+    /// Signal scales.
+    pub normalisation: Normalisation,
+}
+
+impl Default for ControllerParams {
+    fn default() -> Self {
+        Self {
+            enabled: Enabled::default(),
+            lambda: 0.56,
+            mu: 1.0,
+            zeta: 0.8,
+            rho: 1.0,
+            horizon_n: 5,
+            horizon_nu: 2,
+            ar_order: 3,
+            delta: 1.0,
+            reset: ResetParams::default(),
+            phi_init: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            law: ControlLaw::Eq22,
+            normalisation: Normalisation::default(),
+        }
+    }
+}
+
+impl ControllerParams {
+    /// Φ̂(1) as a matrix.
+    pub fn phi_init_matrix(&self) -> Mat3 {
+        let p = &self.phi_init;
+        Mat3::new(
+            p[0][0], p[0][1], p[0][2], p[1][0], p[1][1], p[1][2], p[2][0], p[2][1], p[2][2],
+        )
+    }
+}
+
+/// Row-major copy of a 3×3 matrix (for time series and JSON).
+pub fn mat_to_array(m: &Mat3) -> [f64; 9] {
+    [
+        m[(0, 0)],
+        m[(0, 1)],
+        m[(0, 2)],
+        m[(1, 0)],
+        m[(1, 1)],
+        m[(1, 2)],
+        m[(2, 0)],
+        m[(2, 1)],
+        m[(2, 2)],
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_reset_rule_fires_exactly_when_its_condition_holds() {
+        let r = ResetParams {
+            beta1: 0.1,
+            beta2: 0.5,
+            alpha: 20.0,
+        };
+        let phi1 = Mat3::new(1.0, 0.0, 0.2, 0.0, 1.0, 0.0, -0.1, 0.0, 1.0);
+        // Nothing out of bounds: no reset.
+        let mut phi = Mat3::new(1.5, 0.3, 0.1, -0.4, 0.5, 0.0, -0.3, 0.49, 1.99);
+        assert_eq!(r.apply(&mut phi, &phi1), 0);
+        // Diagonal too small, too large, sign flipped.
+        for (val, why) in [(0.1, "|φ| ≤ β1"), (2.0, "|φ| ≥ αβ1"), (-1.0, "sign")] {
+            let mut phi = phi1;
+            phi[(1, 1)] = val;
+            assert_eq!(r.apply(&mut phi, &phi1), 1 << 4, "{why}");
+            assert_eq!(phi[(1, 1)], 1.0);
+        }
+        // Off-diagonal too large, or sign flipped where the initial value has a sign.
+        let mut phi = phi1;
+        phi[(0, 1)] = -0.5;
+        phi[(0, 2)] = -0.05;
+        phi[(2, 0)] = -0.3;
+        assert_eq!(r.apply(&mut phi, &phi1), (1 << 1) | (1 << 2));
+        assert_eq!((phi[(0, 1)], phi[(0, 2)], phi[(2, 0)]), (0.0, 0.2, -0.3));
+        // A non-finite element is always reset.
+        let mut phi = phi1;
+        phi[(2, 2)] = f64::NAN;
+        assert_eq!(r.apply(&mut phi, &phi1), 1 << 8);
+    }
+}

@@ -1,0 +1,134 @@
+//! Pseudo-Jacobian matrix (PJM) estimation (§3.1–3.2, eqs 11, 12, 16, 17) with reset.
+//!
+//! Data model (eq 11): Δx(k+1) = Φ(k) Δu(k) + f_d(k). Each sample k:
+//!
+//! ```text
+//! f̂_d(k) = Δx(k) − Φ̂(k−1) Δu(k−1)                                         (eq 12)
+//! Φ̂(k)   = Φ̂(k−1) + ζ [Δx(k) − Φ̂(k−1)Δu(k−1) − f̂_d(k−1)] Δuᵀ(k−1)
+//!                      / (μ + ‖Δu(k−1)‖²)                                     (eq 17)
+//! ```
+//!
+//! then the reset rules of §3.2 ([`ResetParams::apply`]). Eq 17 as printed has Φ(k) inside
+//! the bracket; the minimiser of eq 16 has Φ̂(k−1) there (the printed form would make the
+//! update implicit), so we use Φ̂(k−1).
+
+use super::{ResetMask, ResetParams};
+use crate::core::{Mat3, Vec3};
+
+/// The estimator's state.
+#[derive(Clone, Debug)]
+pub struct PjmEstimator {
+    mu: f64,
+    zeta: f64,
+    reset: ResetParams,
+    phi1: Mat3,
+    phi: Mat3,
+    f_d: Vec3,
+}
+
+/// What one estimator update did (for the teaching view).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PjmUpdate {
+    /// Φ̂(k−1), before the update.
+    pub phi_before: Mat3,
+    /// Φ̂(k) from eq 17, before the reset rules.
+    pub phi_raw: Mat3,
+    /// Elements the reset rules put back to Φ̂(1).
+    pub reset: ResetMask,
+    /// f̂_d(k) of eq 12.
+    pub f_d: Vec3,
+}
+
+impl PjmEstimator {
+    /// An estimator starting from Φ̂(1) = `phi1`, with penalty `mu` > 0 and step `zeta` ∈ (0, 2].
+    pub fn new(mu: f64, zeta: f64, reset: ResetParams, phi1: Mat3) -> Self {
+        Self {
+            mu,
+            zeta,
+            reset,
+            phi1,
+            phi: phi1,
+            f_d: Vec3::zeros(),
+        }
+    }
+
+    /// Current estimate Φ̂(k).
+    pub fn phi(&self) -> &Mat3 {
+        &self.phi
+    }
+
+    /// Initial estimate Φ̂(1), the reset target.
+    pub fn phi_init(&self) -> &Mat3 {
+        &self.phi1
+    }
+
+    /// Latest disturbance estimate f̂_d(k).
+    pub fn f_d(&self) -> &Vec3 {
+        &self.f_d
+    }
+
+    /// The reset bounds.
+    pub fn reset_params(&self) -> &ResetParams {
+        &self.reset
+    }
+
+    /// One update with Δx(k) = x(k) − x(k−1) and Δu(k−1) = u(k−1) − u(k−2).
+    pub fn update(&mut self, dx: &Vec3, du_prev: &Vec3) -> PjmUpdate {
+        let phi_before = self.phi;
+        let predicted = self.phi * du_prev;
+        let f_d_new = dx - predicted; // eq 12
+        let innovation = dx - predicted - self.f_d;
+        let gain = self.zeta / (self.mu + du_prev.norm_squared());
+        self.phi += innovation * du_prev.transpose() * gain; // eq 17
+        let phi_raw = self.phi;
+        let reset = self.reset.apply(&mut self.phi, &self.phi1);
+        self.f_d = f_d_new;
+        PjmUpdate {
+            phi_before,
+            phi_raw,
+            reset,
+            f_d: f_d_new,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::rng::Rng;
+
+    /// On y(k+1) = y(k) + Φ Δu(k) with persistently exciting random Δu, Φ̂ → Φ.
+    #[test]
+    fn converges_to_the_true_pjm_of_a_linear_mimo_plant() {
+        let phi_true = Mat3::new(0.9, 0.2, -0.1, 0.1, 1.2, 0.05, -0.05, 0.1, 0.7);
+        let reset = ResetParams {
+            beta1: 0.05,
+            beta2: 0.5,
+            alpha: 60.0,
+        };
+        let phi1 = Mat3::new(0.5, 0.01, -0.01, 0.01, 0.5, 0.01, -0.01, 0.01, 0.5);
+        let mut est = PjmEstimator::new(1.0, 0.8, reset, phi1);
+        let mut rng = Rng::new(42);
+        let mut y = Vec3::zeros();
+        let mut du_prev = Vec3::zeros();
+        let mut y_prev = y;
+        for _ in 0..4000 {
+            let dx = y - y_prev;
+            est.update(&dx, &du_prev);
+            let du = Vec3::new(rng.normal(), rng.normal(), rng.normal()) * 0.5;
+            y_prev = y;
+            y += phi_true * du;
+            du_prev = du;
+        }
+        let err = (est.phi() - phi_true).norm();
+        assert!(err < 1e-6, "‖Φ̂ − Φ‖ = {err}\n{}", est.phi());
+    }
+
+    #[test]
+    fn no_input_change_means_no_update() {
+        let mut est = PjmEstimator::new(1.0, 0.8, ResetParams::default(), Mat3::identity());
+        let u = est.update(&Vec3::new(0.3, -0.2, 0.1), &Vec3::zeros());
+        assert_eq!(*est.phi(), Mat3::identity());
+        assert_eq!(u.f_d, Vec3::new(0.3, -0.2, 0.1));
+    }
+}

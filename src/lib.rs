@@ -1,0 +1,24 @@
+//! # auvlab
+//!
+//! An interactive laboratory for data-driven trajectory tracking of an autonomous underwater
+//! vehicle, after Wu et al., *Data-Driven Tracking Control via Fuzzy-State Observer for AUV
+//! under Uncertain Disturbance and Time-Delay*, JMSE 11(1):207, 2023
+//! (doi [10.3390/jmse11010207](https://doi.org/10.3390/jmse11010207)).
+//!
+//! Equation numbers in this crate's docs refer to that paper.
+//!
+//! * [`core`] is the headless numeric core: plant, controllers, observer, trajectories,
+//!   metrics and the simulation runner. It never touches a GUI, the browser or a clock.
+//! * `app` is the egui/eframe dashboard (feature `gui`), a thin layer over the core.
+//! * `cli` is the command line (native only); `web` the browser entry and JS API (wasm32).
+
+pub mod core;
+
+#[cfg(feature = "gui")]
+pub mod app;
+
+#[cfg(not(target_arch = "wasm32"))]
+pub mod cli;
+
+#[cfg(target_arch = "wasm32")]
+pub mod web;
