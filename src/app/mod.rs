@@ -18,3 +18,14 @@ impl eframe::App for AuvLabApp {
         });
     }
 }
+
+/// Opens the dashboard in a native window (blocks until it is closed).
+#[cfg(not(target_arch = "wasm32"))]
+pub fn run_native() -> eframe::Result {
+    let native_options = eframe::NativeOptions::default();
+    eframe::run_native(
+        "auvlab",
+        native_options,
+        Box::new(|cc| Ok(Box::new(AuvLabApp::new(cc)))),
+    )
+}

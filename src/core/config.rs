@@ -41,7 +41,11 @@ pub enum ControllerKind {
 
 impl ControllerKind {
     /// All three, in the paper's table order.
-    pub const ALL: [ControllerKind; 3] = [ControllerKind::Fmfapc, ControllerKind::Mfapc, ControllerKind::Mfac];
+    pub const ALL: [ControllerKind; 3] = [
+        ControllerKind::Fmfapc,
+        ControllerKind::Mfapc,
+        ControllerKind::Mfac,
+    ];
 
     /// Name as in the paper.
     pub fn name(self) -> &'static str {
@@ -86,7 +90,8 @@ impl Default for PlantConfig {
 impl PlantConfig {
     /// Parameters of the true plant (nominal × uncertainty).
     pub fn true_vehicle(&self) -> VehicleParams {
-        self.vehicle.scaled(self.added_mass_scale, self.damping_scale)
+        self.vehicle
+            .scaled(self.added_mass_scale, self.damping_scale)
     }
 }
 
@@ -172,15 +177,31 @@ impl Default for Config {
     }
 }
 
-fn range(errors: &mut Vec<FieldError>, field: &str, v: f64, lo: f64, hi: f64, lo_open: bool, hi_open: bool) {
+fn range(
+    errors: &mut Vec<FieldError>,
+    field: &str,
+    v: f64,
+    lo: f64,
+    hi: f64,
+    lo_open: bool,
+    hi_open: bool,
+) {
     let ok = v.is_finite()
         && if lo_open { v > lo } else { v >= lo }
         && if hi_open { v < hi } else { v <= hi };
     if !ok {
         let l = if lo_open { "(" } else { "[" };
         let h = if hi_open { ")" } else { "]" };
-        let hi_s = if hi.is_infinite() { "∞".to_string() } else { hi.to_string() };
-        errors.push(FieldError::new(field, v, format!("a number in {l}{lo}, {hi_s}{h}")));
+        let hi_s = if hi.is_infinite() {
+            "∞".to_string()
+        } else {
+            hi.to_string()
+        };
+        errors.push(FieldError::new(
+            field,
+            v,
+            format!("a number in {l}{lo}, {hi_s}{h}"),
+        ));
     }
 }
 
@@ -245,7 +266,8 @@ impl Config {
                 });
             }
         }
-        let cfg: Config = serde_json::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
+        let cfg: Config =
+            serde_json::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
         cfg.validate()?;
         Ok(cfg)
     }
@@ -258,7 +280,9 @@ impl Config {
 
     /// Run length in s.
     pub fn duration(&self) -> f64 {
-        self.simulation.duration.unwrap_or_else(|| self.trajectory.end_time())
+        self.simulation
+            .duration
+            .unwrap_or_else(|| self.trajectory.end_time())
     }
 
     /// Number of control samples after the initial one: round(duration / T_s).
@@ -273,12 +297,16 @@ impl Config {
 
     /// Measurement delay in whole samples, as the observer assumes it: round(d / T_s).
     pub fn delay_samples(&self) -> usize {
-        (self.delay.seconds / self.simulation.sample_time).round().max(0.0) as usize
+        (self.delay.seconds / self.simulation.sample_time)
+            .round()
+            .max(0.0) as usize
     }
 
     /// Input delay in whole samples: round(d_in / T_s).
     pub fn input_delay_samples(&self) -> usize {
-        (self.delay.input_seconds / self.simulation.sample_time).round().max(0.0) as usize
+        (self.delay.input_seconds / self.simulation.sample_time)
+            .round()
+            .max(0.0) as usize
     }
 
     /// Input scale τ_s (N, N, N·m).
@@ -295,10 +323,7 @@ impl Config {
     pub fn nu_scale(&self) -> Vec3 {
         match self.controllers.normalisation.nu_scale {
             Some(s) => Vec3::from(s),
-            None => {
-                let m = self.plant.vehicle.mass_diag();
-                self.plant.vehicle.tau_max_vec().component_div(&m) * self.simulation.sample_time
-            }
+            None => self.plant.vehicle.full_effort_speeds(),
         }
     }
 
@@ -312,33 +337,105 @@ impl Config {
             });
         }
         if self.name.len() > 200 {
-            e.push(FieldError::new("name", format!("{} characters", self.name.len()), "at most 200 characters"));
+            e.push(FieldError::new(
+                "name",
+                format!("{} characters", self.name.len()),
+                "at most 200 characters",
+            ));
         }
         self.trajectory.validate(&mut e);
 
         let c = &self.current;
         range(&mut e, "current.speed", c.speed, 0.0, 3.0, false, false);
-        range(&mut e, "current.direction_deg", c.direction_deg, -360.0, 360.0, false, false);
+        range(
+            &mut e,
+            "current.direction_deg",
+            c.direction_deg,
+            -360.0,
+            360.0,
+            false,
+            false,
+        );
         if let Some(v) = &c.variation {
-            range(&mut e, "current.variation.speed_std", v.speed_std, 0.0, 1.0, false, false);
-            range(&mut e, "current.variation.direction_std_deg", v.direction_std_deg, 0.0, 180.0, false, false);
-            range(&mut e, "current.variation.time_constant_s", v.time_constant_s, 0.0, 1e5, true, false);
+            range(
+                &mut e,
+                "current.variation.speed_std",
+                v.speed_std,
+                0.0,
+                1.0,
+                false,
+                false,
+            );
+            range(
+                &mut e,
+                "current.variation.direction_std_deg",
+                v.direction_std_deg,
+                0.0,
+                180.0,
+                false,
+                false,
+            );
+            range(
+                &mut e,
+                "current.variation.time_constant_s",
+                v.time_constant_s,
+                0.0,
+                1e5,
+                true,
+                false,
+            );
         }
 
         let d = &self.delay;
         range(&mut e, "delay.seconds", d.seconds, 0.0, 10.0, false, false);
-        range(&mut e, "delay.jitter_seconds", d.jitter_seconds, 0.0, 5.0, false, false);
-        range(&mut e, "delay.jitter_period_s", d.jitter_period_s, 0.0, 1e4, true, false);
-        range(&mut e, "delay.input_seconds", d.input_seconds, 0.0, 5.0, false, false);
+        range(
+            &mut e,
+            "delay.jitter_seconds",
+            d.jitter_seconds,
+            0.0,
+            5.0,
+            false,
+            false,
+        );
+        range(
+            &mut e,
+            "delay.jitter_period_s",
+            d.jitter_period_s,
+            0.0,
+            1e4,
+            true,
+            false,
+        );
+        range(
+            &mut e,
+            "delay.input_seconds",
+            d.input_seconds,
+            0.0,
+            5.0,
+            false,
+            false,
+        );
 
         let p = &self.controllers;
-        range(&mut e, "controllers.lambda", p.lambda, 0.0, 1e6, true, false);
+        range(
+            &mut e,
+            "controllers.lambda",
+            p.lambda,
+            0.0,
+            1e6,
+            true,
+            false,
+        );
         range(&mut e, "controllers.mu", p.mu, 0.0, 1e6, true, false);
         range(&mut e, "controllers.zeta", p.zeta, 0.0, 2.0, true, false);
         range(&mut e, "controllers.rho", p.rho, 0.0, 1.0, true, false);
         range(&mut e, "controllers.delta", p.delta, 0.0, 1.0, true, false);
         if !(1..=MAX_NU).contains(&p.horizon_nu) {
-            e.push(FieldError::new("controllers.horizon_nu", p.horizon_nu, format!("an integer in [1, {MAX_NU}]")));
+            e.push(FieldError::new(
+                "controllers.horizon_nu",
+                p.horizon_nu,
+                format!("an integer in [1, {MAX_NU}]"),
+            ));
         }
         if p.horizon_n < p.horizon_nu.max(1) || p.horizon_n > MAX_N {
             e.push(FieldError::new(
@@ -348,11 +445,39 @@ impl Config {
             ));
         }
         if !(1..=MAX_AR_ORDER).contains(&p.ar_order) {
-            e.push(FieldError::new("controllers.ar_order", p.ar_order, format!("an integer in [1, {MAX_AR_ORDER}]")));
+            e.push(FieldError::new(
+                "controllers.ar_order",
+                p.ar_order,
+                format!("an integer in [1, {MAX_AR_ORDER}]"),
+            ));
         }
-        range(&mut e, "controllers.reset.beta1", p.reset.beta1, 0.0, 1e3, true, false);
-        range(&mut e, "controllers.reset.beta2", p.reset.beta2, 0.0, 1e3, true, false);
-        range(&mut e, "controllers.reset.alpha", p.reset.alpha, 1.0, 1e6, false, false);
+        range(
+            &mut e,
+            "controllers.reset.beta1",
+            p.reset.beta1,
+            0.0,
+            1e3,
+            true,
+            false,
+        );
+        range(
+            &mut e,
+            "controllers.reset.beta2",
+            p.reset.beta2,
+            0.0,
+            1e3,
+            true,
+            false,
+        );
+        range(
+            &mut e,
+            "controllers.reset.alpha",
+            p.reset.alpha,
+            1.0,
+            1e6,
+            false,
+            false,
+        );
         let phi1 = p.phi_init_matrix();
         for i in 0..3 {
             for j in 0..3 {
@@ -360,7 +485,9 @@ impl Config {
                 let field = format!("controllers.phi_init[{i}][{j}]");
                 if !v.is_finite() {
                     e.push(FieldError::new(field, v, "a finite number"));
-                } else if i == j && !(v.abs() > p.reset.beta1 && v.abs() < p.reset.alpha * p.reset.beta1) {
+                } else if i == j
+                    && !(v.abs() > p.reset.beta1 && v.abs() < p.reset.alpha * p.reset.beta1)
+                {
                     e.push(FieldError::new(
                         field,
                         v,
@@ -371,40 +498,132 @@ impl Config {
                         ),
                     ));
                 } else if i != j && v.abs() >= p.reset.beta2 {
-                    e.push(FieldError::new(field, v, format!("an off-diagonal value with |φ| < β2 = {}", p.reset.beta2)));
+                    e.push(FieldError::new(
+                        field,
+                        v,
+                        format!("an off-diagonal value with |φ| < β2 = {}", p.reset.beta2),
+                    ));
                 }
             }
         }
         if let Some(s) = p.normalisation.tau_scale {
             for (i, v) in s.iter().enumerate() {
-                range(&mut e, &format!("controllers.normalisation.tau_scale[{i}]"), *v, 0.0, 1e6, true, false);
+                range(
+                    &mut e,
+                    &format!("controllers.normalisation.tau_scale[{i}]"),
+                    *v,
+                    0.0,
+                    1e6,
+                    true,
+                    false,
+                );
             }
         }
         if let Some(s) = p.normalisation.nu_scale {
             for (i, v) in s.iter().enumerate() {
-                range(&mut e, &format!("controllers.normalisation.nu_scale[{i}]"), *v, 0.0, 1e3, true, false);
+                range(
+                    &mut e,
+                    &format!("controllers.normalisation.nu_scale[{i}]"),
+                    *v,
+                    0.0,
+                    1e3,
+                    true,
+                    false,
+                );
             }
         }
 
         let g = &self.guidance;
-        range(&mut e, "guidance.position_gain", g.position_gain, 0.0, 10.0, true, false);
-        range(&mut e, "guidance.heading_gain", g.heading_gain, 0.0, 20.0, true, false);
-        range(&mut e, "guidance.max_speed", g.max_speed, 0.0, 5.0, true, false);
-        range(&mut e, "guidance.max_yaw_rate_deg_s", g.max_yaw_rate_deg_s, 0.0, 180.0, true, false);
+        range(
+            &mut e,
+            "guidance.position_gain",
+            g.position_gain,
+            0.0,
+            10.0,
+            true,
+            false,
+        );
+        range(
+            &mut e,
+            "guidance.heading_gain",
+            g.heading_gain,
+            0.0,
+            20.0,
+            true,
+            false,
+        );
+        range(
+            &mut e,
+            "guidance.max_speed",
+            g.max_speed,
+            0.0,
+            5.0,
+            true,
+            false,
+        );
+        range(
+            &mut e,
+            "guidance.max_yaw_rate_deg_s",
+            g.max_yaw_rate_deg_s,
+            0.0,
+            180.0,
+            true,
+            false,
+        );
 
         let o = &self.observer;
-        range(&mut e, "observer.model_mismatch", o.model_mismatch, -0.9, 5.0, true, false);
+        range(
+            &mut e,
+            "observer.model_mismatch",
+            o.model_mismatch,
+            -0.9,
+            5.0,
+            true,
+            false,
+        );
         range(&mut e, "observer.pole", o.pole, 0.0, 1.0, false, true);
         for (i, v) in o.premise_max.iter().enumerate() {
-            range(&mut e, &format!("observer.premise_max[{i}]"), *v, 0.0, 10.0, true, false);
+            range(
+                &mut e,
+                &format!("observer.premise_max[{i}]"),
+                *v,
+                0.0,
+                10.0,
+                true,
+                false,
+            );
         }
 
         let pl = &self.plant;
-        range(&mut e, "plant.added_mass_scale", pl.added_mass_scale, 0.1, 5.0, false, false);
-        range(&mut e, "plant.damping_scale", pl.damping_scale, 0.1, 5.0, false, false);
+        range(
+            &mut e,
+            "plant.added_mass_scale",
+            pl.added_mass_scale,
+            0.1,
+            5.0,
+            false,
+            false,
+        );
+        range(
+            &mut e,
+            "plant.damping_scale",
+            pl.damping_scale,
+            0.1,
+            5.0,
+            false,
+            false,
+        );
         let v = &pl.vehicle;
         range(&mut e, "plant.vehicle.mass", v.mass, 0.0, 1e6, true, false);
-        range(&mut e, "plant.vehicle.inertia_z", v.inertia_z, 0.0, 1e7, true, false);
+        range(
+            &mut e,
+            "plant.vehicle.inertia_z",
+            v.inertia_z,
+            0.0,
+            1e7,
+            true,
+            false,
+        );
         for (name, val) in [
             ("x_udot", v.x_udot),
             ("y_vdot", v.y_vdot),
@@ -416,7 +635,15 @@ impl Config {
             ("y_vv", v.y_vv),
             ("n_rr", v.n_rr),
         ] {
-            range(&mut e, &format!("plant.vehicle.{name}"), val, -1e7, 0.0, false, false);
+            range(
+                &mut e,
+                &format!("plant.vehicle.{name}"),
+                val,
+                -1e7,
+                0.0,
+                false,
+                false,
+            );
         }
         if v.x_u + v.x_uu >= 0.0 || v.y_v + v.y_vv >= 0.0 || v.n_r + v.n_rr >= 0.0 {
             e.push(FieldError::new(
@@ -426,24 +653,68 @@ impl Config {
             ));
         }
         for (i, t) in v.tau_max.iter().enumerate() {
-            range(&mut e, &format!("plant.vehicle.tau_max[{i}]"), *t, 0.0, 1e6, true, false);
+            range(
+                &mut e,
+                &format!("plant.vehicle.tau_max[{i}]"),
+                *t,
+                0.0,
+                1e6,
+                true,
+                false,
+            );
         }
 
         let s = &self.sensors;
         for (i, v) in s.noise_std.iter().enumerate() {
-            range(&mut e, &format!("sensors.noise_std[{i}]"), *v, 0.0, 1e3, false, false);
+            range(
+                &mut e,
+                &format!("sensors.noise_std[{i}]"),
+                *v,
+                0.0,
+                1e3,
+                false,
+                false,
+            );
         }
-        range(&mut e, "sensors.dropout_probability", s.dropout_probability, 0.0, 1.0, false, true);
+        range(
+            &mut e,
+            "sensors.dropout_probability",
+            s.dropout_probability,
+            0.0,
+            1.0,
+            false,
+            true,
+        );
         for (i, v) in s.quantisation.iter().enumerate() {
-            range(&mut e, &format!("sensors.quantisation[{i}]"), *v, 0.0, 1e3, false, false);
+            range(
+                &mut e,
+                &format!("sensors.quantisation[{i}]"),
+                *v,
+                0.0,
+                1e3,
+                false,
+                false,
+            );
         }
 
         let sim = &self.simulation;
-        range(&mut e, "simulation.sample_time", sim.sample_time, 0.01, 1.0, false, false);
+        range(
+            &mut e,
+            "simulation.sample_time",
+            sim.sample_time,
+            0.01,
+            1.0,
+            false,
+            false,
+        );
         if let Some(dur) = sim.duration {
             range(&mut e, "simulation.duration", dur, 0.0, 7200.0, true, false);
         } else if self.trajectory.waypoints.len() >= 2 && self.trajectory.end_time() <= 0.0 {
-            e.push(FieldError::new("simulation.duration", "null", "a duration > 0 (the last waypoint is at 0 s)"));
+            e.push(FieldError::new(
+                "simulation.duration",
+                "null",
+                "a duration > 0 (the last waypoint is at 0 s)",
+            ));
         }
         if e.is_empty() {
             let samples = self.duration() / sim.sample_time;
@@ -451,7 +722,9 @@ impl Config {
                 e.push(FieldError::new(
                     "simulation.duration",
                     self.duration(),
-                    format!("at most {MAX_SAMPLES} samples (duration / sample_time); here {samples:.0}"),
+                    format!(
+                        "at most {MAX_SAMPLES} samples (duration / sample_time); here {samples:.0}"
+                    ),
                 ));
             }
         }
@@ -491,19 +764,31 @@ mod tests {
         let c = Config::from_json(r#"{"delay": {"seconds": 0.5}}"#).unwrap();
         assert_eq!(c.delay.seconds, 0.5);
         assert_eq!(c.trajectory, Trajectory::comb());
-        let err = Config::from_json(r#"{"delay": {"secnds": 0.5}}"#).unwrap_err().to_string();
+        let err = Config::from_json(r#"{"delay": {"secnds": 0.5}}"#)
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("secnds"), "{err}");
-        let err = Config::from_json(r#"{"colour": 1}"#).unwrap_err().to_string();
+        let err = Config::from_json(r#"{"colour": 1}"#)
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("colour"), "{err}");
     }
 
     #[test]
     fn wrong_version_and_broken_text_are_reported() {
-        let err = Config::from_json(r#"{"schema_version": 7}"#).unwrap_err().to_string();
+        let err = Config::from_json(r#"{"schema_version": 7}"#)
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("schema_version 7"), "{err}");
-        assert!(Config::from_json("{").unwrap_err().to_string().contains("not valid"));
+        assert!(Config::from_json("{")
+            .unwrap_err()
+            .to_string()
+            .contains("not valid"));
         let huge = " ".repeat(MAX_CONFIG_BYTES + 1);
-        assert!(Config::from_json(&huge).unwrap_err().to_string().contains("bytes"));
+        assert!(Config::from_json(&huge)
+            .unwrap_err()
+            .to_string()
+            .contains("bytes"));
     }
 
     /// Each invalid field is rejected with a message naming it, its value and the range.
@@ -523,28 +808,44 @@ mod tests {
                 c.controllers.horizon_n = 3
             }),
             ("controllers.ar_order", |c| c.controllers.ar_order = 9),
-            ("controllers.reset.alpha", |c| c.controllers.reset.alpha = 0.5),
-            ("controllers.phi_init[1][1]", |c| c.controllers.phi_init[1][1] = 0.01),
-            ("controllers.phi_init[0][2]", |c| c.controllers.phi_init[0][2] = 0.9),
+            ("controllers.reset.alpha", |c| {
+                c.controllers.reset.alpha = 0.5
+            }),
+            ("controllers.phi_init[1][1]", |c| {
+                c.controllers.phi_init[1][1] = 0.01
+            }),
+            ("controllers.phi_init[0][2]", |c| {
+                c.controllers.phi_init[0][2] = 0.9
+            }),
             ("current.speed", |c| c.current.speed = -0.1),
             ("delay.seconds", |c| c.delay.seconds = f64::INFINITY),
             ("delay.jitter_period_s", |c| c.delay.jitter_period_s = 0.0),
             ("guidance.position_gain", |c| c.guidance.position_gain = 0.0),
             ("observer.pole", |c| c.observer.pole = 1.0),
-            ("observer.model_mismatch", |c| c.observer.model_mismatch = -1.0),
+            ("observer.model_mismatch", |c| {
+                c.observer.model_mismatch = -1.0
+            }),
             ("plant.damping_scale", |c| c.plant.damping_scale = 0.0),
             ("plant.vehicle.mass", |c| c.plant.vehicle.mass = 0.0),
             ("plant.vehicle.y_vv", |c| c.plant.vehicle.y_vv = 5.0),
-            ("plant.vehicle.tau_max[2]", |c| c.plant.vehicle.tau_max[2] = 0.0),
-            ("sensors.dropout_probability", |c| c.sensors.dropout_probability = 1.0),
+            ("plant.vehicle.tau_max[2]", |c| {
+                c.plant.vehicle.tau_max[2] = 0.0
+            }),
+            ("sensors.dropout_probability", |c| {
+                c.sensors.dropout_probability = 1.0
+            }),
             ("sensors.noise_std[3]", |c| c.sensors.noise_std[3] = -1.0),
             ("simulation.sample_time", |c| c.simulation.sample_time = 0.0),
-            ("simulation.duration", |c| c.simulation.duration = Some(-3.0)),
+            ("simulation.duration", |c| {
+                c.simulation.duration = Some(-3.0)
+            }),
             ("simulation.duration", |c| {
                 c.simulation.sample_time = 0.01;
                 c.simulation.duration = Some(7000.0)
             }),
-            ("trajectory.waypoints", |c| c.trajectory.waypoints.truncate(1)),
+            ("trajectory.waypoints", |c| {
+                c.trajectory.waypoints.truncate(1)
+            }),
         ];
         for (field, edit) in cases {
             let mut c = Config::default();

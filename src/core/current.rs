@@ -103,9 +103,12 @@ impl CurrentProcess {
             // Exact discretisation of dx = −(x − x̄)/T dt + σ√(2/T) dW.
             let a = math::exp(-dt / tc);
             let b = math::sqrt((1.0 - a * a).max(0.0));
-            self.speed = self.mean_speed + a * (self.speed - self.mean_speed) + s_std * b * self.rng.normal();
-            self.direction =
-                self.mean_direction + a * (self.direction - self.mean_direction) + d_std * b * self.rng.normal();
+            self.speed = self.mean_speed
+                + a * (self.speed - self.mean_speed)
+                + s_std * b * self.rng.normal();
+            self.direction = self.mean_direction
+                + a * (self.direction - self.mean_direction)
+                + d_std * b * self.rng.normal();
             // A negative speed would flip the direction; clamp instead.
             self.speed = self.speed.max(0.0);
             self.velocity = polar(self.speed, self.direction);

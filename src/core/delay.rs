@@ -230,7 +230,9 @@ mod tests {
     #[test]
     fn input_delay_shifts_by_whole_samples() {
         let mut d = InputDelay::new(2);
-        let out: Vec<f64> = (1..=5).map(|i| d.push(Vec3::new(i as f64, 0.0, 0.0)).x).collect();
+        let out: Vec<f64> = (1..=5)
+            .map(|i| d.push(Vec3::new(i as f64, 0.0, 0.0)).x)
+            .collect();
         assert_eq!(out, vec![0.0, 0.0, 1.0, 2.0, 3.0]);
         let mut none = InputDelay::new(0);
         assert_eq!(none.push(Vec3::new(4.0, 0.0, 0.0)).x, 4.0);

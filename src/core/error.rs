@@ -15,7 +15,11 @@ pub struct FieldError {
 
 impl FieldError {
     /// An error for `field` holding `value`, which should be `allowed`.
-    pub fn new(field: impl Into<String>, value: impl fmt::Display, allowed: impl Into<String>) -> Self {
+    pub fn new(
+        field: impl Into<String>,
+        value: impl fmt::Display,
+        allowed: impl Into<String>,
+    ) -> Self {
         Self {
             field: field.into(),
             value: value.to_string(),
@@ -26,7 +30,11 @@ impl FieldError {
 
 impl fmt::Display for FieldError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} = {}: must be {}", self.field, self.value, self.allowed)
+        write!(
+            f,
+            "{} = {}: must be {}",
+            self.field, self.value, self.allowed
+        )
     }
 }
 
@@ -37,7 +45,9 @@ pub enum ConfigError {
     #[error("config is not valid: {0}")]
     Parse(String),
     /// The config was written for another schema version.
-    #[error("config schema_version {found} is not supported (this build reads version {supported})")]
+    #[error(
+        "config schema_version {found} is not supported (this build reads version {supported})"
+    )]
     Version {
         /// Version in the file.
         found: u32,

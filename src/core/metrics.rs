@@ -105,7 +105,14 @@ pub struct MetricsAccumulator {
 impl MetricsAccumulator {
     /// Adds one sample: true pose `eta` (m, m, rad), reference position `p_d` (m) and
     /// heading `psi_d` (rad), normalised input `tau_n`, and the path for the cross-track error.
-    pub fn push(&mut self, eta: &Vec3, p_d: &Vec2, psi_d: f64, tau_n: &Vec3, path: &TrajectorySampler) {
+    pub fn push(
+        &mut self,
+        eta: &Vec3,
+        p_d: &Vec2,
+        psi_d: f64,
+        tau_n: &Vec3,
+        path: &TrajectorySampler,
+    ) {
         self.x.push(eta.x, eta.x - p_d.x);
         self.y.push(eta.y, eta.y - p_d.y);
         let yaw_err = math::to_deg(math::wrap_pi(eta.z - psi_d));
@@ -128,7 +135,11 @@ impl MetricsAccumulator {
             x: self.x.finish(),
             y: self.y.finish(),
             yaw: self.yaw.finish(),
-            cross_track_mean: if n > 0 { self.cross_sum / n as f64 } else { 0.0 },
+            cross_track_mean: if n > 0 {
+                self.cross_sum / n as f64
+            } else {
+                0.0
+            },
             cross_track_max: self.cross_max,
             control_effort: self.effort,
             samples: n,
@@ -149,7 +160,12 @@ mod tests {
         .sampler();
         let mut acc = MetricsAccumulator::default();
         // x = 1, 2, 3, 6 against references 1, 1, 1, 1; y = 1 (0 on the path), yaw 10° vs 0°.
-        let tau = [Vec3::zeros(), Vec3::new(1.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::zeros()];
+        let tau = [
+            Vec3::zeros(),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::zeros(),
+        ];
         for (i, x) in [1.0, 2.0, 3.0, 6.0].into_iter().enumerate() {
             acc.push(
                 &Vec3::new(x, 1.0, math::to_rad(10.0)),
@@ -178,7 +194,13 @@ mod tests {
     fn yaw_error_is_wrapped() {
         let path = Trajectory::comb().sampler();
         let mut acc = MetricsAccumulator::default();
-        acc.push(&Vec3::new(0.0, 0.0, math::to_rad(350.0)), &Vec2::zeros(), math::to_rad(-5.0), &Vec3::zeros(), &path);
+        acc.push(
+            &Vec3::new(0.0, 0.0, math::to_rad(350.0)),
+            &Vec2::zeros(),
+            math::to_rad(-5.0),
+            &Vec3::zeros(),
+            &path,
+        );
         assert!((acc.finish().yaw.mad - 5.0).abs() < 1e-9);
     }
 }

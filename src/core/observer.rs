@@ -93,7 +93,10 @@ pub fn normalised_weights(ln_w: &mut [f64]) {
 
 /// Zero-order-hold discretisation: (Φ, Γ) = (e^{AT}, ∫₀ᵀ e^{As} ds), by scaling and squaring
 /// of a Taylor series (accurate to round-off for the sizes used here).
-pub fn discretize<const N: usize>(a: &SMatrix<f64, N, N>, t: f64) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
+pub fn discretize<const N: usize>(
+    a: &SMatrix<f64, N, N>,
+    t: f64,
+) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
     let norm = a.abs().row_sum().max() * t;
     let mut squarings = 0;
     let mut h = t;
@@ -163,7 +166,11 @@ impl<const N: usize, const M: usize, const P: usize> TsRule<N, M, P> {
 }
 
 /// Normalised rule weights h_i(z) (eq 7) of a rule base, written into `out`.
-pub fn rule_weights<const N: usize, const M: usize, const P: usize>(rules: &[TsRule<N, M, P>], z: &[f64], out: &mut [f64]) {
+pub fn rule_weights<const N: usize, const M: usize, const P: usize>(
+    rules: &[TsRule<N, M, P>],
+    z: &[f64],
+    out: &mut [f64],
+) {
     for (w, r) in out.iter_mut().zip(rules) {
         *w = r
             .memberships
@@ -225,7 +232,11 @@ impl<const N: usize, const M: usize, const P: usize> TsObserver<N, M, P> {
     pub fn step(&mut self, u: &SVector<f64, M>, y: &SVector<f64, P>, z: &[f64]) {
         rule_weights(&self.rules, z, &mut self.weights);
         let x = self.x_hat;
-        let xd = if self.past.len() > 1 { self.delayed() } else { x };
+        let xd = if self.past.len() > 1 {
+            self.delayed()
+        } else {
+            x
+        };
         let mut y_hat = SVector::<f64, P>::zeros();
         for (r, h) in self.rules.iter().zip(&self.weights) {
             y_hat += r.c * x * *h;
@@ -274,7 +285,11 @@ impl<const N: usize, const M: usize, const P: usize> TsPlant<N, M, P> {
         let mut y = SVector::<f64, P>::zeros();
         let w0 = 1.0 / self.rules.len() as f64;
         for (i, r) in self.rules.iter().enumerate() {
-            let h = if self.weights.iter().all(|w| *w == 0.0) { w0 } else { self.weights[i] };
+            let h = if self.weights.iter().all(|w| *w == 0.0) {
+                w0
+            } else {
+                self.weights[i]
+            };
             y += r.c * self.x * h;
         }
         y
@@ -371,7 +386,13 @@ pub struct AuvObserver {
 impl AuvObserver {
     /// An observer of `nominal` (already including the model mismatch) for sample time `ts`,
     /// a measurement delay of `n_meas` samples and an input delay of `n_in` samples.
-    pub fn new(nominal: &VehicleParams, cfg: &ObserverConfig, ts: f64, n_meas: usize, n_in: usize) -> Self {
+    pub fn new(
+        nominal: &VehicleParams,
+        cfg: &ObserverConfig,
+        ts: f64,
+        n_meas: usize,
+        n_in: usize,
+    ) -> Self {
         let m = nominal.mass_diag();
         let minv = Mat3::from_diagonal(&Vec3::new(1.0 / m.x, 1.0 / m.y, 1.0 / m.z));
         let p = cfg.pole;
@@ -495,7 +516,9 @@ impl AuvObserver {
         let z = [y.x, y.y.abs(), y.z.abs()];
         let mut ln_w = [0.0; AUV_RULES];
         for (w, r) in ln_w.iter_mut().zip(&self.rules) {
-            *w = (0..3).map(|j| self.premise[j][r.sets[j]].ln_membership(z[j])).sum();
+            *w = (0..3)
+                .map(|j| self.premise[j][r.sets[j]].ln_membership(z[j]))
+                .sum();
         }
         normalised_weights(&mut ln_w);
         let weights = ln_w;
@@ -582,9 +605,18 @@ mod tests {
     fn papers_two_rule_example_error_goes_to_zero_under_delay() {
         let t = 0.01;
         let delay = (1.2 / t) as usize;
-        let a = [Matrix2::new(-8.0, 0.3, 3.0, 1.0), Matrix2::new(-6.0, 0.3, 2.0, 1.0)];
-        let ad = [Matrix2::new(0.2, -0.4, 0.3, 0.4), Matrix2::new(0.3, -0.3, 0.3, 0.5)];
-        let b = [Matrix2::new(0.1, 0.3, 0.3, 0.1), Matrix2::new(0.1, 0.2, 0.3, 0.1)];
+        let a = [
+            Matrix2::new(-8.0, 0.3, 3.0, 1.0),
+            Matrix2::new(-6.0, 0.3, 2.0, 1.0),
+        ];
+        let ad = [
+            Matrix2::new(0.2, -0.4, 0.3, 0.4),
+            Matrix2::new(0.3, -0.3, 0.3, 0.5),
+        ];
+        let b = [
+            Matrix2::new(0.1, 0.3, 0.3, 0.1),
+            Matrix2::new(0.1, 0.2, 0.3, 0.1),
+        ];
         let c = Matrix2::identity();
         // Rule 1 "z₁ is F₁(max)", rule 2 "z₁ is F₂(min)", Gaussian memberships on z₁ = y₁.
         let sets = [
@@ -631,7 +663,11 @@ mod tests {
         let err = (plant.state() - obs.estimate()).norm();
         assert!(first_err > 1.0);
         assert!(err < 1e-6, "estimation error {err}");
-        assert!(plant.state().norm() < 1e-3, "closed loop state {}", plant.state());
+        assert!(
+            plant.state().norm() < 1e-3,
+            "closed loop state {}",
+            plant.state()
+        );
     }
 
     #[test]
@@ -644,7 +680,8 @@ mod tests {
             pa.fixed_view_mut::<3, 3>(0, 0).copy_from(&phi);
             pa.fixed_view_mut::<3, 3>(0, 3).copy_from(&gamma);
             let mut ilc = SMatrix::<f64, 6, 6>::identity();
-            ilc.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Mat3::identity() - l_nu));
+            ilc.fixed_view_mut::<3, 3>(0, 0)
+                .copy_from(&(Mat3::identity() - l_nu));
             ilc.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-l_b));
             let e = pa * ilc;
             // Characteristic polynomial (z − p)^6: check (E − pI)² = 0 blockwise.

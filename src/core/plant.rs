@@ -152,13 +152,26 @@ impl VehicleParams {
     /// Steady surge speed (m/s) under a constant surge force `f` (N) in still water: the
     /// positive root of −X_u u − X_|u|u u² = f.
     pub fn steady_surge_speed(&self, f: f64) -> f64 {
-        let a = -self.x_uu;
-        let b = -self.x_u;
-        if a <= 0.0 {
-            return if b > 0.0 { f / b } else { f64::INFINITY };
-        }
-        (-b + math::sqrt(b * b + 4.0 * a * f)) / (2.0 * a)
+        steady_speed(-self.x_u, -self.x_uu, f)
     }
+
+    /// ν_max: the speed each decoupled axis holds at full actuator effort in still water
+    /// (m/s, m/s, rad/s): 1.29, 0.080, 0.120 for the T-SEA I.
+    pub fn full_effort_speeds(&self) -> Vec3 {
+        Vec3::new(
+            steady_speed(-self.x_u, -self.x_uu, self.tau_max[0]),
+            steady_speed(-self.y_v, -self.y_vv, self.tau_max[1]),
+            steady_speed(-self.n_r, -self.n_rr, self.tau_max[2]),
+        )
+    }
+}
+
+/// Positive root of b·x + a·x² = f (linear and quadratic damping against a force).
+fn steady_speed(b: f64, a: f64, f: f64) -> f64 {
+    if a <= 0.0 {
+        return if b > 0.0 { f / b } else { f64::INFINITY };
+    }
+    (-b + math::sqrt(b * b + 4.0 * a * f)) / (2.0 * a)
 }
 
 /// Position/heading η = [x, y, ψ] (m, m, rad; inertial) and velocity ν = [u, v, r]
@@ -212,7 +225,13 @@ impl Plant {
 
     /// Time derivatives (η̇, ν̇) at state `s`, input `tau` (N, N, N·m) and current velocity
     /// `vc` with rate `vc_rate` (inertial, m/s and m/s²).
-    pub fn derivative(&self, s: &PlantState, tau: &Vec3, vc: &Vec2, vc_rate: &Vec2) -> (Vec3, Vec3) {
+    pub fn derivative(
+        &self,
+        s: &PlantState,
+        tau: &Vec3,
+        vc: &Vec2,
+        vc_rate: &Vec2,
+    ) -> (Vec3, Vec3) {
         let p = &self.params;
         let (sn, cs) = math::sin_cos(s.eta.z);
         let (u, v, r) = (s.nu.x, s.nu.y, s.nu.z);
@@ -278,7 +297,14 @@ impl Plant {
     }
 
     /// One RK4 step of length `dt` starting `t0` seconds into the sample.
-    fn rk4(&self, s: &PlantState, tau: &Vec3, current: &CurrentSample, t0: f64, dt: f64) -> PlantState {
+    fn rk4(
+        &self,
+        s: &PlantState,
+        tau: &Vec3,
+        current: &CurrentSample,
+        t0: f64,
+        dt: f64,
+    ) -> PlantState {
         let vc_at = |t: f64| current.velocity + current.rate * t;
         let f = |x: &PlantState, t: f64| self.derivative(x, tau, &vc_at(t), &current.rate);
         let add = |x: &PlantState, k: &(Vec3, Vec3), a: f64| PlantState {
@@ -309,7 +335,14 @@ mod tests {
         CurrentSample::default()
     }
 
-    fn run(plant: &Plant, mut s: PlantState, tau: Vec3, current: CurrentSample, h: f64, n: usize) -> PlantState {
+    fn run(
+        plant: &Plant,
+        mut s: PlantState,
+        tau: Vec3,
+        current: CurrentSample,
+        h: f64,
+        n: usize,
+    ) -> PlantState {
         for _ in 0..n {
             s = plant.step(&s, &tau, &current, h);
         }
@@ -320,7 +353,14 @@ mod tests {
     fn steady_surge_speed_is_the_drag_balance() {
         let plant = Plant::new(VehicleParams::t_sea_i());
         let f = 2.0;
-        let s = run(&plant, PlantState::default(), Vec3::new(f, 0.0, 0.0), still(), 0.1, 6000);
+        let s = run(
+            &plant,
+            PlantState::default(),
+            Vec3::new(f, 0.0, 0.0),
+            still(),
+            0.1,
+            6000,
+        );
         let expect = plant.params().steady_surge_speed(f);
         assert!((s.nu.x - expect).abs() < 1e-6, "{} vs {expect}", s.nu.x);
         let p = plant.params();
@@ -333,6 +373,15 @@ mod tests {
         let p = VehicleParams::t_sea_i();
         let knots = p.steady_surge_speed(p.tau_max[0]) / 0.514_444;
         assert!((knots - 2.5).abs() < 0.05, "top speed {knots} kn");
+    }
+
+    #[test]
+    fn full_effort_speeds_balance_the_actuator_limits() {
+        let p = VehicleParams::t_sea_i();
+        let v = p.full_effort_speeds();
+        let d = p.damping_diag(&v).component_mul(&v);
+        assert!((d - p.tau_max_vec()).norm() < 1e-9);
+        assert!((v.y - 0.0803).abs() < 1e-3 && (v.z - 0.1196).abs() < 1e-3);
     }
 
     #[test]
@@ -349,7 +398,10 @@ mod tests {
         let s = run(&plant, s0, Vec3::zeros(), current, 0.1, 20_000);
         let (sn, cs) = math::sin_cos(s.eta.z);
         let ground = Vec2::new(cs * s.nu.x - sn * s.nu.y, sn * s.nu.x + cs * s.nu.y);
-        assert!((ground - current.velocity).norm() < 1e-3, "ground velocity {ground:?}");
+        assert!(
+            (ground - current.velocity).norm() < 1e-3,
+            "ground velocity {ground:?}"
+        );
     }
 
     #[test]

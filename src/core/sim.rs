@@ -125,6 +125,7 @@ pub struct Lane {
     controller: LaneController,
     observer: Option<AuvObserver>,
     last_measurement: PlantState,
+    drift: f64,
     refs: [Vec3; MAX_N],
     series: Series,
     metrics: MetricsAccumulator,
@@ -274,6 +275,7 @@ impl Simulation {
                 controller,
                 observer,
                 last_measurement: initial,
+                drift: 0.0,
                 refs: [Vec3::zeros(); MAX_N],
                 series: if record {
                     Series::with_capacity(steps + 1, kind == ControllerKind::Fmfapc)
@@ -385,9 +387,16 @@ impl Simulation {
                 LaneController::Mfac(_) => 1,
                 LaneController::Mfapc(_) => self.horizon,
             };
+            guidance.update_drift(&mut lane.drift, &vel, ts);
             let mut first = Default::default();
             for i in 1..=horizon {
-                let g = guidance.velocity_reference(&pose, &now, &self.preview[offset + i]);
+                let g = guidance.velocity_reference(
+                    &pose,
+                    &vel,
+                    lane.drift,
+                    &now,
+                    &self.preview[offset + i],
+                );
                 if i == 1 {
                     first = g;
                 }
@@ -403,7 +412,11 @@ impl Simulation {
                 LaneController::Mfapc(c) => {
                     let u = c.step(&x, &lane.refs[..horizon]);
                     let tr = c.trace();
-                    let pred = if tr.horizons.1 > 1 { tr.phis[1] } else { tr.phis[0] };
+                    let pred = if tr.horizons.1 > 1 {
+                        tr.phis[1]
+                    } else {
+                        tr.phis[0]
+                    };
                     (u, tr.phis[0], pred, *c.estimator().f_d(), tr.update.reset)
                 }
             };
@@ -430,12 +443,28 @@ impl Simulation {
                 &self.path,
             );
             if self.record {
-                record(lane, t, &reference, &first.nu_d, &tau_cmd, &phi, &phi_pred, &f_d, &pose, &vel, &meas, err, resets, estimate);
+                record(
+                    lane,
+                    t,
+                    &reference,
+                    &first.nu_d,
+                    &tau_cmd,
+                    &phi,
+                    &phi_pred,
+                    &f_d,
+                    &pose,
+                    &vel,
+                    &meas,
+                    err,
+                    resets,
+                    estimate,
+                );
             }
 
             if !last_step {
                 lane.state = lane.plant.step(&lane.state, &tau_applied, &current, ts);
-                lane.diverged = check_divergence(&lane.state, &tau_cmd, &phi, t + ts, &self.path.at(t + ts));
+                lane.diverged =
+                    check_divergence(&lane.state, &tau_cmd, &phi, t + ts, &self.path.at(t + ts));
             }
         }
         self.k += 1;
@@ -493,7 +522,11 @@ impl Simulation {
         for (i, n) in noise.iter_mut().enumerate() {
             let std = s.noise_std[i];
             // Yaw and yaw rate are configured in degrees.
-            let std = if i == 2 || i == 5 { math::to_rad(std) } else { std };
+            let std = if i == 2 || i == 5 {
+                math::to_rad(std)
+            } else {
+                std
+            };
             *n = std * self.sensor_rng.normal();
         }
         let lost = k > 0 && self.sensor_rng.uniform() < s.dropout_probability;
@@ -504,8 +537,16 @@ impl Simulation {
 fn apply_noise(meas: &mut PlantState, noise: &[f64; 6], quantisation: &[f64; 6]) {
     for i in 0..6 {
         let deg = i == 2 || i == 5;
-        let q = if deg { math::to_rad(quantisation[i]) } else { quantisation[i] };
-        let v = if i < 3 { &mut meas.eta[i] } else { &mut meas.nu[i - 3] };
+        let q = if deg {
+            math::to_rad(quantisation[i])
+        } else {
+            quantisation[i]
+        };
+        let v = if i < 3 {
+            &mut meas.eta[i]
+        } else {
+            &mut meas.nu[i - 3]
+        };
         *v += noise[i];
         if q > 0.0 {
             *v = q * libm::round(*v / q);
@@ -535,14 +576,21 @@ fn record(
     s.t.push(t);
     s.eta.push(st.eta.into());
     s.nu.push(st.nu.into());
-    s.reference.push([reference.position.x, reference.position.y, reference.heading]);
+    s.reference.push([
+        reference.position.x,
+        reference.position.y,
+        reference.heading,
+    ]);
     s.nu_ref.push((*nu_ref).into());
     s.tau.push((*tau).into());
     s.phi.push(mat_to_array(phi));
     s.phi_pred.push(mat_to_array(phi_pred));
     s.f_d.push((*f_d).into());
-    s.believed.push([pose.x, pose.y, pose.z, vel.x, vel.y, vel.z]);
-    s.measured.push([meas.eta.x, meas.eta.y, meas.eta.z, meas.nu.x, meas.nu.y, meas.nu.z]);
+    s.believed
+        .push([pose.x, pose.y, pose.z, vel.x, vel.y, vel.z]);
+    s.measured.push([
+        meas.eta.x, meas.eta.y, meas.eta.z, meas.nu.x, meas.nu.y, meas.nu.z,
+    ]);
     s.error.push(err);
     s.resets.push(resets);
     if let Some(e) = estimate {
@@ -550,10 +598,24 @@ fn record(
     }
 }
 
-fn check_divergence(s: &PlantState, tau: &Vec3, phi: &Mat3, t: f64, reference: &Reference) -> Option<Divergence> {
+fn check_divergence(
+    s: &PlantState,
+    tau: &Vec3,
+    phi: &Mat3,
+    t: f64,
+    reference: &Reference,
+) -> Option<Divergence> {
     let checks: [(&str, f64, f64); 6] = [
-        ("x position", s.eta.x, MAX_TRACKING_ERROR + reference.position.x.abs()),
-        ("y position", s.eta.y, MAX_TRACKING_ERROR + reference.position.y.abs()),
+        (
+            "x position",
+            s.eta.x,
+            MAX_TRACKING_ERROR + reference.position.x.abs(),
+        ),
+        (
+            "y position",
+            s.eta.y,
+            MAX_TRACKING_ERROR + reference.position.y.abs(),
+        ),
         ("surge speed u", s.nu.x, MAX_SPEED),
         ("sway speed v", s.nu.y, MAX_SPEED),
         ("yaw rate r", s.nu.z, MAX_YAW_RATE),
@@ -569,7 +631,10 @@ fn check_divergence(s: &PlantState, tau: &Vec3, phi: &Mat3, t: f64, reference: &
             });
         }
     }
-    let (dx, dy) = (s.eta.x - reference.position.x, s.eta.y - reference.position.y);
+    let (dx, dy) = (
+        s.eta.x - reference.position.x,
+        s.eta.y - reference.position.y,
+    );
     let dist = math::sqrt(dx * dx + dy * dy);
     if dist > MAX_TRACKING_ERROR {
         return Some(Divergence {

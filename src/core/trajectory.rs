@@ -276,7 +276,10 @@ impl TrajectorySampler {
             if i + 2 < p.len() && p[i + 1].t <= t && t < p[i + 2].t {
                 i += 1;
             } else {
-                i = p.partition_point(|w| w.t <= t).saturating_sub(1).min(p.len() - 2);
+                i = p
+                    .partition_point(|w| w.t <= t)
+                    .saturating_sub(1)
+                    .min(p.len() - 2);
             }
             self.hint.set(i);
         }
@@ -324,7 +327,10 @@ mod tests {
             (420.0, 60.0, 60.0),
         ] {
             let r = comb.at(t);
-            assert!((r.position - Vec2::new(x, y)).norm() < 1e-12, "comb at {t}: {r:?}");
+            assert!(
+                (r.position - Vec2::new(x, y)).norm() < 1e-12,
+                "comb at {t}: {r:?}"
+            );
         }
         let hex = Trajectory::hexagon().sampler();
         for (t, x, y) in [
@@ -336,7 +342,10 @@ mod tests {
             (410.0, 70.0, 40.0),
         ] {
             let r = hex.at(t);
-            assert!((r.position - Vec2::new(x, y)).norm() < 1e-12, "hexagon at {t}: {r:?}");
+            assert!(
+                (r.position - Vec2::new(x, y)).norm() < 1e-12,
+                "hexagon at {t}: {r:?}"
+            );
         }
     }
 
@@ -380,9 +389,15 @@ mod tests {
         for k in 0..=4100 {
             let t = k as f64 * 0.1;
             let r = comb.at(t);
-            assert!((r.position.x - xd(t)).abs() < 1e-9 && (r.position.y - yd(t)).abs() < 1e-9, "comb t={t}");
+            assert!(
+                (r.position.x - xd(t)).abs() < 1e-9 && (r.position.y - yd(t)).abs() < 1e-9,
+                "comb t={t}"
+            );
             let r = hex.at(t);
-            assert!((r.position.x - hx(t)).abs() < 1e-9 && (r.position.y - hy(t)).abs() < 1e-9, "hex t={t}");
+            assert!(
+                (r.position.x - hx(t)).abs() < 1e-9 && (r.position.y - hy(t)).abs() < 1e-9,
+                "hex t={t}"
+            );
         }
     }
 
@@ -407,7 +422,10 @@ mod tests {
     #[test]
     fn validation_rejects_bad_waypoints() {
         let mut e = Vec::new();
-        Trajectory { waypoints: vec![Waypoint::new(0.0, 0.0, 0.0)] }.validate(&mut e);
+        Trajectory {
+            waypoints: vec![Waypoint::new(0.0, 0.0, 0.0)],
+        }
+        .validate(&mut e);
         assert!(e[0].to_string().contains("at least 2"), "{}", e[0]);
         let mut e = Vec::new();
         Trajectory {
@@ -420,7 +438,11 @@ mod tests {
         .validate(&mut e);
         let all: Vec<String> = e.iter().map(|x| x.to_string()).collect();
         assert!(all.iter().any(|s| s.contains("waypoints[1].x")), "{all:?}");
-        assert!(all.iter().any(|s| s.contains("waypoints[2].t") && s.contains("later")), "{all:?}");
+        assert!(
+            all.iter()
+                .any(|s| s.contains("waypoints[2].t") && s.contains("later")),
+            "{all:?}"
+        );
         let mut e = Vec::new();
         Trajectory::comb().validate(&mut e);
         assert!(e.is_empty());

@@ -143,7 +143,11 @@ mod tests {
                 let expect = phi_at(steps as f64 + ahead);
                 let err = (m - expect).abs().max();
                 let drift = slope.abs().max() * ahead;
-                assert!(err < 1e-2 * drift, "order {order}, step {}: error {err} vs drift {drift}", j + 1);
+                assert!(
+                    err < 1e-2 * drift,
+                    "order {order}, step {}: error {err} vs drift {drift}",
+                    j + 1
+                );
             }
         }
     }

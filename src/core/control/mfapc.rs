@@ -27,7 +27,7 @@ use nalgebra::{SMatrix, SVector};
 
 use super::ar::ArPredictor;
 use super::pjm::{PjmEstimator, PjmUpdate};
-use super::{ControlLaw, ControllerParams, ResetMask, MAX_N, MAX_NU};
+use super::{ControlLaw, ControllerParams, DisturbancePrediction, ResetMask, MAX_N, MAX_NU};
 use crate::core::{Mat3, Vec3};
 
 const DIM: usize = 3 * MAX_NU;
@@ -78,6 +78,7 @@ pub struct Mfapc {
     n: usize,
     nu: usize,
     law: ControlLaw,
+    disturbance: DisturbancePrediction,
     u_limit: Vec3,
     estimator: PjmEstimator,
     ar: ArPredictor,
@@ -98,6 +99,7 @@ impl Mfapc {
             n: p.horizon_n.clamp(nu, MAX_N),
             nu,
             law: p.law,
+            disturbance: p.disturbance_prediction,
             u_limit,
             estimator: PjmEstimator::new(p.mu, p.zeta, p.reset, phi1),
             ar: ArPredictor::new(p.ar_order, p.delta, &phi1),
@@ -153,12 +155,17 @@ impl Mfapc {
         let mut predicted_resets = [0; MAX_NU];
         predicted_resets[1..nu].copy_from_slice(&pred_masks[..nu - 1]);
 
-        // Residuals r_i = x_d(k+i) − x̂(k) − i f̂_d(k), i = 1..=N, and for each column block j
+        // Residuals r_i = x_d(k+i) − x̂(k) − F_N,i (see `DisturbancePrediction`), i = 1..=N, and for each column block j
         // (0-based) the sum over the rows that contain it: S_j = Σ_{i ≥ j+1} r_i.
         let mut suffix = [Vec3::zeros(); MAX_NU];
         let mut acc = Vec3::zeros();
         for i in (1..=n).rev() {
-            let r = x_d[i - 1] - x - f_d * i as f64;
+            let shift = match self.disturbance {
+                DisturbancePrediction::Held => f_d,
+                DisturbancePrediction::Accumulated => f_d * i as f64,
+                DisturbancePrediction::Off => Vec3::zeros(),
+            };
+            let r = x_d[i - 1] - x - shift;
             acc += r;
             if i <= nu {
                 suffix[i - 1] = acc;
@@ -238,7 +245,13 @@ mod tests {
     }
 
     /// Builds Ξ̂₁ explicitly (dense) from the PJMs, to check the structured normal equations.
-    fn dense_solution(phis: &[Mat3], n: usize, nu: usize, lambda: f64, r: &[Vec3]) -> nalgebra::DVector<f64> {
+    fn dense_solution(
+        phis: &[Mat3],
+        n: usize,
+        nu: usize,
+        lambda: f64,
+        r: &[Vec3],
+    ) -> nalgebra::DVector<f64> {
         let mut xi = nalgebra::DMatrix::zeros(3 * n, 3 * nu);
         for i in 0..n {
             for j in 0..nu.min(i + 1) {
@@ -258,14 +271,21 @@ mod tests {
         let (n, nu) = (6, 3);
         let mut c = Mfapc::new(&params(n, nu, ControlLaw::Eq22), Vec3::repeat(1e9));
         let x = Vec3::new(0.1, -0.2, 0.05);
-        let x_d: Vec<Vec3> = (1..=n).map(|i| Vec3::new(0.3 * i as f64, 0.1, -0.2)).collect();
+        let x_d: Vec<Vec3> = (1..=n)
+            .map(|i| Vec3::new(0.3 * i as f64, 0.1, -0.2))
+            .collect();
         c.step(&x, &x_d);
         let t = *c.trace();
         // First step: f̂_d = 0, PJMs are Φ̂(1) = I (the AR model predicts it unchanged).
         let r: Vec<Vec3> = x_d.iter().map(|xd| xd - x).collect();
         let dense = dense_solution(&t.phis[..nu], n, nu, 0.56, &r);
         for k in 0..3 * nu {
-            assert!((dense[k] - t.delta_u[k]).abs() < 1e-12, "entry {k}: {} vs {}", dense[k], t.delta_u[k]);
+            assert!(
+                (dense[k] - t.delta_u[k]).abs() < 1e-12,
+                "entry {k}: {} vs {}",
+                dense[k],
+                t.delta_u[k]
+            );
         }
     }
 

@@ -9,12 +9,21 @@
 //! scale, which the paper does not state. The controllers therefore work in normalised units:
 //!
 //! * input  ū = τ ⊘ τ_s, with τ_s = the actuator limits τ_max, so |ū_i| ≤ 1;
-//! * output x̄ = ν ⊘ ν_s, with ν_s = T_s τ_max ⊘ diag(M) of the *nominal* vehicle by default:
-//!   the velocity change one full-scale input makes in one sample.
+//! * output x̄ = ν ⊘ ν_s, with ν_s = ν_max, the speed the *nominal* vehicle holds on each axis
+//!   at full actuator effort (the positive root of −X_u u − X_|u|u u² = F_u,max and likewise
+//!   for sway and yaw: 1.29 m/s, 0.080 m/s, 0.120 rad/s for the T-SEA I).
 //!
-//! With this choice the pseudo-Jacobian of each channel is of order one, so Φ̂(1) = I, the
-//! reset bounds β₁, αβ₁, β₂ and λ are comparable with Φ's entries, and the scale follows the
-//! sample time. Both scales can be set by hand (`controllers.normalisation`).
+//! So x̄ = 1 is "as fast as the thrusters can push this axis" and ū = 1 "full thrust": both
+//! scales are vehicle specifications, independent of the sample time and of the controller.
+//! Both can be set by hand (`controllers.normalisation`).
+//!
+//! # Law and disturbance term (defaults)
+//!
+//! MFAPC uses eq 23 by default, the law the paper's convergence proof is written for
+//! (Appendix A, eq A6); eq 22 is available. F_N enters as eq 15 prints it (each predicted
+//! sample shifted by f̂_d(k)); see [`DisturbancePrediction`] for the alternatives. With eq 12's
+//! one-sample-old disturbance estimate, eq 22 and the accumulated reading make MFAPC
+//! oscillate even without delay; try them in the dashboard.
 //!
 //! # Matrix norm
 //!
@@ -42,10 +51,24 @@ pub const MAX_AR_ORDER: usize = 7;
 #[serde(rename_all = "snake_case")]
 pub enum ControlLaw {
     /// Eq 22: ΔU = (Ξ̂₁ᵀΞ̂₁ + λI)⁻¹ Ξ̂₁ᵀ[X_d − E x̂ − F_N], solved by Cholesky factorisation.
-    #[default]
     Eq22,
-    /// Eq 23: ΔU = Ξ̂₁ᵀ[X_d − E x̂ − F_N] / (λ + ‖Ξ̂₁‖²), the paper's cheap simplification.
+    /// Eq 23: ΔU = Ξ̂₁ᵀ[X_d − E x̂ − F_N] / (λ + ‖Ξ̂₁‖²), the paper's simplification and the
+    /// law of its convergence proof (Appendix A). The default.
+    #[default]
     Eq23,
+}
+
+/// How the disturbance estimate enters the N-step prediction (F_N of eq 15).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DisturbancePrediction {
+    /// As eq 15 prints it: every predicted sample is shifted by f̂_d(k), F_N = [f̂_d(k), …, f̂_d(k)].
+    #[default]
+    Held,
+    /// As summing eq 13 suggests: row i is shifted by i·f̂_d(k) (f_d persists and accumulates).
+    Accumulated,
+    /// F_N = 0, as eq 22 is printed.
+    Off,
 }
 
 /// Reset rule bounds of §3.2, applied to the estimated and the predicted PJM.
@@ -111,8 +134,8 @@ impl ResetParams {
 pub struct Normalisation {
     /// Input scale τ_s = [F_u, F_v, M_r] in N, N, N·m (> 0); `null` = the actuator limits.
     pub tau_scale: Option<[f64; 3]>,
-    /// Output scale ν_s = [u, v, r] in m/s, m/s, rad/s (> 0); `null` = T_s·τ_max ⊘ diag(M) of
-    /// the nominal vehicle.
+    /// Output scale ν_s = [u, v, r] in m/s, m/s, rad/s (> 0); `null` = ν_max, the steady
+    /// speeds of the nominal vehicle at full actuator effort.
     pub nu_scale: Option<[f64; 3]>,
 }
 
@@ -153,9 +176,11 @@ pub struct ControllerParams {
     pub zeta: f64,
     /// ρ ∈ (0, 1], step factor of the control laws (eqs 24, 34). Default 1 (Table 2).
     pub rho: f64,
-    /// Prediction horizon N ≥ N_u (eqs 13–15). Default 5 (the paper gives none).
+    /// Prediction horizon N ≥ N_u (eqs 13–15). Default 10: 1 s at T_s = 0.1 s, about the
+    /// paper's delay (the paper gives no value).
     pub horizon_n: usize,
-    /// Control horizon N_u in 1..=5 (eqs 15, 22). Default 2.
+    /// Control horizon N_u in 1..=5 (eqs 15, 22). Default 3 (the paper gives no value; with
+    /// N_u = 1 the PJM prediction of eqs 18–20 would not be used at all).
     pub horizon_nu: usize,
     /// AR order n_p in 1..=7 (eq 18, Remark 3 suggests 2–7). Default 3.
     pub ar_order: usize,
@@ -165,8 +190,10 @@ pub struct ControllerParams {
     pub reset: ResetParams,
     /// Initial PJM Φ̂(1), row-major, in normalised units. Default the identity.
     pub phi_init: [[f64; 3]; 3],
-    /// MFAPC control law. Default eq 22.
+    /// MFAPC control law. Default eq 23.
     pub law: ControlLaw,
+    /// How f̂_d enters the MFAPC prediction (eq 15). Default `held`, as printed.
+    pub disturbance_prediction: DisturbancePrediction,
     /// Signal scales.
     pub normalisation: Normalisation,
 }
@@ -179,13 +206,14 @@ impl Default for ControllerParams {
             mu: 1.0,
             zeta: 0.8,
             rho: 1.0,
-            horizon_n: 5,
-            horizon_nu: 2,
+            horizon_n: 10,
+            horizon_nu: 3,
             ar_order: 3,
             delta: 1.0,
             reset: ResetParams::default(),
             phi_init: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-            law: ControlLaw::Eq22,
+            law: ControlLaw::Eq23,
+            disturbance_prediction: DisturbancePrediction::Held,
             normalisation: Normalisation::default(),
         }
     }

@@ -1,0 +1,259 @@
+//! Reports from results: the paper's tables, metrics JSON and time-series CSV. Shared by the
+//! command line, the wasm API and the dashboard's exports, so all three print the same numbers.
+
+use std::fmt::Write as _;
+
+use serde_json::{json, Map, Value};
+
+use crate::core::config::{Config, ControllerKind};
+use crate::core::metrics::Metrics;
+use crate::core::sim::{RunResult, Simulation};
+use crate::core::trajectory::Preset;
+
+/// One row of the paper's Tables 3–4: STD and MAD of x (m), y (m) and yaw (°).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TableRow {
+    /// STD_x, MAD_x, STD_y, MAD_y, STD_yaw, MAD_yaw.
+    pub values: [f64; 6],
+}
+
+/// The paper's Table 3 (scenario 1, comb), rows FMFAPC, MFAPC, MFAC.
+pub const PAPER_TABLE_3: [(ControllerKind, [f64; 6]); 3] = [
+    (
+        ControllerKind::Fmfapc,
+        [19.356, 1.094, 20.066, 0.556, 24.373, 11.225],
+    ),
+    (
+        ControllerKind::Mfapc,
+        [19.733, 1.791, 20.154, 1.449, 25.043, 12.613],
+    ),
+    (
+        ControllerKind::Mfac,
+        [19.992, 3.406, 20.108, 1.985, 30.327, 15.74],
+    ),
+];
+
+/// The paper's Table 4 (scenario 2, hexagon), rows FMFAPC, MFAPC, MFAC.
+pub const PAPER_TABLE_4: [(ControllerKind, [f64; 6]); 3] = [
+    (
+        ControllerKind::Fmfapc,
+        [26.461, 2.850, 31.150, 2.213, 45.020, 6.242],
+    ),
+    (
+        ControllerKind::Mfapc,
+        [26.024, 3.133, 31.418, 2.520, 45.551, 14.403],
+    ),
+    (
+        ControllerKind::Mfac,
+        [28.509, 3.213, 33.049, 7.965, 48.557, 27.807],
+    ),
+];
+
+/// The paper's values for a preset and controller.
+pub fn paper_row(preset: Preset, kind: ControllerKind) -> [f64; 6] {
+    let table = match preset {
+        Preset::Comb => &PAPER_TABLE_3,
+        Preset::Hexagon => &PAPER_TABLE_4,
+    };
+    table
+        .iter()
+        .find(|(k, _)| *k == kind)
+        .map(|(_, v)| *v)
+        .unwrap_or([f64::NAN; 6])
+}
+
+/// Column keys of the metrics JSON, in table order.
+pub const METRIC_KEYS: [&str; 6] = [
+    "std_x",
+    "mad_x",
+    "std_y",
+    "mad_y",
+    "std_yaw_deg",
+    "mad_yaw_deg",
+];
+
+/// The six table values of a controller's metrics.
+pub fn table_values(m: &Metrics) -> [f64; 6] {
+    [m.x.std, m.x.mad, m.y.std, m.y.mad, m.yaw.std, m.yaw.mad]
+}
+
+/// Our run of both paper scenarios.
+#[derive(Clone, Debug)]
+pub struct Reproduction {
+    /// (preset, results) for comb and hexagon.
+    pub runs: Vec<(Preset, RunResult)>,
+}
+
+/// Runs both paper scenarios with the preset configs (Table 2 parameters, d = 1.2 s,
+/// 0.2 m/s current), metrics only.
+pub fn reproduce() -> Reproduction {
+    let runs = [Preset::Comb, Preset::Hexagon]
+        .into_iter()
+        .filter_map(|p| {
+            let sim = Simulation::with_recording(&Config::preset(p), false).ok()?;
+            Some((p, sim.run()))
+        })
+        .collect();
+    Reproduction { runs }
+}
+
+fn preset_key(p: Preset) -> &'static str {
+    match p {
+        Preset::Comb => "comb",
+        Preset::Hexagon => "hexagon",
+    }
+}
+
+fn metrics_object(m: &Metrics) -> Map<String, Value> {
+    let mut obj = Map::new();
+    for (k, v) in METRIC_KEYS.iter().zip(table_values(m)) {
+        obj.insert((*k).to_string(), json!(v));
+    }
+    obj
+}
+
+/// `{"comb": {"FMFAPC": {"std_x": …, …}, …}, "hexagon": {…}}`.
+pub fn tables_json(r: &Reproduction) -> String {
+    let mut top = Map::new();
+    for (p, run) in &r.runs {
+        let mut scen = Map::new();
+        for lane in &run.lanes {
+            scen.insert(
+                lane.controller.name().to_string(),
+                Value::Object(metrics_object(&lane.metrics)),
+            );
+        }
+        top.insert(preset_key(*p).to_string(), Value::Object(scen));
+    }
+    serde_json::to_string_pretty(&Value::Object(top)).unwrap_or_default()
+}
+
+/// Tables 3 and 4 as text: our values with the paper's beside them, three decimals.
+pub fn tables_text(r: &Reproduction) -> String {
+    let mut s = String::new();
+    for (p, run) in &r.runs {
+        let (title, table) = match p {
+            Preset::Comb => ("Table 3 – scenario 1 (comb)", 3),
+            Preset::Hexagon => ("Table 4 – scenario 2 (hexagon)", 4),
+        };
+        let _ = writeln!(s, "{title}: ours / paper (Table {table})");
+        let _ = writeln!(
+            s,
+            "{:<8} {:>17} {:>17} {:>17} {:>17} {:>17} {:>17}",
+            "", "STD_x (m)", "MAD_x (m)", "STD_y (m)", "MAD_y (m)", "STD_yaw (°)", "MAD_yaw (°)"
+        );
+        for lane in &run.lanes {
+            let ours = table_values(&lane.metrics);
+            let paper = paper_row(*p, lane.controller);
+            let _ = write!(s, "{:<8}", lane.controller.name());
+            for (o, q) in ours.iter().zip(paper) {
+                let _ = write!(s, " {:>8.3} / {:>6.3}", o, q);
+            }
+            if let Some(d) = &lane.diverged {
+                let _ = write!(s, "  ({d})");
+            }
+            s.push('\n');
+        }
+        s.push('\n');
+    }
+    s.push_str(
+        "STD is eq 35's spread of the output itself; MAD is the mean absolute tracking error.\n",
+    );
+    s
+}
+
+/// `{"FMFAPC": {<metric keys>, "diverged": null or "<reason>", …}, …}` for one run, with
+/// RMSE, maxima, cross-track error and control effort as extra keys.
+pub fn metrics_json(r: &RunResult) -> String {
+    serde_json::to_string_pretty(&metrics_value(r)).unwrap_or_default()
+}
+
+/// The value behind [`metrics_json`].
+pub fn metrics_value(r: &RunResult) -> Value {
+    let mut top = Map::new();
+    for lane in &r.lanes {
+        let m = &lane.metrics;
+        let mut obj = metrics_object(m);
+        obj.insert(
+            "diverged".into(),
+            lane.diverged
+                .as_ref()
+                .map_or(Value::Null, |d| json!(d.to_string())),
+        );
+        obj.insert("rmse_x".into(), json!(m.x.rmse));
+        obj.insert("rmse_y".into(), json!(m.y.rmse));
+        obj.insert("rmse_yaw_deg".into(), json!(m.yaw.rmse));
+        obj.insert("max_x".into(), json!(m.x.max_abs));
+        obj.insert("max_y".into(), json!(m.y.max_abs));
+        obj.insert("max_yaw_deg".into(), json!(m.yaw.max_abs));
+        obj.insert("cross_track_mean".into(), json!(m.cross_track_mean));
+        obj.insert("cross_track_max".into(), json!(m.cross_track_max));
+        obj.insert("control_effort".into(), json!(m.control_effort));
+        obj.insert("samples".into(), json!(m.samples));
+        top.insert(lane.controller.name().to_string(), Value::Object(obj));
+    }
+    Value::Object(top)
+}
+
+/// Time series of every controller as CSV, one row per controller and sample.
+pub fn series_csv(r: &RunResult) -> String {
+    let mut s = String::from(
+        "controller,t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,x_ref_m,y_ref_m,psi_ref_rad,\
+         u_ref_mps,v_ref_mps,r_ref_radps,F_u_N,F_v_N,M_r_Nm,\
+         phi11,phi12,phi13,phi21,phi22,phi23,phi31,phi32,phi33,fd_u,fd_v,fd_r,\
+         x_hat_m,y_hat_m,psi_hat_rad,u_hat_mps,v_hat_mps,r_hat_radps,\
+         err_x_m,err_y_m,err_psi_rad,resets\n",
+    );
+    for lane in &r.lanes {
+        let se = &lane.series;
+        let name = lane.controller.name();
+        for i in 0..se.len() {
+            let _ = write!(s, "{name},{}", se.t[i]);
+            let groups: [&[f64]; 8] = [
+                &se.eta[i],
+                &se.nu[i],
+                &se.reference[i],
+                &se.nu_ref[i],
+                &se.tau[i],
+                &se.phi[i],
+                &se.f_d[i],
+                &se.believed[i],
+            ];
+            for g in groups {
+                for v in g {
+                    let _ = write!(s, ",{v}");
+                }
+            }
+            for v in &se.error[i] {
+                let _ = write!(s, ",{v}");
+            }
+            let _ = writeln!(s, ",{}", se.resets[i]);
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn metrics_json_has_the_documented_keys() {
+        let mut cfg = Config::default();
+        cfg.simulation.duration = Some(10.0);
+        let r = Simulation::new(&cfg).unwrap().run();
+        let v: Value = serde_json::from_str(&metrics_json(&r)).unwrap();
+        for kind in ["FMFAPC", "MFAPC", "MFAC"] {
+            for key in METRIC_KEYS {
+                assert!(v[kind][key].is_number(), "{kind}.{key}");
+            }
+            assert!(v[kind]["diverged"].is_null());
+        }
+        let csv = series_csv(&r);
+        let header_cols = csv.lines().next().unwrap().split(',').count();
+        for line in csv.lines().skip(1) {
+            assert_eq!(line.split(',').count(), header_cols);
+        }
+        assert_eq!(csv.lines().count(), 1 + 3 * 101);
+    }
+}
