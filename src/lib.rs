@@ -13,6 +13,7 @@
 //! * `cli` is the command line (native only); `web` the browser entry and JS API (wasm32).
 
 pub mod core;
+pub mod figures;
 pub mod report;
 
 #[cfg(feature = "gui")]

@@ -1,27 +1,83 @@
-//! Browser entry point.
+//! The browser entry point and the page's JavaScript API.
+//!
+//! `start` runs the dashboard on the `<canvas id="auvlab_canvas">` of `web/index.html`.
+//! Scripts on the page (and the browser tests) can drive the simulation directly:
+//!
+//! ```js
+//! const metrics = JSON.parse(window.wasmBindings.simulate(configJson));
+//! // {"FMFAPC": {"std_x": …, "mad_x": …, …, "diverged": null}, "MFAPC": {…}, "MFAC": {…}}
+//! const config = window.wasmBindings.preset_config("hexagon");
+//! ```
+//!
+//! The metrics JSON is the same as `auvlab run --format json` prints natively.
 
-/// Starts the dashboard on the page's canvas.
+use wasm_bindgen::prelude::*;
+
+use crate::core::config::Config;
+use crate::core::sim::Simulation;
+use crate::core::trajectory::Preset;
+
+/// Starts the dashboard on the page's canvas; shows a message on the page if it cannot.
 pub fn start() {
-    use wasm_bindgen::JsCast as _;
     wasm_bindgen_futures::spawn_local(async {
-        let document = web_sys::window()
-            .expect("no window")
-            .document()
-            .expect("no document");
-        let canvas = document
-            .get_element_by_id("auvlab_canvas")
-            .expect("no canvas")
-            .dyn_into::<web_sys::HtmlCanvasElement>()
-            .expect("not a canvas");
-        let r = eframe::WebRunner::new()
-            .start(
-                canvas,
-                eframe::WebOptions::default(),
-                Box::new(|cc| Ok(Box::new(crate::app::AuvLabApp::new(cc)))),
-            )
-            .await;
-        if let Err(e) = r {
-            web_sys::console::error_1(&e);
+        if let Err(msg) = start_app().await {
+            web_sys::console::error_1(&JsValue::from_str(&msg));
+            show_error(&msg);
         }
     });
+}
+
+async fn start_app() -> Result<(), String> {
+    use wasm_bindgen::JsCast as _;
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document")?;
+    let canvas = document
+        .get_element_by_id("auvlab_canvas")
+        .ok_or("the page has no element with id auvlab_canvas")?
+        .dyn_into::<web_sys::HtmlCanvasElement>()
+        .map_err(|_| "auvlab_canvas is not a canvas")?;
+    let runner = eframe::WebRunner::new();
+    runner
+        .start(
+            canvas,
+            eframe::WebOptions::default(),
+            Box::new(|cc| Ok(Box::new(crate::app::AuvLabApp::new(cc)))),
+        )
+        .await
+        .map_err(|e| format!("the dashboard could not start: {e:?}"))?;
+    if let Some(loading) = document.get_element_by_id("loading") {
+        loading.remove();
+    }
+    Ok(())
+}
+
+fn show_error(msg: &str) {
+    let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+        return;
+    };
+    if let Some(el) = document.get_element_by_id("loading") {
+        el.set_text_content(Some(&format!("auvlab could not start: {msg}")));
+    }
+}
+
+/// Runs a config (JSON text, the format `auvlab config` prints) to the end and returns the
+/// metrics per controller as JSON text; throws a JS error with the validation message on bad
+/// input.
+#[wasm_bindgen]
+pub fn simulate(config_json: &str) -> Result<String, JsValue> {
+    let cfg = Config::from_json(config_json).map_err(|e| JsValue::from_str(&e.to_string()))?;
+    let sim = Simulation::with_recording(&cfg, false).map_err(|e| JsValue::from_str(&e.to_string()))?;
+    Ok(crate::report::metrics_json(&sim.run()))
+}
+
+/// The complete config of a paper scenario (`"comb"` or `"hexagon"`) as JSON text.
+#[wasm_bindgen]
+pub fn preset_config(name: &str) -> Result<String, JsValue> {
+    let preset = match name {
+        "comb" => Preset::Comb,
+        "hexagon" => Preset::Hexagon,
+        other => return Err(JsValue::from_str(&format!("unknown preset {other:?}: use \"comb\" or \"hexagon\""))),
+    };
+    Ok(Config::preset(preset).to_json())
 }
