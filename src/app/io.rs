@@ -1,0 +1,199 @@
+//! Files in and out: config import (dialog or drag-and-drop), exports (config JSON, results
+//! CSV, figures SVG, screenshot PNG) and the shareable link. Dialogs run off the UI thread
+//! natively and as futures in the browser; their results come back through an [`Inbox`].
+
+use std::sync::{Arc, Mutex};
+
+/// Something that finished outside the frame loop.
+#[derive(Debug)]
+pub enum IoEvent {
+    /// A config file's text arrived (from a dialog or a dropped file).
+    Imported {
+        /// File name, for messages.
+        name: String,
+        /// Its contents.
+        text: String,
+    },
+    /// A message for the status line (saved, cancelled, failed…).
+    Notice(String),
+    /// A screenshot of the window, for PNG export.
+    Screenshot(Arc<egui::ColorImage>),
+}
+
+/// Events from dialogs, file reads and screenshots, drained once per frame.
+#[derive(Clone, Debug, Default)]
+pub struct Inbox(Arc<Mutex<Vec<IoEvent>>>);
+
+impl Inbox {
+    /// Queues an event and wakes the UI.
+    pub fn push(&self, ctx: &egui::Context, e: IoEvent) {
+        if let Ok(mut q) = self.0.lock() {
+            q.push(e);
+        }
+        ctx.request_repaint();
+    }
+
+    /// Takes every queued event.
+    pub fn drain(&self) -> Vec<IoEvent> {
+        self.0.lock().map(|mut q| std::mem::take(&mut *q)).unwrap_or_default()
+    }
+}
+
+/// Largest file imported, bytes.
+const MAX_IMPORT_BYTES: usize = crate::core::config::MAX_CONFIG_BYTES;
+
+fn bytes_to_text(name: &str, bytes: Vec<u8>) -> Result<String, String> {
+    if bytes.len() > MAX_IMPORT_BYTES {
+        return Err(format!("{name}: {} bytes is too large for a config", bytes.len()));
+    }
+    String::from_utf8(bytes).map_err(|_| format!("{name} is not a text (UTF-8) file"))
+}
+
+/// Opens a file dialog for a config JSON.
+pub fn import_dialog(ctx: &egui::Context, inbox: &Inbox) {
+    let dialog = rfd::AsyncFileDialog::new()
+        .add_filter("auvlab config", &["json"])
+        .set_title("Import an auvlab config");
+    let (ctx, inbox) = (ctx.clone(), inbox.clone());
+    spawn(async move {
+        let Some(file) = dialog.pick_file().await else {
+            return;
+        };
+        let name = file.file_name();
+        let e = match bytes_to_text(&name, file.read().await) {
+            Ok(text) => IoEvent::Imported { name, text },
+            Err(msg) => IoEvent::Notice(msg),
+        };
+        inbox.push(&ctx, e);
+    });
+}
+
+/// Offers `bytes` for saving as `file_name` (a save dialog natively, a download on the web).
+pub fn save_dialog(ctx: &egui::Context, inbox: &Inbox, file_name: &str, bytes: Vec<u8>) {
+    let dialog = rfd::AsyncFileDialog::new().set_file_name(file_name).set_title("Save");
+    let (ctx, inbox, name) = (ctx.clone(), inbox.clone(), file_name.to_string());
+    spawn(async move {
+        let Some(handle) = dialog.save_file().await else {
+            inbox.push(&ctx, IoEvent::Notice(format!("Saving {name} cancelled.")));
+            return;
+        };
+        let msg = match handle.write(&bytes).await {
+            Ok(()) => format!("Saved {}.", handle.file_name()),
+            Err(e) => format!("Could not save {name}: {e}"),
+        };
+        inbox.push(&ctx, IoEvent::Notice(msg));
+    });
+}
+
+/// Reads files dropped on the window and queues them as imports.
+pub fn handle_drops(ctx: &egui::Context, inbox: &Inbox) {
+    let dropped = ctx.input(|i| i.raw.dropped_files.clone());
+    for f in dropped {
+        let name = f
+            .path()
+            .file_name()
+            .map_or_else(|| "dropped file".to_string(), |n| n.to_string_lossy().into_owned());
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let e = match f.bytes().and_then(|b| bytes_to_text(&name, b)) {
+                Ok(text) => IoEvent::Imported { name, text },
+                Err(msg) => IoEvent::Notice(format!("Could not read {name}: {msg}")),
+            };
+            inbox.push(ctx, e);
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let (ctx, inbox) = (ctx.clone(), inbox.clone());
+            spawn(async move {
+                let e = match f.bytes_async().await.and_then(|b| bytes_to_text(&name, b)) {
+                    Ok(text) => IoEvent::Imported { name, text },
+                    Err(msg) => IoEvent::Notice(format!("Could not read {name}: {msg}")),
+                };
+                inbox.push(&ctx, e);
+            });
+        }
+    }
+}
+
+/// Encodes an RGBA screenshot as PNG.
+pub fn encode_png(image: &egui::ColorImage) -> Result<Vec<u8>, String> {
+    let [w, h] = image.size;
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, w as u32, h as u32);
+        enc.set_color(png::ColorType::Rgba);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut writer = enc.write_header().map_err(|e| e.to_string())?;
+        let rgba: Vec<u8> = image.pixels.iter().flat_map(|p| p.to_array()).collect();
+        writer.write_image_data(&rgba).map_err(|e| e.to_string())?;
+    }
+    Ok(out)
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn spawn(fut: impl std::future::Future<Output = ()> + Send + 'static) {
+    // Native dialogs block; keep them off the UI thread.
+    std::thread::spawn(move || futures_lite_block_on(fut));
+}
+
+#[cfg(target_arch = "wasm32")]
+fn spawn(fut: impl std::future::Future<Output = ()> + 'static) {
+    wasm_bindgen_futures::spawn_local(fut);
+}
+
+/// A minimal executor for one future on its own thread (the dialog futures need nothing more).
+#[cfg(not(target_arch = "wasm32"))]
+fn futures_lite_block_on<F: std::future::Future>(fut: F) -> F::Output {
+    use std::task::{Context, Poll, Wake, Waker};
+    struct ThreadWaker(std::thread::Thread);
+    impl Wake for ThreadWaker {
+        fn wake(self: Arc<Self>) {
+            self.0.unpark();
+        }
+    }
+    let waker = Waker::from(Arc::new(ThreadWaker(std::thread::current())));
+    let mut cx = Context::from_waker(&waker);
+    let mut fut = std::pin::pin!(fut);
+    loop {
+        match fut.as_mut().poll(&mut cx) {
+            Poll::Ready(v) => return v,
+            Poll::Pending => std::thread::park(),
+        }
+    }
+}
+
+/// The page's address without its fragment (web only).
+#[cfg(target_arch = "wasm32")]
+pub fn page_url() -> Option<String> {
+    let loc = web_sys::window()?.location();
+    let href = loc.href().ok()?;
+    Some(href.split('#').next().unwrap_or(&href).to_string())
+}
+
+/// The page's URL fragment, e.g. `#cfg=…` (web only).
+#[cfg(target_arch = "wasm32")]
+pub fn page_hash() -> Option<String> {
+    web_sys::window()?.location().hash().ok()
+}
+
+/// Replaces the page's URL fragment without reloading (web only).
+#[cfg(target_arch = "wasm32")]
+pub fn set_page_hash(hash: &str) {
+    if let Some(h) = web_sys::window().and_then(|w| w.history().ok()) {
+        let _ = h.replace_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some(hash));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn png_encoding_of_a_tiny_image() {
+        let img = egui::ColorImage::new([2, 3], vec![egui::Color32::RED; 6]);
+        let png = encode_png(&img).unwrap();
+        assert_eq!(&png[1..4], b"PNG");
+        assert!(bytes_to_text("x", vec![0xff, 0xfe]).is_err());
+        assert_eq!(bytes_to_text("x", b"{}".to_vec()).unwrap(), "{}");
+    }
+}

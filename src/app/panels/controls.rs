@@ -1,0 +1,357 @@
+//! The parameter panel: every value of the config, grouped as in the paper, each with its
+//! unit and the equation it belongs to.
+
+use egui::Ui;
+
+use crate::app::style;
+use crate::app::widgets::{int_param, Param};
+use crate::core::config::{Config, ControllerKind};
+use crate::core::control::{ControlLaw, DisturbancePrediction, MAX_AR_ORDER, MAX_N, MAX_NU};
+use crate::core::current::CurrentVariation;
+
+/// Which controllers are enabled, as checkboxes in their colours. Returns true on change.
+pub fn controllers_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
+    let e = &mut cfg.controllers.enabled;
+    let mut changed = false;
+    for (kind, on, help) in [
+        (
+            ControllerKind::Fmfapc,
+            &mut e.fmfapc,
+            "MFAPC fed by the T-S fuzzy state observer, which predicts the present state over the delay (§3.4).",
+        ),
+        (ControllerKind::Mfapc, &mut e.mfapc, "MFAPC (eqs 11–24) on the delayed measurement."),
+        (ControllerKind::Mfac, &mut e.mfac, "MFAC (eq 34) on the delayed measurement."),
+    ] {
+        ui.horizontal(|ui| {
+            let (rect, _) = ui.allocate_exact_size(egui::vec2(12.0, 12.0), egui::Sense::hover());
+            ui.painter().rect_filled(rect, 2.0, style::controller_color(kind));
+            changed |= ui.checkbox(on, kind.name()).on_hover_text(help).changed();
+        });
+    }
+    changed
+}
+
+fn grid(ui: &mut Ui, id: &str, add: impl FnOnce(&mut Ui) -> bool) -> bool {
+    egui::Grid::new(id)
+        .num_columns(3)
+        .spacing([6.0, 4.0])
+        .show(ui, add)
+        .inner
+}
+
+/// All parameter sections. Returns true when anything changed.
+pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
+    let mut changed = false;
+    egui::CollapsingHeader::new("Controller (Table 2)")
+        .default_open(true)
+        .show(ui, |ui| {
+            changed |= grid(ui, "table2", |ui| {
+                let p = &mut cfg.controllers;
+                let mut c = false;
+                c |= Param::new("λ", "Weight on input changes, eqs 21–23 and 34 (Table 2: 0.56).", 0.01..=10.0)
+                    .log()
+                    .hard(1e-6..=1e6)
+                    .ui(ui, &mut p.lambda);
+                c |= Param::new("μ", "Penalty of the PJM estimator, eqs 16–17 (Table 2: 1).", 0.01..=100.0)
+                    .log()
+                    .hard(1e-6..=1e6)
+                    .ui(ui, &mut p.mu);
+                c |= Param::new("ζ", "Step of the PJM estimator, eq 17, in (0, 2] (Table 2: 0.8).", 0.01..=2.0)
+                    .hard(1e-6..=2.0)
+                    .ui(ui, &mut p.zeta);
+                c |= Param::new("ρ", "Step factor of the control laws, eqs 24 and 34, in (0, 1] (Table 2: 1).", 0.01..=1.0)
+                    .hard(1e-6..=1.0)
+                    .ui(ui, &mut p.rho);
+                c
+            });
+        });
+
+    egui::CollapsingHeader::new("MFAPC prediction (eqs 13–24)")
+        .default_open(true)
+        .show(ui, |ui| {
+            let p = &mut cfg.controllers;
+            changed |= grid(ui, "mfapc", |ui| {
+                let mut c = false;
+                let mut nu = p.horizon_nu;
+                if int_param(ui, "N_u", "Control horizon N_u (eqs 15, 22): input moves optimised.", &mut nu, 1..=MAX_NU) {
+                    p.horizon_nu = nu;
+                    p.horizon_n = p.horizon_n.max(nu);
+                    c = true;
+                }
+                let mut n = p.horizon_n;
+                if int_param(ui, "N", "Prediction horizon N ≥ N_u (eqs 13–15), in samples.", &mut n, 1..=MAX_N) {
+                    p.horizon_n = n;
+                    p.horizon_nu = p.horizon_nu.min(n);
+                    c = true;
+                }
+                c |= int_param(ui, "n_p", "Order of the AR model that predicts future PJMs (eq 18; Remark 3: 2–7).", &mut p.ar_order, 1..=MAX_AR_ORDER);
+                c |= Param::new("δ", "Penalty of the AR coefficient update, eqs 19–20, in (0, 1].", 0.01..=1.0)
+                    .hard(1e-6..=1.0)
+                    .ui(ui, &mut p.delta);
+                c
+            });
+            ui.horizontal(|ui| {
+                ui.label("Law").on_hover_text("Eq 22 solves the regularised least squares exactly; eq 23 is the paper's simplification, used in its proof (Appendix A).");
+                changed |= ui.radio_value(&mut p.law, ControlLaw::Eq22, "eq 22").changed();
+                changed |= ui.radio_value(&mut p.law, ControlLaw::Eq23, "eq 23").changed();
+            });
+            ui.horizontal(|ui| {
+                let label = ui
+                    .label("F_N")
+                    .on_hover_text("How the disturbance estimate f̂_d (eq 12) enters the N-step prediction (eq 15).");
+                egui::ComboBox::from_id_salt("fn_mode")
+                    .selected_text(match p.disturbance_prediction {
+                        DisturbancePrediction::Held => "held (eq 15)",
+                        DisturbancePrediction::Accumulated => "accumulated (Σ eq 13)",
+                        DisturbancePrediction::Off => "off (eq 22 as printed)",
+                    })
+                    .show_ui(ui, |ui| {
+                        changed |= ui.selectable_value(&mut p.disturbance_prediction, DisturbancePrediction::Held, "held (eq 15)").changed();
+                        changed |= ui
+                            .selectable_value(&mut p.disturbance_prediction, DisturbancePrediction::Accumulated, "accumulated (Σ eq 13)")
+                            .changed();
+                        changed |= ui.selectable_value(&mut p.disturbance_prediction, DisturbancePrediction::Off, "off (eq 22 as printed)").changed();
+                    })
+                    .response
+                    .labelled_by(label.id);
+            });
+        });
+
+    egui::CollapsingHeader::new("PJM reset (§3.2)").show(ui, |ui| {
+        let p = &mut cfg.controllers;
+        changed |= grid(ui, "reset", |ui| {
+            let mut c = false;
+            c |= Param::new("β₁", "Lower bound on |φ_ii|; below it the element is reset to φ_ii(1).", 0.001..=1.0)
+                .log()
+                .hard(1e-9..=1e3)
+                .decimals(4)
+                .ui(ui, &mut p.reset.beta1);
+            c |= Param::new("α", "|φ_ii| ≥ αβ₁ also resets (α ≥ 1).", 1.0..=1000.0)
+                .log()
+                .hard(1.0..=1e6)
+                .ui(ui, &mut p.reset.alpha);
+            c |= Param::new("β₂", "|φ_ij| ≥ β₂ (i ≠ j) resets the off-diagonal element.", 0.01..=5.0)
+                .log()
+                .hard(1e-9..=1e3)
+                .ui(ui, &mut p.reset.beta2);
+            for i in 0..3 {
+                let label = ["φ₁₁(1)", "φ₂₂(1)", "φ₃₃(1)"][i];
+                c |= Param::new(label, "Initial PJM diagonal Φ̂(1) (normalised units), also the reset target.", 0.01..=3.0)
+                    .log()
+                    .hard(1e-9..=1e3)
+                    .ui(ui, &mut p.phi_init[i][i]);
+            }
+            c
+        });
+        normalisation_ui(ui, cfg);
+    });
+
+    egui::CollapsingHeader::new("Delay (§2.3)")
+        .default_open(true)
+        .show(ui, |ui| {
+            let ts = cfg.simulation.sample_time;
+            let d = &mut cfg.delay;
+            changed |= grid(ui, "delay", |ui| {
+                let mut c = false;
+                c |= Param::new("d", "Measurement delay: the controllers see η, ν from d seconds ago (Table 2: 1.2 s). Non-multiples of T_s are interpolated.", 0.0..=5.0)
+                    .unit("s")
+                    .hard(0.0..=10.0)
+                    .decimals(2)
+                    .ui(ui, &mut d.seconds);
+                c |= Param::new("band ±", "Uncertain delay: d varies uniformly within ± this band (seeded), redrawn every period.", 0.0..=2.0)
+                    .unit("s")
+                    .hard(0.0..=5.0)
+                    .decimals(2)
+                    .ui(ui, &mut d.jitter_seconds);
+                c |= Param::new("period", "How long each drawn delay holds.", 0.1..=20.0)
+                    .unit("s")
+                    .hard(0.01..=1e4)
+                    .ui(ui, &mut d.jitter_period_s);
+                c |= Param::new("input", "Actuation delay (rounded to whole samples).", 0.0..=3.0)
+                    .unit("s")
+                    .hard(0.0..=5.0)
+                    .decimals(2)
+                    .ui(ui, &mut d.input_seconds);
+                c
+            });
+            let n = (d.seconds / ts).round();
+            let note = if (n * ts - d.seconds).abs() > 1e-9 {
+                format!("d is interpolated between samples; the observer assumes {n:.0} samples ({:.2} s).", n * ts)
+            } else {
+                format!("= {n:.0} samples of {ts} s; the observer compensates them.")
+            };
+            ui.small(note);
+        });
+
+    egui::CollapsingHeader::new("Ocean current").default_open(true).show(ui, |ui| {
+        let c = &mut cfg.current;
+        changed |= grid(ui, "current", |ui| {
+            let mut ch = false;
+            ch |= Param::new("speed", "Current speed (paper: 0.2 m/s).", 0.0..=1.0)
+                .unit("m/s")
+                .hard(0.0..=3.0)
+                .ui(ui, &mut c.speed);
+            ch |= Param::new("direction", "Direction the current flows towards, from the x axis towards y (90° = along +y).", -180.0..=180.0)
+                .unit("°")
+                .hard(-360.0..=360.0)
+                .decimals(1)
+                .ui(ui, &mut c.direction_deg);
+            ch
+        });
+        let mut varying = c.variation.is_some();
+        if ui
+            .checkbox(&mut varying, "varies (Gauss–Markov)")
+            .on_hover_text("Slow random variation of speed and direction (first-order Gauss–Markov, seeded).")
+            .changed()
+        {
+            c.variation = varying.then(CurrentVariation::default);
+            changed = true;
+        }
+        if let Some(v) = &mut c.variation {
+            changed |= grid(ui, "variation", |ui| {
+                let mut ch = false;
+                ch |= Param::new("σ speed", "Stationary standard deviation of the speed.", 0.0..=0.3)
+                    .unit("m/s")
+                    .hard(0.0..=1.0)
+                    .ui(ui, &mut v.speed_std);
+                ch |= Param::new("σ direction", "Stationary standard deviation of the direction.", 0.0..=90.0)
+                    .unit("°")
+                    .hard(0.0..=180.0)
+                    .decimals(1)
+                    .ui(ui, &mut v.direction_std_deg);
+                ch |= Param::new("T", "Correlation time.", 1.0..=600.0)
+                    .log()
+                    .unit("s")
+                    .hard(1e-3..=1e5)
+                    .decimals(1)
+                    .ui(ui, &mut v.time_constant_s);
+                ch
+            });
+        }
+    });
+
+    egui::CollapsingHeader::new("Plant and observer").show(ui, |ui| {
+        changed |= grid(ui, "plant", |ui| {
+            let mut c = false;
+            c |= Param::new("added mass ×", "Plant uncertainty: the true added-mass coefficients are the T-SEA I values × this.", 0.3..=3.0)
+                .log()
+                .hard(0.1..=5.0)
+                .ui(ui, &mut cfg.plant.added_mass_scale);
+            c |= Param::new("damping ×", "Plant uncertainty: the true damping coefficients are the T-SEA I values × this.", 0.3..=3.0)
+                .log()
+                .hard(0.1..=5.0)
+                .ui(ui, &mut cfg.plant.damping_scale);
+            c |= Param::new("observer mismatch", "The observer's nominal model uses coefficients × (1 + mismatch): it never knows the truth.", -0.5..=1.0)
+                .hard(-0.89..=5.0)
+                .ui(ui, &mut cfg.observer.model_mismatch);
+            c |= Param::new("observer pole", "Pole of the observer's estimation-error dynamics per sample (0 = deadbeat, near 1 = slow).", 0.0..=0.99)
+                .hard(0.0..=0.999)
+                .ui(ui, &mut cfg.observer.pole);
+            c
+        });
+    });
+
+    egui::CollapsingHeader::new("Guidance (shared)").show(ui, |ui| {
+        let g = &mut cfg.guidance;
+        changed |= grid(ui, "guidance", |ui| {
+            let mut c = false;
+            c |= Param::new("K_p", "Position gain of the guidance law: 1 m of error asks for K_p m/s more.", 0.01..=1.0)
+                .log()
+                .unit("1/s")
+                .hard(1e-4..=10.0)
+                .ui(ui, &mut g.position_gain);
+            c |= Param::new("K_ψ", "Heading gain: yaw-rate reference per radian of heading error.", 0.05..=5.0)
+                .log()
+                .unit("1/s")
+                .hard(1e-4..=20.0)
+                .ui(ui, &mut g.heading_gain);
+            c |= Param::new("U_max", "Largest commanded speed over ground.", 0.1..=2.0)
+                .unit("m/s")
+                .hard(0.01..=5.0)
+                .ui(ui, &mut g.max_speed);
+            c |= Param::new("r_max", "Largest commanded yaw rate.", 1.0..=30.0)
+                .unit("°/s")
+                .hard(0.01..=180.0)
+                .decimals(1)
+                .ui(ui, &mut g.max_yaw_rate_deg_s);
+            c |= Param::new("Δv_max", "Largest sway-speed change the reference asks for.", 0.005..=0.5)
+                .log()
+                .unit("m/s")
+                .hard(1e-4..=5.0)
+                .ui(ui, &mut g.max_sway_change);
+            c |= Param::new("T_β", "Filter time of the drift angle the heading compensates (0 = off).", 0.0..=60.0)
+                .unit("s")
+                .hard(0.0..=1e4)
+                .decimals(1)
+                .ui(ui, &mut g.drift_time_constant_s);
+            c
+        });
+    });
+
+    egui::CollapsingHeader::new("Sensor faults (Remark 4)").show(ui, |ui| {
+        let s = &mut cfg.sensors;
+        changed |= grid(ui, "sensors", |ui| {
+            let mut c = false;
+            let names = ["σ x", "σ y", "σ ψ", "σ u", "σ v", "σ r"];
+            let units = ["m", "m", "°", "m/s", "m/s", "°/s"];
+            let tops = [2.0, 2.0, 10.0, 0.1, 0.1, 5.0];
+            for i in 0..6 {
+                c |= Param::new(names[i], "Standard deviation of white measurement noise (seeded, the same for every controller).", 0.0..=tops[i])
+                    .unit(units[i])
+                    .hard(0.0..=1e3)
+                    .ui(ui, &mut s.noise_std[i]);
+            }
+            c |= Param::new("dropout", "Probability that a sample is lost; the controller then sees the previous one again.", 0.0..=0.9)
+                .hard(0.0..=0.999)
+                .ui(ui, &mut s.dropout_probability);
+            c |= Param::new("quantum x, y", "Quantisation step of the position measurement (0 = none).", 0.0..=2.0)
+                .unit("m")
+                .hard(0.0..=1e3)
+                .ui(ui, &mut s.quantisation[0]);
+            s.quantisation[1] = s.quantisation[0];
+            c
+        });
+    });
+
+    egui::CollapsingHeader::new("Simulation").show(ui, |ui| {
+        let sim = &mut cfg.simulation;
+        changed |= grid(ui, "simulation", |ui| {
+            let mut c = false;
+            c |= Param::new("T_s", "Controller sample time; the plant is integrated with RK4 substeps inside each sample.", 0.02..=0.5)
+                .unit("s")
+                .hard(0.01..=1.0)
+                .ui(ui, &mut sim.sample_time);
+            ui.label("seed").on_hover_text("Seed of every random process (current variation, delay jitter, sensor faults).");
+            ui.label("");
+            c |= ui.add(egui::DragValue::new(&mut sim.seed)).changed();
+            ui.end_row();
+            c
+        });
+        let mut fixed = sim.duration.is_some();
+        ui.horizontal(|ui| {
+            if ui
+                .checkbox(&mut fixed, "fixed duration")
+                .on_hover_text("Off: run until the last waypoint's time.")
+                .changed()
+            {
+                sim.duration = fixed.then_some(cfg.trajectory.end_time().max(1.0));
+                changed = true;
+            }
+            if let Some(d) = &mut sim.duration {
+                changed |= ui
+                    .add(egui::DragValue::new(d).range(1.0..=7200.0).suffix(" s"))
+                    .changed();
+            }
+        });
+    });
+    changed
+}
+
+fn normalisation_ui(ui: &mut Ui, cfg: &mut Config) {
+    let nu = cfg.nu_scale();
+    let tau = cfg.tau_scale();
+    ui.small(format!(
+        "Normalisation (controller units): τ ⊘ [{:.3} N, {:.3} N, {:.3} N·m], ν ⊘ [{:.3} m/s, {:.4} m/s, {:.4} rad/s] – the actuator limits and the speeds they hold.",
+        tau.x, tau.y, tau.z, nu.x, nu.y, nu.z
+    ));
+}

@@ -1,0 +1,59 @@
+//! The metrics table: eq 35's STD and MAD of x, y and yaw per controller (three decimals, as
+//! Tables 3–4), RMSE, maxima, cross-track error and control effort; for an unchanged paper
+//! scenario the paper's values are shown beside ours.
+
+use egui::{RichText, Ui};
+
+use crate::app::runner::RunView;
+use crate::app::style;
+use crate::core::trajectory::Preset;
+use crate::report::{paper_row, table_values};
+
+/// Draws the table for `view`; `paper` is the preset whose Table 3/4 values to show.
+pub fn metrics_ui(ui: &mut Ui, view: &RunView, paper: Option<Preset>) {
+    let heads = ["STD_x m", "MAD_x m", "STD_y m", "MAD_y m", "STD_ψ °", "MAD_ψ °"];
+    egui::ScrollArea::horizontal().id_salt("metrics_scroll").show(ui, |ui| {
+        egui::Grid::new("metrics")
+            .striped(true)
+            .num_columns(12)
+            .spacing([14.0, 3.0])
+            .show(ui, |ui| {
+                ui.strong("controller");
+                for h in heads {
+                    ui.strong(h).on_hover_text("Eq 35 over the whole run: STD is the spread of the output itself, MAD the mean absolute tracking error.");
+                }
+                ui.strong("RMSE x / y m");
+                ui.strong("max |e| x / y m");
+                ui.strong("cross-track mean / max m");
+                ui.strong("effort").on_hover_text("Σ‖Δτ̄‖ of the normalised input: how busy the thrusters are.");
+                ui.strong("status");
+                ui.end_row();
+                for lane in &view.result.lanes {
+                    let m = &lane.metrics;
+                    ui.horizontal(|ui| style::controller_label(ui, lane.controller));
+                    for v in table_values(m) {
+                        ui.monospace(format!("{v:.3}"));
+                    }
+                    ui.monospace(format!("{:.3} / {:.3}", m.x.rmse, m.y.rmse));
+                    ui.monospace(format!("{:.3} / {:.3}", m.x.max_abs, m.y.max_abs));
+                    ui.monospace(format!("{:.3} / {:.3}", m.cross_track_mean, m.cross_track_max));
+                    ui.monospace(format!("{:.1}", m.control_effort));
+                    match &lane.diverged {
+                        Some(d) => ui.label(style::error_text(ui, d.to_string())),
+                        None => ui.label("ok"),
+                    };
+                    ui.end_row();
+                    if let Some(p) = paper {
+                        ui.label(RichText::new(format!("  paper (Table {})", if p == Preset::Comb { 3 } else { 4 })).weak());
+                        for v in paper_row(p, lane.controller) {
+                            ui.label(RichText::new(format!("{v:.3}")).weak().monospace());
+                        }
+                        ui.end_row();
+                    }
+                }
+            });
+    });
+    if paper.is_some() {
+        ui.small("The paper's STD_ψ uses its own heading convention; ours is the spread of the continuous heading. See the README for where and why our numbers differ.");
+    }
+}

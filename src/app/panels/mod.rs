@@ -1,0 +1,6 @@
+//! The dashboard's panels, one per file.
+
+pub mod controls;
+pub mod metrics;
+pub mod paths;
+pub mod plots;

@@ -1,0 +1,282 @@
+//! The x–y view: reference path and waypoints, each controller's path up to the playback
+//! cursor with the vehicle drawn at its pose, and the trajectory editor (drag a waypoint,
+//! click to add one at the end, select and delete), plus the waypoint table.
+
+use egui::{Color32, Ui};
+use egui_plot::{Legend, Line, LineStyle, MarkerShape, Plot, PlotPoint, Points, Polygon};
+
+use crate::app::runner::RunView;
+use crate::app::style;
+use crate::core::error::FieldError;
+use crate::core::trajectory::{Trajectory, Waypoint};
+
+/// Editing state of the x–y view.
+#[derive(Debug, Default)]
+pub struct PathEditor {
+    /// Edit mode on: dragging moves waypoints instead of panning the view.
+    pub editing: bool,
+    /// Selected waypoint.
+    pub selected: Option<usize>,
+    dragging: Option<usize>,
+}
+
+/// Pick radius around a waypoint, in points (screen).
+const PICK_RADIUS: f32 = 10.0;
+/// Speed assumed for a waypoint added after the last one, m/s.
+const DEFAULT_LEG_SPEED: f64 = 0.5;
+
+fn vehicle_outline(x: f64, y: f64, psi: f64, length: f64) -> Vec<[f64; 2]> {
+    let (s, c) = psi.sin_cos();
+    let pts = [(0.6, 0.0), (-0.4, 0.25), (-0.25, 0.0), (-0.4, -0.25)];
+    pts.iter()
+        .map(|(a, b)| {
+            let (px, py) = (a * length, b * length);
+            [x + c * px - s * py, y + s * px + c * py]
+        })
+        .collect()
+}
+
+impl PathEditor {
+    /// Draws the view; returns true when the trajectory was edited.
+    pub fn ui(&mut self, ui: &mut Ui, traj: &mut Trajectory, view: Option<&RunView>, cursor: f64, show_vehicles: bool) -> bool {
+        let mut changed = false;
+        ui.horizontal(|ui| {
+            ui.toggle_value(&mut self.editing, "Edit trajectory")
+                .on_hover_text("Drag a waypoint to move it, click empty space to add one after the last, click a waypoint to select it, Delete removes it.");
+            if self.editing {
+                if let Some(i) = self.selected {
+                    ui.label(format!("waypoint {i} selected"));
+                    if ui.button("delete").clicked() {
+                        changed |= self.delete(traj, i);
+                    }
+                } else {
+                    ui.small("click a waypoint to select it");
+                }
+            }
+        });
+        if self.editing {
+            if let Some(i) = self.selected {
+                let del = ui.input(|inp| inp.key_pressed(egui::Key::Delete) || inp.key_pressed(egui::Key::Backspace));
+                if del && ui.memory(|m| m.focused().is_none()) {
+                    changed |= self.delete(traj, i);
+                }
+            }
+        }
+        let refc = style::reference_color(ui);
+        let editing = self.editing;
+        let wp: Vec<[f64; 2]> = traj.waypoints.iter().map(|w| [w.x, w.y]).collect();
+        let selected = self.selected;
+        let mut lines: Vec<(String, Color32, Vec<[f64; 2]>)> = Vec::new();
+        let mut poses: Vec<(Color32, Vec<[f64; 2]>)> = Vec::new();
+        if let Some(v) = view {
+            let last = v.index_at(cursor);
+            for l in &v.result.lanes {
+                let s = &l.series;
+                let n = (last + 1).min(s.len());
+                let stride = (n / 4000).max(1);
+                let mut pts: Vec<[f64; 2]> = s.eta[..n].iter().step_by(stride).map(|e| [e[0], e[1]]).collect();
+                if let Some(e) = s.eta[..n].last() {
+                    pts.push([e[0], e[1]]);
+                    if show_vehicles {
+                        poses.push((style::controller_color(l.controller), vehicle_outline(e[0], e[1], e[2], 2.5)));
+                    }
+                }
+                let name = match &l.diverged {
+                    Some(d) => format!("{} (diverged at {:.0} s)", l.controller, d.time),
+                    None => l.controller.name().to_string(),
+                };
+                lines.push((name, style::controller_color(l.controller), pts));
+            }
+        }
+        let resp = Plot::new("paths")
+            .data_aspect(1.0)
+            .legend(Legend::default())
+            .x_axis_label("x (m)")
+            .y_axis_label("y (m)")
+            .allow_drag(!editing)
+            .allow_double_click_reset(true)
+            .show(ui, move |plot_ui| {
+                plot_ui.line(
+                    Line::new("reference", wp.clone())
+                        .color(refc)
+                        .style(LineStyle::dashed_loose())
+                        .allow_band(false),
+                );
+                plot_ui.points(Points::new("waypoints", wp.clone()).color(refc).radius(3.5).shape(MarkerShape::Circle));
+                if let Some(i) = selected {
+                    if let Some(p) = wp.get(i) {
+                        plot_ui.points(Points::new("selected", vec![*p]).color(Color32::YELLOW).radius(7.0).filled(false));
+                    }
+                }
+                for (name, color, pts) in lines {
+                    plot_ui.line(Line::new(name, pts).color(color).width(1.5).allow_band(false));
+                }
+                for (color, outline) in poses {
+                    plot_ui.polygon(Polygon::new("", outline).fill_color(color).stroke(egui::Stroke::new(1.0, color)));
+                }
+                (plot_ui.pointer_coordinate(), plot_ui.transform().clone())
+            });
+        let (pointer, transform) = resp.inner;
+        if editing {
+            changed |= self.handle_edit(&resp.response, pointer, &transform, traj);
+        }
+        changed
+    }
+
+    fn nearest(traj: &Trajectory, transform: &egui_plot::PlotTransform, screen: egui::Pos2) -> Option<usize> {
+        traj.waypoints
+            .iter()
+            .enumerate()
+            .map(|(i, w)| (i, transform.position_from_point(&PlotPoint::new(w.x, w.y)).distance(screen)))
+            .filter(|(_, d)| *d <= PICK_RADIUS)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+    }
+
+    fn handle_edit(
+        &mut self,
+        response: &egui::Response,
+        pointer: Option<PlotPoint>,
+        transform: &egui_plot::PlotTransform,
+        traj: &mut Trajectory,
+    ) -> bool {
+        let screen = response.interact_pointer_pos().or(response.hover_pos());
+        let mut changed = false;
+        if response.drag_started() {
+            self.dragging = screen.and_then(|s| Self::nearest(traj, transform, s));
+            if self.dragging.is_some() {
+                self.selected = self.dragging;
+            }
+        }
+        if let (Some(i), Some(p)) = (self.dragging, pointer) {
+            if response.dragged() {
+                if let Some(w) = traj.waypoints.get_mut(i) {
+                    if p.x.is_finite() && p.y.is_finite() && (w.x != p.x || w.y != p.y) {
+                        w.x = (p.x * 10.0).round() / 10.0;
+                        w.y = (p.y * 10.0).round() / 10.0;
+                        changed = true;
+                    }
+                }
+            }
+        }
+        if response.drag_stopped() {
+            self.dragging = None;
+        }
+        if response.clicked() {
+            match screen.and_then(|s| Self::nearest(traj, transform, s)) {
+                Some(i) => self.selected = Some(i),
+                None => {
+                    if let Some(p) = pointer {
+                        changed |= append_waypoint(traj, p.x, p.y);
+                        self.selected = Some(traj.waypoints.len() - 1);
+                    }
+                }
+            }
+        }
+        changed
+    }
+
+    fn delete(&mut self, traj: &mut Trajectory, i: usize) -> bool {
+        if i < traj.waypoints.len() {
+            traj.waypoints.remove(i);
+            self.selected = None;
+            return true;
+        }
+        false
+    }
+}
+
+/// Adds a waypoint at (x, y) after the last one, timed at the previous leg's speed.
+pub fn append_waypoint(traj: &mut Trajectory, x: f64, y: f64) -> bool {
+    if !(x.is_finite() && y.is_finite()) {
+        return false;
+    }
+    let (x, y) = ((x * 10.0).round() / 10.0, (y * 10.0).round() / 10.0);
+    let w = traj.waypoints.as_slice();
+    let speed = match w {
+        [.., a, b] if b.t > a.t => {
+            let d = ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt();
+            let s = d / (b.t - a.t);
+            if s > 0.05 {
+                s
+            } else {
+                DEFAULT_LEG_SPEED
+            }
+        }
+        _ => DEFAULT_LEG_SPEED,
+    };
+    let t = match w.last() {
+        Some(l) => {
+            let d = ((x - l.x).powi(2) + (y - l.y).powi(2)).sqrt();
+            (l.t + (d / speed).max(1.0)).round()
+        }
+        None => 0.0,
+    };
+    traj.waypoints.push(Waypoint::new(t, x, y));
+    true
+}
+
+/// The waypoint table, editable, with its validation problems listed under it. Returns true
+/// when a value changed.
+pub fn waypoint_table_ui(ui: &mut Ui, traj: &mut Trajectory, selected: &mut Option<usize>) -> bool {
+    let mut changed = false;
+    let mut remove = None;
+    egui::ScrollArea::vertical()
+        .id_salt("waypoints")
+        .max_height(220.0)
+        .show(ui, |ui| {
+            egui::Grid::new("waypoint_table").striped(true).num_columns(5).show(ui, |ui| {
+                ui.strong("#");
+                ui.strong("t (s)");
+                ui.strong("x (m)");
+                ui.strong("y (m)");
+                ui.label("");
+                ui.end_row();
+                for (i, w) in traj.waypoints.iter_mut().enumerate() {
+                    if ui.selectable_label(*selected == Some(i), i.to_string()).clicked() {
+                        *selected = Some(i);
+                    }
+                    changed |= ui.add(egui::DragValue::new(&mut w.t).speed(0.5).range(0.0..=7200.0)).changed();
+                    changed |= ui.add(egui::DragValue::new(&mut w.x).speed(0.2).range(-1e5..=1e5)).changed();
+                    changed |= ui.add(egui::DragValue::new(&mut w.y).speed(0.2).range(-1e5..=1e5)).changed();
+                    if ui.small_button("del").on_hover_text("Delete this waypoint").clicked() {
+                        remove = Some(i);
+                    }
+                    ui.end_row();
+                }
+            });
+        });
+    if let Some(i) = remove {
+        traj.waypoints.remove(i);
+        *selected = None;
+        changed = true;
+    }
+    if ui.button("+ add waypoint").on_hover_text("Adds one 10 m further along x after the last.").clicked() {
+        let (x, y) = traj.waypoints.last().map_or((0.0, 0.0), |w| (w.x + 10.0, w.y));
+        changed |= append_waypoint(traj, x, y);
+    }
+    let mut errors: Vec<FieldError> = Vec::new();
+    traj.validate(&mut errors);
+    for e in &errors {
+        ui.label(style::error_text(ui, format!("Invalid: {e}")));
+    }
+    changed
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn appended_waypoints_follow_the_last_legs_speed() {
+        let mut t = Trajectory::comb();
+        append_waypoint(&mut t, 60.0, 80.0);
+        let w = t.waypoints.last().unwrap();
+        // Last comb leg: 40 m in 90 s; 20 m more at that speed is 45 s.
+        assert_eq!((w.x, w.y, w.t), (60.0, 80.0, 465.0));
+        let mut one = Trajectory { waypoints: vec![] };
+        append_waypoint(&mut one, 1.0, 2.0);
+        assert_eq!(one.waypoints[0].t, 0.0);
+        assert!(!append_waypoint(&mut one, f64::NAN, 0.0));
+    }
+}

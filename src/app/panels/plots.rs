@@ -1,0 +1,263 @@
+//! Time plots: outputs, inputs, errors, PJM traces and the disturbance estimate, drawn from
+//! the latest run up to the playback cursor.
+
+use egui::{Color32, Ui};
+use egui_plot::{Legend, Line, LineStyle, Plot, VLine};
+
+use crate::app::runner::RunView;
+use crate::app::style;
+use crate::core::config::ControllerKind;
+use crate::core::sim::LaneResult;
+
+/// Most points drawn per curve; longer series are reduced to the min and max of each bucket,
+/// so peaks and resets stay visible.
+pub const MAX_POINTS: usize = 2000;
+
+/// Points (t, f(i)) for samples 0..=last, reduced to at most [`MAX_POINTS`].
+pub fn decimated(t: &[f64], last: usize, f: impl Fn(usize) -> f64) -> Vec<[f64; 2]> {
+    let n = (last + 1).min(t.len());
+    if n <= MAX_POINTS {
+        return (0..n).map(|i| [t[i], f(i)]).collect();
+    }
+    let buckets = MAX_POINTS / 2;
+    let mut out = Vec::with_capacity(MAX_POINTS + 2);
+    for b in 0..buckets {
+        let (lo, hi) = (b * n / buckets, ((b + 1) * n / buckets).max(b * n / buckets + 1));
+        let (mut imin, mut imax) = (lo, lo);
+        for i in lo..hi.min(n) {
+            let v = f(i);
+            if v < f(imin) || f(imin).is_nan() {
+                imin = i;
+            }
+            if v > f(imax) || f(imax).is_nan() {
+                imax = i;
+            }
+        }
+        let (a, c) = if imin <= imax { (imin, imax) } else { (imax, imin) };
+        out.push([t[a], f(a)]);
+        if c != a {
+            out.push([t[c], f(c)]);
+        }
+    }
+    out
+}
+
+/// One curve of a time plot.
+pub struct Curve {
+    /// Legend name.
+    pub name: String,
+    /// Colour.
+    pub color: Color32,
+    /// (t, value) points.
+    pub points: Vec<[f64; 2]>,
+    /// Dashed (references).
+    pub dashed: bool,
+}
+
+/// A time plot of `curves` with the playback cursor as a vertical line.
+pub fn time_plot_ui(ui: &mut Ui, id: &str, y_label: &str, curves: Vec<Curve>, cursor: f64, height: f32) {
+    plot_ui(ui, id, y_label, curves, cursor, height, true);
+}
+
+fn plot_ui(ui: &mut Ui, id: &str, y_label: &str, curves: Vec<Curve>, cursor: f64, height: f32, legend: bool) {
+    let mut plot = Plot::new(id).height(height);
+    if legend {
+        plot = plot.legend(Legend::default());
+    }
+    plot
+        .x_axis_label("t (s)")
+        .y_axis_label(y_label)
+        .link_axis(egui::Id::unique("time_axis"), [true, false])
+        .link_cursor(egui::Id::unique("time_cursor"), [true, false])
+        .show(ui, move |plot_ui| {
+            for c in curves {
+                let mut line = Line::new(c.name, c.points).color(c.color).width(1.2);
+                if c.dashed {
+                    line = line.style(LineStyle::dashed_dense()).width(1.0);
+                }
+                plot_ui.line(line);
+            }
+            plot_ui.vline(VLine::new("", cursor).color(Color32::from_gray(140)).width(0.8));
+        });
+}
+
+fn lanes(view: &RunView) -> impl Iterator<Item = &LaneResult> {
+    view.result.lanes.iter()
+}
+
+fn diverged_note(ui: &mut Ui, view: &RunView) {
+    for l in lanes(view) {
+        if let Some(d) = &l.diverged {
+            ui.label(style::error_text(ui, format!("{}: {d} – its curves stop there.", l.controller)));
+        }
+    }
+}
+
+/// Control outputs x, y, ψ against their references (paper Figures 1b–d, 3b–d).
+pub fn outputs_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
+    diverged_note(ui, view);
+    let last = view.index_at(cursor);
+    let h = (ui.available_height() / 3.0 - 8.0).max(120.0);
+    let refc = style::reference_color(ui);
+    let labels = ["x (m)", "y (m)", "ψ (°)"];
+    for (axis, label) in labels.iter().enumerate() {
+        let mut curves = Vec::new();
+        if let Some(first) = view.result.lanes.first() {
+            let s = &first.series;
+            curves.push(Curve {
+                name: "reference".into(),
+                color: refc,
+                points: decimated(&s.t, last, |i| scale(axis, s.reference[i][axis])),
+                dashed: true,
+            });
+        }
+        for l in lanes(view) {
+            let s = &l.series;
+            curves.push(Curve {
+                name: l.controller.name().into(),
+                color: style::controller_color(l.controller),
+                points: decimated(&s.t, last, |i| scale(axis, s.eta[i][axis])),
+                dashed: false,
+            });
+        }
+        time_plot_ui(ui, &format!("out{axis}"), label, curves, cursor, h);
+    }
+}
+
+fn scale(axis: usize, v: f64) -> f64 {
+    if axis == 2 {
+        v.to_degrees()
+    } else {
+        v
+    }
+}
+
+/// Control inputs F_u, F_v, M_r (paper Figures 1e–g, 3e–g).
+pub fn inputs_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
+    diverged_note(ui, view);
+    let last = view.index_at(cursor);
+    let h = (ui.available_height() / 3.0 - 8.0).max(120.0);
+    for (axis, label) in ["F_u (N)", "F_v (N)", "M_r (N·m)"].iter().enumerate() {
+        let curves = lanes(view)
+            .map(|l| Curve {
+                name: l.controller.name().into(),
+                color: style::controller_color(l.controller),
+                points: decimated(&l.series.t, last, |i| l.series.tau[i][axis]),
+                dashed: false,
+            })
+            .collect();
+        time_plot_ui(ui, &format!("in{axis}"), label, curves, cursor, h);
+    }
+}
+
+/// Tracking errors x_d − x, y_d − y, ψ_d − ψ (paper Figures 2b–d, 4b–d).
+pub fn errors_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
+    diverged_note(ui, view);
+    let last = view.index_at(cursor);
+    let h = (ui.available_height() / 3.0 - 8.0).max(120.0);
+    for (axis, label) in ["x_d − x (m)", "y_d − y (m)", "ψ_d − ψ (°)"].iter().enumerate() {
+        let curves = lanes(view)
+            .map(|l| Curve {
+                name: l.controller.name().into(),
+                color: style::controller_color(l.controller),
+                points: decimated(&l.series.t, last, |i| scale(axis, l.series.error[i][axis])),
+                dashed: false,
+            })
+            .collect();
+        time_plot_ui(ui, &format!("err{axis}"), label, curves, cursor, h);
+    }
+}
+
+/// Velocities u, v, r against the guidance references x_d(k+1) the controllers track.
+pub fn velocities_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
+    let last = view.index_at(cursor);
+    let h = (ui.available_height() / 3.0 - 8.0).max(120.0);
+    for (axis, label) in ["u (m/s)", "v (m/s)", "r (°/s)"].iter().enumerate() {
+        let mut curves = Vec::new();
+        for l in lanes(view) {
+            let s = &l.series;
+            let c = style::controller_color(l.controller);
+            curves.push(Curve {
+                name: l.controller.name().into(),
+                color: c,
+                points: decimated(&s.t, last, |i| scale(axis, s.nu[i][axis])),
+                dashed: false,
+            });
+            curves.push(Curve {
+                name: format!("{} reference", l.controller.name()),
+                color: c.gamma_multiply(0.6),
+                points: decimated(&s.t, last, |i| scale(axis, s.nu_ref[i][axis])),
+                dashed: true,
+            });
+        }
+        time_plot_ui(ui, &format!("vel{axis}"), label, curves, cursor, h);
+    }
+}
+
+/// The 9 elements of Φ̂(k) per controller (paper Figures 2a, 4a), and f̂_d.
+pub fn pjm_ui(ui: &mut Ui, view: &RunView, cursor: f64, show_predicted: &mut bool) {
+    let last = view.index_at(cursor);
+    ui.horizontal(|ui| {
+        ui.checkbox(show_predicted, "also the AR prediction Φ̂(k+1) (eqs 18–20), dashed");
+        ui.small("Normalised units (see the reset panel). Jumps back to Φ̂(1) are resets (§3.2).");
+    });
+    ui.horizontal(|ui| {
+        for l in lanes(view) {
+            style::controller_label(ui, l.controller);
+        }
+    });
+    let h = ((ui.available_height() - 170.0) / 3.0 - 10.0).max(90.0);
+    ui.columns(3, |cols| {
+        for (c, col) in cols.iter_mut().enumerate() {
+            for r in 0..3 {
+                let e = 3 * r + c;
+                let mut curves = Vec::new();
+                for l in lanes(view) {
+                    let color = style::controller_color(l.controller);
+                    curves.push(Curve {
+                        name: l.controller.name().into(),
+                        color,
+                        points: decimated(&l.series.t, last, |i| l.series.phi[i][e]),
+                        dashed: false,
+                    });
+                    if *show_predicted && l.controller != ControllerKind::Mfac {
+                        curves.push(Curve {
+                            name: format!("{} predicted", l.controller.name()),
+                            color: color.gamma_multiply(0.6),
+                            points: decimated(&l.series.t, last, |i| l.series.phi_pred[i][e]),
+                            dashed: true,
+                        });
+                    }
+                }
+                plot_ui(col, &format!("phi{e}"), &format!("φ{}{}", r + 1, c + 1), curves, cursor, h, false);
+            }
+        }
+    });
+    let curves: Vec<Curve> = lanes(view)
+        .flat_map(|l| {
+            (0..3).map(move |a| Curve {
+                name: format!("{} f̂_d,{}", l.controller.name(), ["u", "v", "r"][a]),
+                color: style::controller_color(l.controller).gamma_multiply([1.0, 0.7, 0.45][a]),
+                points: decimated(&l.series.t, last, |i| l.series.f_d[i][a]),
+                dashed: a > 0,
+            })
+        })
+        .collect();
+    time_plot_ui(ui, "fd", "f̂_d (eq 12)", curves, cursor, 140.0);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimation_keeps_peaks_and_bounds_the_size() {
+        let t: Vec<f64> = (0..100_000).map(|i| i as f64).collect();
+        let pts = decimated(&t, t.len() - 1, |i| if i == 54_321 { 9.0 } else if i == 7 { -4.0 } else { 0.0 });
+        assert!(pts.len() <= MAX_POINTS);
+        assert!(pts.iter().any(|p| p[1] == 9.0) && pts.iter().any(|p| p[1] == -4.0));
+        assert!(pts.windows(2).all(|w| w[0][0] <= w[1][0]));
+        let short = decimated(&t, 9, |i| i as f64);
+        assert_eq!(short.len(), 10);
+    }
+}

@@ -1,0 +1,178 @@
+//! Runs simulations for the dashboard and keeps the latest results with a playback cursor.
+//!
+//! A parameter change starts a new run of the whole scenario; it is stepped in chunks each
+//! frame (all at once natively, where a full run takes a few milliseconds; a bounded chunk per
+//! frame in the browser so the page never freezes). The last complete result stays on screen
+//! until the new one is ready. Playback only moves a cursor over the finished result.
+
+use std::sync::Arc;
+
+use crate::core::config::Config;
+use crate::core::error::ConfigError;
+use crate::core::sim::{RunResult, Simulation};
+
+/// Samples simulated per frame (for all controllers together).
+#[cfg(target_arch = "wasm32")]
+const SAMPLES_PER_FRAME: usize = 1500;
+#[cfg(not(target_arch = "wasm32"))]
+const SAMPLES_PER_FRAME: usize = usize::MAX;
+
+/// A finished run, ready to draw.
+#[derive(Debug)]
+pub struct RunView {
+    /// Everything the run produced.
+    pub result: RunResult,
+    /// Run length in s.
+    pub duration: f64,
+    /// Sample time in s.
+    pub sample_time: f64,
+}
+
+impl RunView {
+    /// Index of the last sample at or before time `t` (s).
+    pub fn index_at(&self, t: f64) -> usize {
+        let n = self.result.lanes.first().map_or(0, |l| l.series.len());
+        if n == 0 {
+            return 0;
+        }
+        let i = (t / self.sample_time + 1e-9).floor().max(0.0) as usize;
+        i.min(n - 1)
+    }
+}
+
+/// The dashboard's simulation runner and playback state.
+#[derive(Default)]
+pub struct Runner {
+    job: Option<Simulation>,
+    /// Latest complete run.
+    pub view: Option<Arc<RunView>>,
+    /// Playback cursor, s.
+    pub cursor: f64,
+    /// Whether the cursor is moving.
+    pub playing: bool,
+    /// Completed runs so far (lets views notice a new result).
+    pub generation: u64,
+}
+
+impl Runner {
+    /// Starts simulating `cfg` (dropping any run in progress).
+    pub fn request(&mut self, cfg: &Config) -> Result<(), ConfigError> {
+        self.job = Some(Simulation::new(cfg)?);
+        Ok(())
+    }
+
+    /// Whether a run is in progress.
+    pub fn busy(&self) -> bool {
+        self.job.is_some()
+    }
+
+    /// Fraction of the run in progress that is done.
+    pub fn progress(&self) -> Option<f32> {
+        self.job
+            .as_ref()
+            .map(|j| j.samples_done() as f32 / j.samples_total().max(1) as f32)
+    }
+
+    /// Advances the run in progress by one frame's worth; returns true when it completed now.
+    pub fn advance(&mut self) -> bool {
+        let Some(job) = self.job.as_mut() else {
+            return false;
+        };
+        let mut budget = SAMPLES_PER_FRAME;
+        while budget > 0 && job.step() {
+            budget -= 1;
+        }
+        if !job.finished() {
+            return false;
+        }
+        let Some(job) = self.job.take() else {
+            return false;
+        };
+        let old_duration = self.view.as_ref().map(|v| v.duration);
+        let at_end = old_duration.is_none_or(|d| self.cursor >= d - 1e-9);
+        let duration = job.config().duration();
+        let sample_time = job.config().simulation.sample_time;
+        self.view = Some(Arc::new(RunView {
+            result: job.into_result(),
+            duration,
+            sample_time,
+        }));
+        self.cursor = if at_end { duration } else { self.cursor.min(duration) };
+        self.generation += 1;
+        true
+    }
+
+    /// Moves the cursor by `dt` seconds of real time at `factor` simulated seconds per second.
+    pub fn tick(&mut self, dt: f64, factor: f64) {
+        let Some(view) = &self.view else {
+            return;
+        };
+        if !self.playing {
+            return;
+        }
+        if factor.is_infinite() {
+            self.cursor = view.duration;
+        } else {
+            self.cursor += dt * factor;
+        }
+        if self.cursor >= view.duration {
+            self.cursor = view.duration;
+            self.playing = false;
+        }
+    }
+
+    /// Play from where the cursor is (from the start if it is at the end).
+    pub fn play(&mut self) {
+        if let Some(v) = &self.view {
+            if self.cursor >= v.duration - 1e-9 {
+                self.cursor = 0.0;
+            }
+        }
+        self.playing = true;
+    }
+
+    /// Back to t = 0 and play.
+    pub fn restart(&mut self) {
+        self.cursor = 0.0;
+        self.playing = true;
+    }
+
+    /// One sample forward, paused.
+    pub fn step_once(&mut self) {
+        self.playing = false;
+        if let Some(v) = &self.view {
+            self.cursor = (self.cursor + v.sample_time).min(v.duration);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_request_runs_to_a_view_and_playback_moves_the_cursor() {
+        let mut cfg = Config::default();
+        cfg.simulation.duration = Some(20.0);
+        let mut r = Runner::default();
+        r.request(&cfg).unwrap();
+        while !r.advance() {}
+        let v = r.view.clone().unwrap();
+        assert_eq!(v.result.lanes.len(), 3);
+        assert_eq!(r.cursor, 20.0);
+        assert_eq!(v.index_at(20.0), 200);
+        r.play();
+        assert_eq!(r.cursor, 0.0);
+        r.tick(0.5, 10.0);
+        assert!((r.cursor - 5.0).abs() < 1e-12);
+        assert_eq!(v.index_at(r.cursor), 50);
+        r.step_once();
+        assert!(!r.playing && (r.cursor - 5.1).abs() < 1e-9);
+        r.playing = true;
+        r.tick(1.0, f64::INFINITY);
+        assert_eq!(r.cursor, 20.0);
+        assert!(!r.playing);
+        cfg.controllers.zeta = 3.0;
+        assert!(r.request(&cfg).is_err());
+    }
+}

@@ -1,0 +1,37 @@
+//! Colours and small shared widgets.
+
+use egui::{Color32, RichText, Ui};
+
+use crate::core::config::ControllerKind;
+
+/// The fixed colour of a controller, used in every plot, table and export.
+pub fn controller_color(kind: ControllerKind) -> Color32 {
+    match kind {
+        ControllerKind::Fmfapc => Color32::from_rgb(44, 160, 44),
+        ControllerKind::Mfapc => Color32::from_rgb(31, 119, 180),
+        ControllerKind::Mfac => Color32::from_rgb(214, 39, 40),
+    }
+}
+
+/// Colour of reference curves: the theme's strong text colour.
+pub fn reference_color(ui: &Ui) -> Color32 {
+    ui.visuals().strong_text_color()
+}
+
+/// A coloured swatch and the controller's name.
+pub fn controller_label(ui: &mut Ui, kind: ControllerKind) {
+    let size = egui::vec2(12.0, 12.0);
+    let (rect, _) = ui.allocate_exact_size(size, egui::Sense::hover());
+    ui.painter().rect_filled(rect, 2.0, controller_color(kind));
+    ui.label(kind.name());
+}
+
+/// Text in the theme's error colour.
+pub fn error_text(ui: &Ui, text: impl Into<String>) -> RichText {
+    RichText::new(text.into()).color(ui.visuals().error_fg_color)
+}
+
+/// Text in the theme's warning colour.
+pub fn warn_text(ui: &Ui, text: impl Into<String>) -> RichText {
+    RichText::new(text.into()).color(ui.visuals().warn_fg_color)
+}
