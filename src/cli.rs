@@ -10,7 +10,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use crate::core::config::{Config, ControllerKind};
 use crate::core::sim::{RunResult, Simulation};
 use crate::core::trajectory::Preset;
-use crate::report;
+use crate::{figures, report};
 
 /// Interactive laboratory for data-driven AUV trajectory tracking (Wu et al., JMSE 2023,
 /// doi 10.3390/jmse11010207). Without a subcommand, opens the dashboard.
@@ -85,6 +85,13 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = PresetArg::Comb)]
         preset: PresetArg,
     },
+    /// Run both paper scenarios and write the analogues of Figures 1–4 as SVG files:
+    /// `OUT/comb/*.svg` and `OUT/hexagon/*.svg` (paths, outputs, inputs, pjm, errors).
+    Figures {
+        /// Directory to write into (created if missing; existing files are replaced).
+        #[arg(long)]
+        out: PathBuf,
+    },
 }
 
 /// Parses the arguments and runs; returns the process exit code.
@@ -148,7 +155,28 @@ fn run_command(cmd: Command) -> Result<(), String> {
             write_out(out.as_deref(), &text)
         }
         Command::Config { preset } => write_out(None, &Config::preset(preset.into()).to_json()),
+        Command::Figures { out } => write_figures(&out),
     }
+}
+
+/// Runs both paper scenarios and writes their figures under `out/comb` and `out/hexagon`,
+/// printing each file written.
+pub fn write_figures(out: &Path) -> Result<(), String> {
+    let mut stdout = std::io::stdout().lock();
+    for (name, preset) in [("comb", Preset::Comb), ("hexagon", Preset::Hexagon)] {
+        let dir = out.join(name);
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| format!("cannot create directory {}: {e}", dir.display()))?;
+        let result = run_config(&Config::preset(preset))?;
+        for (file, svg) in figures::figure_set(&result) {
+            let path = dir.join(file);
+            std::fs::write(&path, svg)
+                .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            writeln!(stdout, "{}", path.display())
+                .map_err(|e| format!("cannot write to standard output: {e}"))?;
+        }
+    }
+    Ok(())
 }
 
 /// Reads and validates a config file, with the file name in every error.
