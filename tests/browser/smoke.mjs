@@ -1,0 +1,470 @@
+// Browser smoke test of the built web app (dist/ from `trunk build --release`).
+//
+//   node tests/browser/smoke.mjs [--dist DIR] [--native-metrics FILE] [--native-config FILE]
+//
+// Serves DIR (default: dist/ at the repository root) on 127.0.0.1 on a free port, opens it in
+// headless Chromium (Debian's `chromium` package, driven by playwright-core) and fails (exit 1)
+// when:
+//   * the page logs a console error or throws (an eframe panic logs "panicked …"), or a request
+//     fails;
+//   * #loading is still there after LOAD_TIMEOUT_MS (the app did not start);
+//   * the canvas is blank (screenshot in tests/browser/out/page.png);
+//   * window.wasmBindings.simulate(preset_config("comb")) does not give the same metrics as the
+//     native CLI (`auvlab run --config comb.json --format json`, the file given by
+//     --native-metrics or $AUVLAB_NATIVE_METRICS), to 1e-9 absolute/relative;
+//   * simulate("{") does not throw an Error about the config, or the page dies afterwards.
+// Without native metrics the cross-check is skipped with a notice (the rest still runs).
+//
+// Environment: CHROMIUM (path of the real chromium binary, not /usr/bin's wrapper script),
+// LOAD_TIMEOUT_MS (default 60000), MIN_COLOURS (default 16).
+
+import { spawnSync } from "node:child_process";
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, statSync, writeFileSync } from "node:fs";
+import { createServer } from "node:http";
+import { tmpdir } from "node:os";
+import { dirname, extname, join, normalize, resolve, sep } from "node:path";
+import { fileURLToPath } from "node:url";
+
+import { chromium } from "playwright-core";
+
+const here = dirname(fileURLToPath(import.meta.url));
+const repo = resolve(here, "..", "..");
+const outDir = join(here, "out");
+
+const LOAD_TIMEOUT_MS = Number(process.env.LOAD_TIMEOUT_MS ?? 60000);
+const SIMULATE_TIMEOUT_MS = 60000;
+const SETTLE_MS = 3000;
+const MIN_COLOURS = Number(process.env.MIN_COLOURS ?? 16);
+const TOLERANCE = 1e-9;
+
+// ---------------------------------------------------------------------------------------------
+// Arguments
+
+function parseArgs(argv) {
+  const args = {
+    dist: join(repo, "dist"),
+    nativeMetrics: process.env.AUVLAB_NATIVE_METRICS || null,
+    nativeConfig: process.env.AUVLAB_NATIVE_CONFIG || null,
+  };
+  for (let i = 0; i < argv.length; i++) {
+    const next = () => {
+      if (i + 1 >= argv.length) usage(`${argv[i]} needs a value`);
+      return argv[++i];
+    };
+    switch (argv[i]) {
+      case "--dist": args.dist = resolve(next()); break;
+      case "--native-metrics": args.nativeMetrics = resolve(next()); break;
+      case "--native-config": args.nativeConfig = resolve(next()); break;
+      case "-h": case "--help": usage(); break;
+      default: usage(`unknown argument ${argv[i]}`);
+    }
+  }
+  return args;
+}
+
+function usage(problem) {
+  if (problem) console.error(`smoke.mjs: ${problem}`);
+  console.error("usage: node tests/browser/smoke.mjs [--dist DIR] [--native-metrics FILE] [--native-config FILE]");
+  process.exit(problem ? 2 : 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Failures are collected so that one run reports everything it found.
+
+const failures = [];
+function fail(msg) {
+  failures.push(msg);
+  console.error(`FAIL: ${msg}`);
+}
+function ok(msg) {
+  console.log(`ok: ${msg}`);
+}
+const t0 = Date.now();
+const elapsed = () => `${((Date.now() - t0) / 1000).toFixed(1)} s`;
+
+// ---------------------------------------------------------------------------------------------
+// A static file server for dist/.
+
+const MIME = {
+  ".html": "text/html; charset=utf-8",
+  ".js": "text/javascript; charset=utf-8",
+  ".mjs": "text/javascript; charset=utf-8",
+  ".wasm": "application/wasm",
+  ".json": "application/json",
+  ".css": "text/css; charset=utf-8",
+  ".png": "image/png",
+  ".svg": "image/svg+xml",
+  ".ico": "image/x-icon",
+  ".txt": "text/plain; charset=utf-8",
+};
+
+function serve(root) {
+  const server = createServer((req, res) => {
+    let path;
+    try {
+      path = decodeURIComponent(new URL(req.url, "http://localhost").pathname);
+    } catch {
+      res.writeHead(400).end("bad request");
+      return;
+    }
+    if (path.endsWith("/")) path += "index.html";
+    const file = normalize(join(root, path));
+    if (file !== root && !file.startsWith(root + sep)) {
+      res.writeHead(403).end("forbidden");
+      return;
+    }
+    let body;
+    try {
+      if (!statSync(file).isFile()) throw new Error("not a file");
+      body = readFileSync(file);
+    } catch {
+      res.writeHead(404, { "content-type": "text/plain" }).end("not found");
+      return;
+    }
+    const type = file.endsWith("manifest.json")
+      ? "application/manifest+json"
+      : MIME[extname(file).toLowerCase()] ?? "application/octet-stream";
+    res.writeHead(200, { "content-type": type, "content-length": body.length, "cache-control": "no-store" });
+    res.end(req.method === "HEAD" ? undefined : body);
+  });
+  return new Promise((resolvePromise, reject) => {
+    server.once("error", reject);
+    server.listen(0, "127.0.0.1", () => resolvePromise(server));
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Chromium
+
+function findChromium() {
+  const candidates = [];
+  if (process.env.CHROMIUM) candidates.push(process.env.CHROMIUM);
+  // Debian's /usr/bin/chromium is a shell wrapper; playwright needs the real binary.
+  const listed = spawnSync("dpkg", ["-L", "chromium"], { encoding: "utf8" });
+  if (listed.status === 0) {
+    for (const line of listed.stdout.split("\n")) {
+      if (/\/lib\/chromium\/chromium$/.test(line.trim())) candidates.push(line.trim());
+    }
+  }
+  candidates.push("/usr/lib/chromium/chromium");
+  for (const c of candidates) {
+    if (existsSync(c)) return c;
+  }
+  console.error("smoke.mjs: Chromium not found: install Debian's chromium package (scripts/setup.sh does) or set CHROMIUM");
+  process.exit(2);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Metrics comparison
+
+function close(a, b) {
+  return Math.abs(a - b) <= TOLERANCE * Math.max(1, Math.abs(a), Math.abs(b));
+}
+
+// Compares two parsed JSON values; returns the number of numbers compared, records mismatches.
+function compare(native, wasm, path, mismatches) {
+  if (typeof native === "number" && typeof wasm === "number") {
+    if (!close(native, wasm)) mismatches.push(`${path}: native ${native}, wasm ${wasm}`);
+    return 1;
+  }
+  if (native === null || wasm === null || typeof native !== "object" || typeof wasm !== "object") {
+    if (native !== wasm) mismatches.push(`${path}: native ${JSON.stringify(native)}, wasm ${JSON.stringify(wasm)}`);
+    return 0;
+  }
+  if (Array.isArray(native) !== Array.isArray(wasm)) {
+    mismatches.push(`${path}: native and wasm differ in kind (array vs object)`);
+    return 0;
+  }
+  let n = 0;
+  const keys = new Set([...Object.keys(native), ...Object.keys(wasm)]);
+  for (const k of keys) {
+    const p = Array.isArray(native) ? `${path}[${k}]` : path ? `${path}.${k}` : k;
+    if (!(k in wasm)) mismatches.push(`${p}: missing in the wasm output`);
+    else if (!(k in native)) mismatches.push(`${p}: missing in the native output`);
+    else n += compare(native[k], wasm[k], p, mismatches);
+  }
+  return n;
+}
+
+// Resolves to the promise's value, or rejects after ms.
+function withTimeout(promise, ms, what) {
+  let timer;
+  const timeout = new Promise((_, reject) => {
+    timer = setTimeout(() => reject(new Error(`${what} did not finish within ${ms / 1000} s`)), ms);
+  });
+  return Promise.race([promise, timeout]).finally(() => clearTimeout(timer));
+}
+
+// ---------------------------------------------------------------------------------------------
+
+async function main() {
+  const args = parseArgs(process.argv.slice(2));
+  const root = resolve(args.dist);
+  if (!existsSync(join(root, "index.html"))) {
+    console.error(`smoke.mjs: ${root}/index.html does not exist: run \`trunk build --release\` first`);
+    process.exit(2);
+  }
+  mkdirSync(outDir, { recursive: true });
+
+  const server = await serve(root);
+  const url = `http://127.0.0.1:${server.address().port}/`;
+  console.log(`serving ${root} at ${url}`);
+
+  const executablePath = findChromium();
+  const userDataDir = mkdtempSync(join(tmpdir(), "auvlab-chromium-"));
+  console.log(`chromium: ${executablePath}`);
+  const context = await chromium.launchPersistentContext(userDataDir, {
+    executablePath,
+    headless: true,
+    viewport: { width: 1280, height: 800 },
+    args: [
+      "--no-sandbox", // as root; harmless otherwise
+      "--disable-quic",
+      "--no-first-run",
+      "--disable-background-networking",
+      "--disable-component-update",
+      "--disable-sync",
+    ],
+  });
+
+  try {
+    await run(context, url, args);
+  } finally {
+    await context.close().catch(() => {});
+    server.close();
+    rmSync(userDataDir, { recursive: true, force: true });
+  }
+
+  if (failures.length > 0) {
+    console.error(`\nbrowser smoke test FAILED (${failures.length} problem(s), ${elapsed()}):`);
+    for (const f of failures) console.error(`  - ${f}`);
+    process.exit(1);
+  }
+  console.log(`\nbrowser smoke test passed (${elapsed()})`);
+}
+
+async function run(context, url, args) {
+  const page = context.pages()[0] ?? (await context.newPage());
+  const errors = [];
+  page.on("console", (msg) => {
+    const text = msg.text();
+    if (msg.type() === "error") {
+      errors.push(`console error: ${text}`);
+      console.error(`  [console.error] ${text}`);
+    } else if (msg.type() === "warning") {
+      console.log(`  [console.warn] ${text}`);
+    }
+  });
+  page.on("pageerror", (err) => {
+    errors.push(`page error: ${err.message}`);
+    console.error(`  [pageerror] ${err.message}`);
+  });
+  page.on("requestfailed", (req) => {
+    errors.push(`request failed: ${req.url()} (${req.failure()?.errorText})`);
+  });
+  page.on("response", (res) => {
+    if (res.status() >= 400) errors.push(`HTTP ${res.status()} for ${res.url()}`);
+  });
+  page.on("crash", () => errors.push("the page crashed"));
+
+  // 1. The app starts: #loading disappears.
+  await page.goto(url, { waitUntil: "load", timeout: LOAD_TIMEOUT_MS });
+  try {
+    await page.waitForFunction(() => !document.getElementById("loading"), null, { timeout: LOAD_TIMEOUT_MS });
+    ok(`the app started (#loading removed) after ${elapsed()}`);
+  } catch {
+    const text = await page.evaluate(() => document.getElementById("loading")?.textContent ?? "").catch(() => "?");
+    fail(`the app did not start within ${LOAD_TIMEOUT_MS / 1000} s; #loading says: ${JSON.stringify(text)}`);
+  }
+
+  // 2. The canvas draws: give it a few frames, then look at a screenshot.
+  await page.waitForTimeout(SETTLE_MS);
+  const canvas = await page.evaluate(() => {
+    const c = document.getElementById("auvlab_canvas");
+    if (!c) return null;
+    const r = c.getBoundingClientRect();
+    return { width: c.width, height: c.height, cssWidth: r.width, cssHeight: r.height, inner: [innerWidth, innerHeight] };
+  });
+  if (!canvas) {
+    fail("the page has no #auvlab_canvas");
+  } else if (canvas.width === 0 || canvas.height === 0 || canvas.cssWidth < canvas.inner[0] - 1 || canvas.cssHeight < canvas.inner[1] - 1) {
+    fail(`the canvas does not fill the window: ${JSON.stringify(canvas)}`);
+  } else {
+    ok(`canvas ${canvas.width}×${canvas.height} px, fills the ${canvas.inner[0]}×${canvas.inner[1]} window`);
+  }
+  const shotPath = join(outDir, "page.png");
+  const png = await page.screenshot({ path: shotPath });
+  const stats = await pixelStats(context, png);
+  const pageBg = [0x0b, 0x1f, 0x3a]; // body background in web/index.html
+  const bgShare = stats.counts[rgbKey(pageBg)] / stats.pixels || 0;
+  console.log(
+    `  screenshot ${shotPath}: ${stats.width}×${stats.height}, ${stats.colours} colours, ` +
+      `${(100 * stats.topShare).toFixed(1)}% in the most common one, ${(100 * bgShare).toFixed(1)}% page background`,
+  );
+  if (stats.colours < MIN_COLOURS) {
+    fail(`the canvas looks blank: ${stats.colours} colours in the screenshot (want ≥ ${MIN_COLOURS}); see ${shotPath}`);
+  } else if (bgShare > 0.95) {
+    fail(`the canvas looks blank: ${(100 * bgShare).toFixed(1)}% of the screenshot is the page background; see ${shotPath}`);
+  } else {
+    ok(`the canvas drew (${stats.colours} colours)`);
+  }
+
+  // 3. wasm and native give the same metrics.
+  const hasBindings = await page
+    .waitForFunction(() => typeof window.wasmBindings?.simulate === "function", null, { timeout: 10000 })
+    .then(() => true)
+    .catch(() => false);
+  if (!hasBindings) {
+    fail("window.wasmBindings.simulate is not a function (Trunk's binding name, or the export, changed?)");
+  } else {
+    await crossCheck(page, args);
+    await badInput(page);
+  }
+
+  for (const e of errors) fail(e);
+  if (errors.length === 0) ok("no console errors, page errors or failed requests");
+}
+
+async function crossCheck(page, args) {
+  let result;
+  try {
+    result = await withTimeout(
+      page.evaluate(() => {
+        const config = window.wasmBindings.preset_config("comb");
+        const start = performance.now();
+        const metrics = window.wasmBindings.simulate(config);
+        return { config, metrics, ms: performance.now() - start };
+      }),
+      SIMULATE_TIMEOUT_MS,
+      'simulate(preset_config("comb")) in the page',
+    );
+  } catch (e) {
+    fail(`simulate(preset_config("comb")) failed in the page: ${e.message}`);
+    return;
+  }
+  console.log(`  wasm simulate(comb) took ${(result.ms / 1000).toFixed(2)} s`);
+  let wasmMetrics;
+  try {
+    wasmMetrics = JSON.parse(result.metrics);
+  } catch (e) {
+    fail(`simulate() did not return JSON: ${e.message}: ${result.metrics.slice(0, 200)}`);
+    return;
+  }
+  writeFileSync(join(outDir, "wasm-metrics.json"), JSON.stringify(wasmMetrics, null, 2) + "\n");
+  for (const name of ["FMFAPC", "MFAPC", "MFAC"]) {
+    if (!wasmMetrics[name] || typeof wasmMetrics[name].std_x !== "number") {
+      fail(`the wasm metrics have no ${name}.std_x: ${result.metrics.slice(0, 200)}`);
+    }
+  }
+
+  if (args.nativeConfig) {
+    const mismatches = [];
+    const n = compare(JSON.parse(readFileSync(args.nativeConfig, "utf8")), JSON.parse(result.config), "config", mismatches);
+    if (mismatches.length) fail(`preset_config("comb") differs from ${args.nativeConfig}:\n    ${mismatches.join("\n    ")}`);
+    else ok(`preset_config("comb") equals the native \`auvlab config --preset comb\` (${n} numbers)`);
+  }
+
+  if (!args.nativeMetrics) {
+    console.log("NOTICE: no --native-metrics file (or $AUVLAB_NATIVE_METRICS): skipping the native cross-check");
+    return;
+  }
+  const native = JSON.parse(readFileSync(args.nativeMetrics, "utf8"));
+  const mismatches = [];
+  const n = compare(native, wasmMetrics, "", mismatches);
+  if (mismatches.length) {
+    fail(`wasm and native metrics differ (tolerance ${TOLERANCE}):\n    ${mismatches.join("\n    ")}`);
+  } else if (n === 0) {
+    fail("the metrics contain no numbers to compare");
+  } else {
+    ok(`wasm metrics equal the native CLI's: ${n} numbers over ${Object.keys(native).length} controllers, within ${TOLERANCE}`);
+  }
+}
+
+async function badInput(page) {
+  const r = await page.evaluate(() => {
+    try {
+      const v = window.wasmBindings.simulate("{");
+      return { threw: false, value: String(v).slice(0, 200) };
+    } catch (e) {
+      return {
+        threw: true,
+        isError: e instanceof Error,
+        type: typeof e,
+        message: e instanceof Error ? e.message : String(e),
+      };
+    }
+  });
+  if (!r.threw) {
+    fail(`simulate("{") returned instead of throwing: ${r.value}`);
+  } else if (!r.isError) {
+    fail(`simulate("{") threw a ${r.type}, not an Error: ${JSON.stringify(r.message)}`);
+  } else if (!/config/i.test(r.message)) {
+    fail(`simulate("{") threw an Error that does not mention the config: ${JSON.stringify(r.message)}`);
+  } else {
+    ok(`simulate("{") throws Error(${JSON.stringify(r.message)})`);
+  }
+  // The page survives: the bindings still answer and the UI keeps drawing frames.
+  try {
+    const alive = await withTimeout(
+      page.evaluate(async () => {
+        const cfg = JSON.parse(window.wasmBindings.preset_config("hexagon"));
+        const frames = await new Promise((res) => {
+          let n = 0;
+          const tick = () => (++n >= 3 ? res(n) : requestAnimationFrame(tick));
+          requestAnimationFrame(tick);
+        });
+        return { hasConfig: typeof cfg === "object" && cfg !== null, frames };
+      }),
+      10000,
+      "the liveness check",
+    );
+    if (alive.hasConfig) ok("the page is alive after the bad input");
+    else fail("preset_config(\"hexagon\") did not return a config after the bad input");
+  } catch (e) {
+    fail(`the page is not alive after simulate("{"): ${e.message}`);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Screenshot analysis: decode the PNG in a blank page of the same browser (no PNG decoder
+// needed in Node) and count the colours.
+
+function rgbKey([r, g, b]) {
+  return (r << 16) | (g << 8) | b;
+}
+
+async function pixelStats(context, png) {
+  const scratch = await context.newPage();
+  try {
+    return await scratch.evaluate(async (b64) => {
+      const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+      const bitmap = await createImageBitmap(new Blob([bytes], { type: "image/png" }));
+      const c = new OffscreenCanvas(bitmap.width, bitmap.height);
+      const ctx = c.getContext("2d");
+      ctx.drawImage(bitmap, 0, 0);
+      const data = ctx.getImageData(0, 0, bitmap.width, bitmap.height).data;
+      const counts = {};
+      for (let i = 0; i < data.length; i += 4) {
+        const key = (data[i] << 16) | (data[i + 1] << 8) | data[i + 2];
+        counts[key] = (counts[key] ?? 0) + 1;
+      }
+      const pixels = data.length / 4;
+      const values = Object.values(counts);
+      return {
+        width: bitmap.width,
+        height: bitmap.height,
+        pixels,
+        colours: values.length,
+        topShare: Math.max(...values) / pixels,
+        counts,
+      };
+    }, png.toString("base64"));
+  } finally {
+    await scratch.close();
+  }
+}
+
+main().catch((e) => {
+  console.error(`smoke.mjs: ${e.stack ?? e}`);
+  process.exit(1);
+});
