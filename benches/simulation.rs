@@ -1,1 +1,74 @@
-fn main() {}
+//! Benchmarks (run with `cargo bench`): one full comb run (420 s at T_s = 0.1 s, all three
+//! controllers) with and without recording the time series, and the hexagon run.
+//! Prints the median and minimum of repeated runs; the README quotes these numbers.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use auvlab::core::config::Config;
+use auvlab::core::sim::Simulation;
+use auvlab::core::trajectory::Preset;
+
+fn time_runs(name: &str, reps: usize, mut f: impl FnMut()) {
+    // Warm up caches and the branch predictor.
+    for _ in 0..3 {
+        f();
+    }
+    let mut ms: Vec<f64> = (0..reps)
+        .map(|_| {
+            let t0 = Instant::now();
+            f();
+            t0.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    ms.sort_by(f64::total_cmp);
+    println!(
+        "{name:<48} median {:>7.3} ms   min {:>7.3} ms   ({reps} runs)",
+        ms[ms.len() / 2],
+        ms[0]
+    );
+}
+
+fn main() {
+    // `cargo test --benches` runs this with --bench absent; keep that quick.
+    let quick = !std::env::args().any(|a| a == "--bench");
+    let reps = if quick { 3 } else { 50 };
+    for preset in [Preset::Comb, Preset::Hexagon] {
+        let cfg = Config::preset(preset);
+        time_runs(
+            &format!("{preset:?}: 3 controllers, metrics only"),
+            reps,
+            || {
+                let r = Simulation::with_recording(black_box(&cfg), false)
+                    .unwrap()
+                    .run();
+                black_box(r);
+            },
+        );
+        time_runs(
+            &format!("{preset:?}: 3 controllers, full time series"),
+            reps,
+            || {
+                let r = Simulation::new(black_box(&cfg)).unwrap().run();
+                black_box(r);
+            },
+        );
+    }
+    let mut one = Config::preset(Preset::Comb);
+    for (name, f, p, m) in [
+        ("FMFAPC", true, false, false),
+        ("MFAPC", false, true, false),
+        ("MFAC", false, false, true),
+    ] {
+        one.controllers.enabled.fmfapc = f;
+        one.controllers.enabled.mfapc = p;
+        one.controllers.enabled.mfac = m;
+        time_runs(&format!("Comb: {name} alone, metrics only"), reps, || {
+            black_box(
+                Simulation::with_recording(black_box(&one), false)
+                    .unwrap()
+                    .run(),
+            );
+        });
+    }
+}

@@ -67,7 +67,8 @@ fn show_error(msg: &str) {
 #[wasm_bindgen]
 pub fn simulate(config_json: &str) -> Result<String, JsValue> {
     let cfg = Config::from_json(config_json).map_err(|e| JsValue::from_str(&e.to_string()))?;
-    let sim = Simulation::with_recording(&cfg, false).map_err(|e| JsValue::from_str(&e.to_string()))?;
+    let sim =
+        Simulation::with_recording(&cfg, false).map_err(|e| JsValue::from_str(&e.to_string()))?;
     Ok(crate::report::metrics_json(&sim.run()))
 }
 
@@ -77,7 +78,11 @@ pub fn preset_config(name: &str) -> Result<String, JsValue> {
     let preset = match name {
         "comb" => Preset::Comb,
         "hexagon" => Preset::Hexagon,
-        other => return Err(JsValue::from_str(&format!("unknown preset {other:?}: use \"comb\" or \"hexagon\""))),
+        other => {
+            return Err(JsValue::from_str(&format!(
+                "unknown preset {other:?}: use \"comb\" or \"hexagon\""
+            )))
+        }
     };
     Ok(Config::preset(preset).to_json())
 }

@@ -13,7 +13,10 @@ use egui_kittest::Harness;
 fn harness() -> Harness<'static, AuvLabApp> {
     let mut h = Harness::builder()
         .with_size([1280.0, 800.0])
-        .build_ui_state(|ui, app: &mut AuvLabApp| app.frame_ui(ui), AuvLabApp::default());
+        .build_ui_state(
+            |ui, app: &mut AuvLabApp| app.frame_ui(ui),
+            AuvLabApp::default(),
+        );
     h.run_steps(3);
     h
 }
@@ -27,11 +30,16 @@ fn mad_x(app: &AuvLabApp, kind: ControllerKind) -> Option<f64> {
 fn moving_the_lambda_slider_changes_the_metrics() {
     let mut h = harness();
     let before = mad_x(h.state(), ControllerKind::Mfac).expect("a first run");
-    h.get_by_role_and_label(Role::Slider, "λ").set_value_accesskit(3.0);
+    h.get_by_role_and_label(Role::Slider, "λ")
+        .set_value_accesskit(3.0);
     h.run_steps(3);
     let app = h.state();
     assert_eq!(app.state.config.controllers.lambda, 3.0);
-    assert_eq!(app.state.scenario, Scenario::Custom, "editing a preset makes it Custom");
+    assert_eq!(
+        app.state.scenario,
+        Scenario::Custom,
+        "editing a preset makes it Custom"
+    );
     let after = mad_x(app, ControllerKind::Mfac).unwrap();
     assert_ne!(before, after, "metrics did not change");
 }
@@ -54,13 +62,26 @@ fn choosing_the_hexagon_preset_changes_the_reference_path() {
 #[test]
 fn switching_a_controller_off_removes_it_from_plots_and_table() {
     let mut h = harness();
-    assert!(h.query_all_by_label("MFAC").count() >= 2, "checkbox and table row");
+    assert!(
+        h.query_all_by_label("MFAC").count() >= 2,
+        "checkbox and table row"
+    );
     // The first "MFAC" checkbox is the controller toggle; the plot legend has one too.
-    h.query_all_by_role_and_label(Role::CheckBox, "MFAC").next().unwrap().click();
+    h.query_all_by_role_and_label(Role::CheckBox, "MFAC")
+        .next()
+        .unwrap()
+        .click();
     h.run_steps(3);
     let app = h.state();
     assert!(!app.state.config.controllers.enabled.mfac);
-    assert!(app.runner.view.as_ref().unwrap().result.lane(ControllerKind::Mfac).is_none());
+    assert!(app
+        .runner
+        .view
+        .as_ref()
+        .unwrap()
+        .result
+        .lane(ControllerKind::Mfac)
+        .is_none());
     // Only the checkbox still carries the name: no table row, no legend entry.
     assert_eq!(h.query_all_by_label("MFAC").count(), 1);
 }
@@ -74,10 +95,21 @@ fn an_invalid_waypoint_edit_shows_an_error_and_keeps_the_last_results() {
     h.get_by_value("70.0").set_value_accesskit(500.0);
     h.run_steps(3);
     // Shown inline under the table and in the "Not run" notice at the top.
-    assert_eq!(h.query_all_by_label_contains("later than waypoint 1").count(), 2);
+    assert_eq!(
+        h.query_all_by_label_contains("later than waypoint 1")
+            .count(),
+        2
+    );
     let app = h.state();
-    assert!(app.config_error.as_deref().unwrap_or("").contains("trajectory.waypoints[2].t"));
-    assert!(app.runner.view.is_some(), "the last good results stay on screen");
+    assert!(app
+        .config_error
+        .as_deref()
+        .unwrap_or("")
+        .contains("trajectory.waypoints[2].t"));
+    assert!(
+        app.runner.view.is_some(),
+        "the last good results stay on screen"
+    );
 }
 
 #[test]
@@ -87,7 +119,10 @@ fn space_toggles_playback() {
     h.key_press(egui::Key::Space);
     h.run_steps(1);
     assert!(h.state().runner.playing);
-    assert!(h.state().runner.cursor < 100.0, "play from the end restarts at 0");
+    assert!(
+        h.state().runner.cursor < 100.0,
+        "play from the end restarts at 0"
+    );
     h.key_press(egui::Key::Space);
     h.run_steps(1);
     assert!(!h.state().runner.playing);
@@ -105,4 +140,3 @@ fn snapshots_of_the_main_views() {
     h.run_steps(3);
     h.snapshot("outputs_hexagon");
 }
-

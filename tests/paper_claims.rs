@@ -55,11 +55,11 @@ fn mad_ordering_holds_on_average_around_table_2() {
                 n += 1.0;
             }
         }
-        for axis in 0..2 {
-            let [f, p, m] = [sums[0][axis] / n, sums[1][axis] / n, sums[2][axis] / n];
+        for (axis, name) in ["x", "y"].iter().enumerate() {
+            let [f, p, m] = sums.map(|s| s[axis] / n);
             assert!(
                 f < p && p < m,
-                "{preset:?} mean MAD[{axis}]: {f:.3} {p:.3} {m:.3}"
+                "{preset:?} mean MAD_{name}: {f:.3} {p:.3} {m:.3}"
             );
         }
     }

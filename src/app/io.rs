@@ -35,7 +35,10 @@ impl Inbox {
 
     /// Takes every queued event.
     pub fn drain(&self) -> Vec<IoEvent> {
-        self.0.lock().map(|mut q| std::mem::take(&mut *q)).unwrap_or_default()
+        self.0
+            .lock()
+            .map(|mut q| std::mem::take(&mut *q))
+            .unwrap_or_default()
     }
 }
 
@@ -44,7 +47,10 @@ const MAX_IMPORT_BYTES: usize = crate::core::config::MAX_CONFIG_BYTES;
 
 fn bytes_to_text(name: &str, bytes: Vec<u8>) -> Result<String, String> {
     if bytes.len() > MAX_IMPORT_BYTES {
-        return Err(format!("{name}: {} bytes is too large for a config", bytes.len()));
+        return Err(format!(
+            "{name}: {} bytes is too large for a config",
+            bytes.len()
+        ));
     }
     String::from_utf8(bytes).map_err(|_| format!("{name} is not a text (UTF-8) file"))
 }
@@ -70,7 +76,9 @@ pub fn import_dialog(ctx: &egui::Context, inbox: &Inbox) {
 
 /// Offers `bytes` for saving as `file_name` (a save dialog natively, a download on the web).
 pub fn save_dialog(ctx: &egui::Context, inbox: &Inbox, file_name: &str, bytes: Vec<u8>) {
-    let dialog = rfd::AsyncFileDialog::new().set_file_name(file_name).set_title("Save");
+    let dialog = rfd::AsyncFileDialog::new()
+        .set_file_name(file_name)
+        .set_title("Save");
     let (ctx, inbox, name) = (ctx.clone(), inbox.clone(), file_name.to_string());
     spawn(async move {
         let Some(handle) = dialog.save_file().await else {
@@ -89,10 +97,10 @@ pub fn save_dialog(ctx: &egui::Context, inbox: &Inbox, file_name: &str, bytes: V
 pub fn handle_drops(ctx: &egui::Context, inbox: &Inbox) {
     let dropped = ctx.input(|i| i.raw.dropped_files.clone());
     for f in dropped {
-        let name = f
-            .path()
-            .file_name()
-            .map_or_else(|| "dropped file".to_string(), |n| n.to_string_lossy().into_owned());
+        let name = f.path().file_name().map_or_else(
+            || "dropped file".to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
         #[cfg(not(target_arch = "wasm32"))]
         {
             let e = match f.bytes().and_then(|b| bytes_to_text(&name, b)) {

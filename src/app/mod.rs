@@ -38,7 +38,14 @@ pub enum Tab {
 }
 
 impl Tab {
-    const ALL: [Tab; 6] = [Tab::Paths, Tab::Outputs, Tab::Velocities, Tab::Inputs, Tab::Errors, Tab::Pjm];
+    const ALL: [Tab; 6] = [
+        Tab::Paths,
+        Tab::Outputs,
+        Tab::Velocities,
+        Tab::Inputs,
+        Tab::Errors,
+        Tab::Pjm,
+    ];
 
     fn label(self) -> &'static str {
         match self {
@@ -114,7 +121,10 @@ impl AuvLabApp {
                     });
                 }
                 Ok(None) => {}
-                Err(msg) => notices.push(Notice { text: msg, error: true }),
+                Err(msg) => notices.push(Notice {
+                    text: msg,
+                    error: true,
+                }),
             }
         }
         Self::from_state(state, notices)
@@ -139,7 +149,10 @@ impl AuvLabApp {
     }
 
     fn notify(&mut self, text: impl Into<String>, error: bool) {
-        self.notices.push(Notice { text: text.into(), error });
+        self.notices.push(Notice {
+            text: text.into(),
+            error,
+        });
         if self.notices.len() > 5 {
             self.notices.remove(0);
         }
@@ -216,7 +229,8 @@ impl AuvLabApp {
         if ctx.memory(|m| m.focused().is_some()) {
             return;
         }
-        let (space, r) = ctx.input(|i| (i.key_pressed(egui::Key::Space), i.key_pressed(egui::Key::R)));
+        let (space, r) =
+            ctx.input(|i| (i.key_pressed(egui::Key::Space), i.key_pressed(egui::Key::R)));
         if space {
             if self.runner.playing {
                 self.runner.playing = false;
@@ -297,18 +311,30 @@ impl AuvLabApp {
     fn playback_ui(&mut self, ui: &mut Ui) {
         ui.horizontal(|ui| {
             let r = &mut self.runner;
-            if ui.button("Restart").on_hover_text("Back to t = 0 and play (R)").clicked() {
+            if ui
+                .button("Restart")
+                .on_hover_text("Back to t = 0 and play (R)")
+                .clicked()
+            {
                 r.restart();
             }
             let play = if r.playing { "Pause" } else { "Play" };
-            if ui.button(play).on_hover_text("Play / pause (space)").clicked() {
+            if ui
+                .button(play)
+                .on_hover_text("Play / pause (space)")
+                .clicked()
+            {
                 if r.playing {
                     r.playing = false;
                 } else {
                     r.play();
                 }
             }
-            if ui.button("Step").on_hover_text("One sample forward").clicked() {
+            if ui
+                .button("Step")
+                .on_hover_text("One sample forward")
+                .clicked()
+            {
                 r.step_once();
             }
             egui::ComboBox::from_id_salt("speed")
@@ -326,18 +352,28 @@ impl AuvLabApp {
             let slider = egui::Slider::new(&mut t, 0.0..=duration)
                 .text("time (s)")
                 .fixed_decimals(1);
-            if ui.add_sized([ui.available_width().min(500.0).max(150.0), 18.0], slider).changed() {
+            if ui
+                .add_sized([ui.available_width().clamp(150.0, 500.0), 18.0], slider)
+                .changed()
+            {
                 r.cursor = t;
                 r.playing = false;
             }
             if let Some(p) = r.progress() {
-                ui.add(egui::ProgressBar::new(p).desired_width(120.0).text("simulating…"));
+                ui.add(
+                    egui::ProgressBar::new(p)
+                        .desired_width(120.0)
+                        .text("simulating…"),
+                );
             }
             if let Some(v) = &r.view {
                 for l in &v.result.lanes {
                     if let Some(d) = &l.diverged {
-                        ui.label(style::error_text(ui, format!("{} diverged at {:.1} s", l.controller, d.time)))
-                            .on_hover_text(d.to_string());
+                        ui.label(style::error_text(
+                            ui,
+                            format!("{} diverged at {:.1} s", l.controller, d.time),
+                        ))
+                        .on_hover_text(d.to_string());
                     }
                 }
             }
@@ -345,24 +381,35 @@ impl AuvLabApp {
     }
 
     fn left_panel_ui(&mut self, ui: &mut Ui) {
-        egui::ScrollArea::vertical().id_salt("params").show(ui, |ui| {
-            if let Some(err) = &self.config_error {
-                ui.label(style::error_text(ui, format!("Not run – {err}")));
-                ui.separator();
-            }
-            ui.heading("Controllers");
-            ui.small("One plant, one guidance law, one parameter set; only the method differs.");
-            let mut changed = panels::controls::controllers_ui(ui, &mut self.state.config);
-            egui::CollapsingHeader::new(format!("Trajectory ({} waypoints)", self.state.config.trajectory.waypoints.len()))
+        egui::ScrollArea::vertical()
+            .id_salt("params")
+            .show(ui, |ui| {
+                if let Some(err) = &self.config_error {
+                    ui.label(style::error_text(ui, format!("Not run – {err}")));
+                    ui.separator();
+                }
+                ui.heading("Controllers");
+                ui.small(
+                    "One plant, one guidance law, one parameter set; only the method differs.",
+                );
+                let mut changed = panels::controls::controllers_ui(ui, &mut self.state.config);
+                egui::CollapsingHeader::new(format!(
+                    "Trajectory ({} waypoints)",
+                    self.state.config.trajectory.waypoints.len()
+                ))
                 .default_open(false)
                 .show(ui, |ui| {
-                    changed |= waypoint_table_ui(ui, &mut self.state.config.trajectory, &mut self.editor.selected);
+                    changed |= waypoint_table_ui(
+                        ui,
+                        &mut self.state.config.trajectory,
+                        &mut self.editor.selected,
+                    );
                 });
-            changed |= panels::controls::parameters_ui(ui, &mut self.state.config);
-            if changed {
-                self.config_edited();
-            }
-        });
+                changed |= panels::controls::parameters_ui(ui, &mut self.state.config);
+                if changed {
+                    self.config_edited();
+                }
+            });
     }
 
     fn central_ui(&mut self, ui: &mut Ui) {
@@ -376,10 +423,13 @@ impl AuvLabApp {
         let cursor = self.runner.cursor;
         if self.tab == Tab::Paths {
             let show = self.state.show_vehicles;
-            if self
-                .editor
-                .ui(ui, &mut self.state.config.trajectory, view.as_deref(), cursor, show)
-            {
+            if self.editor.ui(
+                ui,
+                &mut self.state.config.trajectory,
+                view.as_deref(),
+                cursor,
+                show,
+            ) {
                 self.config_edited();
             }
             return;

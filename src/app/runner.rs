@@ -97,7 +97,11 @@ impl Runner {
             duration,
             sample_time,
         }));
-        self.cursor = if at_end { duration } else { self.cursor.min(duration) };
+        self.cursor = if at_end {
+            duration
+        } else {
+            self.cursor.min(duration)
+        };
         self.generation += 1;
         true
     }

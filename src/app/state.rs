@@ -64,7 +64,13 @@ pub enum Speed {
 
 impl Speed {
     /// All speeds, slowest first.
-    pub const ALL: [Speed; 5] = [Speed::X1, Speed::X10, Speed::X30, Speed::X100, Speed::Instant];
+    pub const ALL: [Speed; 5] = [
+        Speed::X1,
+        Speed::X10,
+        Speed::X30,
+        Speed::X100,
+        Speed::Instant,
+    ];
 
     /// Simulated seconds per real second (infinite for instant).
     pub fn factor(self) -> f64 {
@@ -123,7 +129,8 @@ impl Persisted {
         if text.len() > 4 * MAX_CONFIG_BYTES {
             return Err("the saved state is too large".into());
         }
-        let p: Persisted = serde_json::from_str(text).map_err(|e| format!("the saved state could not be read ({e})"))?;
+        let p: Persisted = serde_json::from_str(text)
+            .map_err(|e| format!("the saved state could not be read ({e})"))?;
         p.config
             .validate()
             .map_err(|e| format!("the saved config is not valid any more ({e})"))?;
@@ -164,7 +171,8 @@ pub fn config_from_hash(hash: &str) -> Result<Option<Config>, String> {
     let bytes = base64::engine::general_purpose::URL_SAFE_NO_PAD
         .decode(payload.trim_end_matches('='))
         .map_err(|e| format!("the link is damaged (not base64: {e})"))?;
-    let text = String::from_utf8(bytes).map_err(|_| "the link is damaged (not UTF-8 text)".to_string())?;
+    let text =
+        String::from_utf8(bytes).map_err(|_| "the link is damaged (not UTF-8 text)".to_string())?;
     Config::from_json(&text)
         .map(Some)
         .map_err(|e| format!("the link's config was refused: {e}"))
@@ -181,12 +189,17 @@ mod tests {
         let hash = config_to_hash(&cfg);
         assert_eq!(config_from_hash(&hash).unwrap(), Some(cfg));
         assert_eq!(config_from_hash("#other").unwrap(), None);
-        assert!(config_from_hash("#cfg=!!!").unwrap_err().contains("damaged"));
+        assert!(config_from_hash("#cfg=!!!")
+            .unwrap_err()
+            .contains("damaged"));
         let bad = format!(
             "{HASH_PREFIX}{}",
-            base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(r#"{"controllers":{"zeta":9}}"#)
+            base64::engine::general_purpose::URL_SAFE_NO_PAD
+                .encode(r#"{"controllers":{"zeta":9}}"#)
         );
-        assert!(config_from_hash(&bad).unwrap_err().contains("controllers.zeta"));
+        assert!(config_from_hash(&bad)
+            .unwrap_err()
+            .contains("controllers.zeta"));
         let huge = format!("{HASH_PREFIX}{}", "A".repeat(MAX_HASH_BYTES));
         assert!(config_from_hash(&huge).unwrap_err().contains("at most"));
     }

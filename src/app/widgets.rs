@@ -65,7 +65,12 @@ impl<'a> Param<'a> {
             .logarithmic(self.log)
             .show_value(false)
             .clamping(egui::SliderClamping::Never);
-        if ui.add(slider).labelled_by(label.id).on_hover_text(self.help).changed() {
+        if ui
+            .add(slider)
+            .labelled_by(label.id)
+            .on_hover_text(self.help)
+            .changed()
+        {
             changed = true;
         }
         let speed = ((*self.slider.end() - *self.slider.start()) / 300.0).max(1e-6);
@@ -73,8 +78,17 @@ impl<'a> Param<'a> {
             .range(self.hard.clone())
             .speed(speed)
             .max_decimals(self.decimals.max(1))
-            .suffix(if self.unit.is_empty() { String::new() } else { format!(" {}", self.unit) });
-        if ui.add(drag).labelled_by(label.id).on_hover_text(self.help).changed() {
+            .suffix(if self.unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {}", self.unit)
+            });
+        if ui
+            .add(drag)
+            .labelled_by(label.id)
+            .on_hover_text(self.help)
+            .changed()
+        {
             changed = true;
         }
         ui.end_row();
@@ -87,7 +101,13 @@ impl<'a> Param<'a> {
 }
 
 /// An integer parameter row (label, slider, exact entry). Returns true when it changed.
-pub fn int_param(ui: &mut Ui, label: &str, help: &str, value: &mut usize, range: RangeInclusive<usize>) -> bool {
+pub fn int_param(
+    ui: &mut Ui,
+    label: &str,
+    help: &str,
+    value: &mut usize,
+    range: RangeInclusive<usize>,
+) -> bool {
     let label = ui.label(label).on_hover_text(help);
     let mut v = *value;
     let mut changed = ui
@@ -96,7 +116,11 @@ pub fn int_param(ui: &mut Ui, label: &str, help: &str, value: &mut usize, range:
         .on_hover_text(help)
         .changed();
     changed |= ui
-        .add(egui::DragValue::new(&mut v).range(range.clone()).speed(0.05))
+        .add(
+            egui::DragValue::new(&mut v)
+                .range(range.clone())
+                .speed(0.05),
+        )
         .labelled_by(label.id)
         .on_hover_text(help)
         .changed();

@@ -344,7 +344,6 @@ pub const AUV_RULES: usize = 8;
 struct AuvRule {
     phi: Mat3,
     gamma: Mat3,
-    gamma_minv: Mat3,
     l_nu: Mat3,
     l_b: Mat3,
     /// Fuzzy set (0 = low, 1 = high) of each premise variable.
@@ -378,6 +377,7 @@ pub struct AuvObserver {
     n_in: usize,
     /// Commanded inputs τ_cmd(s) at index s mod len.
     commands: Vec<Vec3>,
+    minv: Mat3,
     nu_prior: Vec3,
     b_prior: Vec3,
     last: AuvEstimate,
@@ -399,7 +399,6 @@ impl AuvObserver {
         let mut rules = [AuvRule {
             phi: Mat3::identity(),
             gamma: Mat3::identity(),
-            gamma_minv: Mat3::identity(),
             l_nu: Mat3::zeros(),
             l_b: Mat3::zeros(),
             sets: [0; 3],
@@ -419,7 +418,6 @@ impl AuvObserver {
             *rule = AuvRule {
                 phi,
                 gamma,
-                gamma_minv: gamma * minv,
                 l_nu: Mat3::identity() - phi_inv * (p * p),
                 l_b: gamma_inv * ((1.0 - p) * (1.0 - p)),
                 sets,
@@ -445,6 +443,7 @@ impl AuvObserver {
             n_meas,
             n_in,
             commands: vec![Vec3::zeros(); n_meas + n_in + 2],
+            minv,
             nu_prior: Vec3::zeros(),
             b_prior: Vec3::zeros(),
             last: AuvEstimate::default(),
@@ -524,16 +523,16 @@ impl AuvObserver {
         let weights = ln_w;
         let mut phi = Mat3::zeros();
         let mut gamma = Mat3::zeros();
-        let mut gamma_minv = Mat3::zeros();
         let mut l_nu = Mat3::zeros();
         let mut l_b = Mat3::zeros();
         for (r, h) in self.rules.iter().zip(&weights) {
             phi += r.phi * *h;
             gamma += r.gamma * *h;
-            gamma_minv += r.gamma_minv * *h;
             l_nu += r.l_nu * *h;
             l_b += r.l_b * *h;
         }
+        // B = M⁻¹ is common to all rules, so Σ h_i Γ_i M⁻¹ = (Σ h_i Γ_i) M⁻¹.
+        let gamma_minv = gamma * self.minv;
         // Measurement correction of the delayed estimate (eq 26, filter form).
         let innovation = y - self.nu_prior;
         let nu_corr = self.nu_prior + l_nu * innovation;
@@ -544,13 +543,21 @@ impl AuvObserver {
         let mut nu = nu_corr;
         let mut eta = measured.eta;
         let drift = gamma * b;
+        // sin/cos of the mid-step heading, carried along by small rotations.
+        let (mut mid, mut sn, mut cs) = (eta.z, 0.0, 0.0);
         for s in 0..steps {
             let next = phi * nu + drift + gamma_minv * self.applied(j + s as isize);
             if s == 0 {
                 self.nu_prior = next;
             }
             let psi_next = eta.z + 0.5 * self.ts * (nu.z + next.z);
-            let (sn, cs) = math::sin_cos(0.5 * (eta.z + psi_next));
+            let new_mid = 0.5 * (eta.z + psi_next);
+            (sn, cs) = if s == 0 {
+                math::sin_cos(new_mid)
+            } else {
+                math::rotate_sin_cos(sn, cs, new_mid - mid)
+            };
+            mid = new_mid;
             let (um, vm) = (0.5 * (nu.x + next.x), 0.5 * (nu.y + next.y));
             eta.x += self.ts * (cs * um - sn * vm);
             eta.y += self.ts * (sn * um + cs * vm);

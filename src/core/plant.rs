@@ -232,8 +232,21 @@ impl Plant {
         vc: &Vec2,
         vc_rate: &Vec2,
     ) -> (Vec3, Vec3) {
-        let p = &self.params;
         let (sn, cs) = math::sin_cos(s.eta.z);
+        self.derivative_at(s, sn, cs, tau, vc, vc_rate)
+    }
+
+    /// [`Plant::derivative`] with sin ψ and cos ψ supplied by the caller.
+    fn derivative_at(
+        &self,
+        s: &PlantState,
+        sn: f64,
+        cs: f64,
+        tau: &Vec3,
+        vc: &Vec2,
+        vc_rate: &Vec2,
+    ) -> (Vec3, Vec3) {
+        let p = &self.params;
         let (u, v, r) = (s.nu.x, s.nu.y, s.nu.z);
         // Current in the body frame, ν_c = Rᵀ(ψ) V_c, and its body-frame rate.
         let uc = cs * vc.x + sn * vc.y;
@@ -261,6 +274,10 @@ impl Plant {
     /// substep is at most half the fastest damping time constant M_ii / D_ii(ν_r).
     pub fn substeps(&self, s: &PlantState, vc: &Vec2, h: f64) -> usize {
         let (sn, cs) = math::sin_cos(s.eta.z);
+        self.substeps_at(s, sn, cs, vc, h)
+    }
+
+    fn substeps_at(&self, s: &PlantState, sn: f64, cs: f64, vc: &Vec2, h: f64) -> usize {
         let nu_r = Vec3::new(
             s.nu.x - (cs * vc.x + sn * vc.y),
             s.nu.y - (-sn * vc.x + cs * vc.y),
@@ -286,12 +303,12 @@ impl Plant {
     /// over the interval as `current` says. Classic RK4 with the substep count of
     /// [`Plant::substeps`], chosen from the state at the start of the sample.
     pub fn step(&self, s: &PlantState, tau: &Vec3, current: &CurrentSample, h: f64) -> PlantState {
-        let n = self.substeps(s, &current.velocity, h);
+        let (sn, cs) = math::sin_cos(s.eta.z);
+        let n = self.substeps_at(s, sn, cs, &current.velocity, h);
         let dt = h / n as f64;
-        let mut x = *s;
-        for i in 0..n {
-            let t0 = i as f64 * dt;
-            x = self.rk4(&x, tau, current, t0, dt);
+        let mut x = self.rk4_at(s, sn, cs, tau, current, 0.0, dt);
+        for i in 1..n {
+            x = self.rk4(&x, tau, current, i as f64 * dt, dt);
         }
         x
     }
@@ -305,13 +322,34 @@ impl Plant {
         t0: f64,
         dt: f64,
     ) -> PlantState {
+        let (s0, c0) = math::sin_cos(s.eta.z);
+        self.rk4_at(s, s0, c0, tau, current, t0, dt)
+    }
+
+    /// [`Plant::rk4`] with sin ψ and cos ψ of the start state supplied.
+    #[allow(clippy::too_many_arguments)]
+    fn rk4_at(
+        &self,
+        s: &PlantState,
+        s0: f64,
+        c0: f64,
+        tau: &Vec3,
+        current: &CurrentSample,
+        t0: f64,
+        dt: f64,
+    ) -> PlantState {
         let vc_at = |t: f64| current.velocity + current.rate * t;
-        let f = |x: &PlantState, t: f64| self.derivative(x, tau, &vc_at(t), &current.rate);
+        // The stage headings differ from ψ by small angles: rotate sin/cos instead of
+        // evaluating them four times (exact to round-off, see `math::sin_cos_small`).
+        let f = |x: &PlantState, t: f64| {
+            let (sn, cs) = math::rotate_sin_cos(s0, c0, x.eta.z - s.eta.z);
+            self.derivative_at(x, sn, cs, tau, &vc_at(t), &current.rate)
+        };
         let add = |x: &PlantState, k: &(Vec3, Vec3), a: f64| PlantState {
             eta: x.eta + k.0 * a,
             nu: x.nu + k.1 * a,
         };
-        let k1 = f(s, t0);
+        let k1 = self.derivative_at(s, s0, c0, tau, &vc_at(t0), &current.rate);
         let k2 = f(&add(s, &k1, dt / 2.0), t0 + dt / 2.0);
         let k3 = f(&add(s, &k2, dt / 2.0), t0 + dt / 2.0);
         let k4 = f(&add(s, &k3, dt), t0 + dt);

@@ -106,6 +106,9 @@ impl Series {
 }
 
 /// The controller of one lane.
+// One per lane, three per simulation: the size difference of the variants costs nothing, and
+// keeping them inline avoids a pointer chase every step.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug)]
 pub enum LaneController {
     /// MFAC (eq 34).
@@ -221,7 +224,8 @@ pub struct Simulation {
     preview: Vec<Reference>,
     tau_scale: Vec3,
     tau_max: Vec3,
-    nu_scale: Vec3,
+    inv_nu_scale: Vec3,
+    inv_tau_max: Vec3,
     horizon: usize,
     observer_offset: usize,
     record: bool,
@@ -300,7 +304,8 @@ impl Simulation {
             preview: vec![Reference::default(); horizon + n_in + 1],
             tau_scale,
             tau_max,
-            nu_scale: cfg.nu_scale(),
+            inv_nu_scale: cfg.nu_scale().map(|v| 1.0 / v),
+            inv_tau_max: tau_max.map(|v| 1.0 / v),
             horizon,
             observer_offset: n_in,
             record,
@@ -388,21 +393,30 @@ impl Simulation {
                 LaneController::Mfapc(_) => self.horizon,
             };
             guidance.update_drift(&mut lane.drift, &vel, ts);
-            let mut first = Default::default();
-            for i in 1..=horizon {
-                let g = guidance.velocity_reference(
-                    &pose,
-                    &vel,
-                    lane.drift,
-                    &now,
-                    &self.preview[offset + i],
-                );
-                if i == 1 {
-                    first = g;
-                }
-                lane.refs[i - 1] = g.nu_d.component_div(&self.nu_scale);
+            // The preview's feed-forward velocity is piecewise constant (one value per leg), so
+            // consecutive horizon steps mostly give the same reference: reuse it exactly.
+            let first = guidance.velocity_reference(
+                &pose,
+                &vel,
+                lane.drift,
+                &now,
+                &self.preview[offset + 1],
+            );
+            lane.refs[0] = first.nu_d.component_mul(&self.inv_nu_scale);
+            for i in 2..=horizon {
+                let ahead = &self.preview[offset + i];
+                lane.refs[i - 1] = if ahead.velocity == self.preview[offset + i - 1].velocity
+                    && ahead.heading == self.preview[offset + i - 1].heading
+                {
+                    lane.refs[i - 2]
+                } else {
+                    guidance
+                        .velocity_reference(&pose, &vel, lane.drift, &now, ahead)
+                        .nu_d
+                        .component_mul(&self.inv_nu_scale)
+                };
             }
-            let x = vel.component_div(&self.nu_scale);
+            let x = vel.component_mul(&self.inv_nu_scale);
             let (u_n, phi, phi_pred, f_d, resets) = match &mut lane.controller {
                 LaneController::Mfac(c) => {
                     let u = c.step(&x, &lane.refs[0]);
@@ -439,7 +453,7 @@ impl Simulation {
                 &eta,
                 &reference.position,
                 reference.heading,
-                &tau_cmd.component_div(&self.tau_max),
+                &tau_cmd.component_mul(&self.inv_tau_max),
                 &self.path,
             );
             if self.record {
@@ -644,7 +658,8 @@ fn check_divergence(
             bound: format!("≤ {MAX_TRACKING_ERROR} m"),
         });
     }
-    if tau.iter().chain(phi.iter()).any(|v| !v.is_finite()) {
+    let finite = tau.iter().all(|v| v.is_finite()) && phi.iter().all(|v| v.is_finite());
+    if !finite {
         return Some(Divergence {
             time: t,
             quantity: "control input or PJM".to_string(),

@@ -48,20 +48,36 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             changed |= grid(ui, "table2", |ui| {
                 let p = &mut cfg.controllers;
                 let mut c = false;
-                c |= Param::new("λ", "Weight on input changes, eqs 21–23 and 34 (Table 2: 0.56).", 0.01..=10.0)
-                    .log()
-                    .hard(1e-6..=1e6)
-                    .ui(ui, &mut p.lambda);
-                c |= Param::new("μ", "Penalty of the PJM estimator, eqs 16–17 (Table 2: 1).", 0.01..=100.0)
-                    .log()
-                    .hard(1e-6..=1e6)
-                    .ui(ui, &mut p.mu);
-                c |= Param::new("ζ", "Step of the PJM estimator, eq 17, in (0, 2] (Table 2: 0.8).", 0.01..=2.0)
-                    .hard(1e-6..=2.0)
-                    .ui(ui, &mut p.zeta);
-                c |= Param::new("ρ", "Step factor of the control laws, eqs 24 and 34, in (0, 1] (Table 2: 1).", 0.01..=1.0)
-                    .hard(1e-6..=1.0)
-                    .ui(ui, &mut p.rho);
+                c |= Param::new(
+                    "λ",
+                    "Weight on input changes, eqs 21–23 and 34 (Table 2: 0.56).",
+                    0.01..=10.0,
+                )
+                .log()
+                .hard(1e-6..=1e6)
+                .ui(ui, &mut p.lambda);
+                c |= Param::new(
+                    "μ",
+                    "Penalty of the PJM estimator, eqs 16–17 (Table 2: 1).",
+                    0.01..=100.0,
+                )
+                .log()
+                .hard(1e-6..=1e6)
+                .ui(ui, &mut p.mu);
+                c |= Param::new(
+                    "ζ",
+                    "Step of the PJM estimator, eq 17, in (0, 2] (Table 2: 0.8).",
+                    0.01..=2.0,
+                )
+                .hard(1e-6..=2.0)
+                .ui(ui, &mut p.zeta);
+                c |= Param::new(
+                    "ρ",
+                    "Step factor of the control laws, eqs 24 and 34, in (0, 1] (Table 2: 1).",
+                    0.01..=1.0,
+                )
+                .hard(1e-6..=1.0)
+                .ui(ui, &mut p.rho);
                 c
             });
         });
@@ -121,25 +137,37 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
         let p = &mut cfg.controllers;
         changed |= grid(ui, "reset", |ui| {
             let mut c = false;
-            c |= Param::new("β₁", "Lower bound on |φ_ii|; below it the element is reset to φ_ii(1).", 0.001..=1.0)
-                .log()
-                .hard(1e-9..=1e3)
-                .decimals(4)
-                .ui(ui, &mut p.reset.beta1);
+            c |= Param::new(
+                "β₁",
+                "Lower bound on |φ_ii|; below it the element is reset to φ_ii(1).",
+                0.001..=1.0,
+            )
+            .log()
+            .hard(1e-9..=1e3)
+            .decimals(4)
+            .ui(ui, &mut p.reset.beta1);
             c |= Param::new("α", "|φ_ii| ≥ αβ₁ also resets (α ≥ 1).", 1.0..=1000.0)
                 .log()
                 .hard(1.0..=1e6)
                 .ui(ui, &mut p.reset.alpha);
-            c |= Param::new("β₂", "|φ_ij| ≥ β₂ (i ≠ j) resets the off-diagonal element.", 0.01..=5.0)
-                .log()
-                .hard(1e-9..=1e3)
-                .ui(ui, &mut p.reset.beta2);
+            c |= Param::new(
+                "β₂",
+                "|φ_ij| ≥ β₂ (i ≠ j) resets the off-diagonal element.",
+                0.01..=5.0,
+            )
+            .log()
+            .hard(1e-9..=1e3)
+            .ui(ui, &mut p.reset.beta2);
             for i in 0..3 {
                 let label = ["φ₁₁(1)", "φ₂₂(1)", "φ₃₃(1)"][i];
-                c |= Param::new(label, "Initial PJM diagonal Φ̂(1) (normalised units), also the reset target.", 0.01..=3.0)
-                    .log()
-                    .hard(1e-9..=1e3)
-                    .ui(ui, &mut p.phi_init[i][i]);
+                c |= Param::new(
+                    label,
+                    "Initial PJM diagonal Φ̂(1) (normalised units), also the reset target.",
+                    0.01..=3.0,
+                )
+                .log()
+                .hard(1e-9..=1e3)
+                .ui(ui, &mut p.phi_init[i][i]);
             }
             c
         });
@@ -255,16 +283,24 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
         let g = &mut cfg.guidance;
         changed |= grid(ui, "guidance", |ui| {
             let mut c = false;
-            c |= Param::new("K_p", "Position gain of the guidance law: 1 m of error asks for K_p m/s more.", 0.01..=1.0)
-                .log()
-                .unit("1/s")
-                .hard(1e-4..=10.0)
-                .ui(ui, &mut g.position_gain);
-            c |= Param::new("K_ψ", "Heading gain: yaw-rate reference per radian of heading error.", 0.05..=5.0)
-                .log()
-                .unit("1/s")
-                .hard(1e-4..=20.0)
-                .ui(ui, &mut g.heading_gain);
+            c |= Param::new(
+                "K_p",
+                "Position gain of the guidance law: 1 m of error asks for K_p m/s more.",
+                0.01..=1.0,
+            )
+            .log()
+            .unit("1/s")
+            .hard(1e-4..=10.0)
+            .ui(ui, &mut g.position_gain);
+            c |= Param::new(
+                "K_ψ",
+                "Heading gain: yaw-rate reference per radian of heading error.",
+                0.05..=5.0,
+            )
+            .log()
+            .unit("1/s")
+            .hard(1e-4..=20.0)
+            .ui(ui, &mut g.heading_gain);
             c |= Param::new("U_max", "Largest commanded speed over ground.", 0.1..=2.0)
                 .unit("m/s")
                 .hard(0.01..=5.0)
@@ -274,16 +310,24 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                 .hard(0.01..=180.0)
                 .decimals(1)
                 .ui(ui, &mut g.max_yaw_rate_deg_s);
-            c |= Param::new("Δv_max", "Largest sway-speed change the reference asks for.", 0.005..=0.5)
-                .log()
-                .unit("m/s")
-                .hard(1e-4..=5.0)
-                .ui(ui, &mut g.max_sway_change);
-            c |= Param::new("T_β", "Filter time of the drift angle the heading compensates (0 = off).", 0.0..=60.0)
-                .unit("s")
-                .hard(0.0..=1e4)
-                .decimals(1)
-                .ui(ui, &mut g.drift_time_constant_s);
+            c |= Param::new(
+                "Δv_max",
+                "Largest sway-speed change the reference asks for.",
+                0.005..=0.5,
+            )
+            .log()
+            .unit("m/s")
+            .hard(1e-4..=5.0)
+            .ui(ui, &mut g.max_sway_change);
+            c |= Param::new(
+                "T_β",
+                "Filter time of the drift angle the heading compensates (0 = off).",
+                0.0..=60.0,
+            )
+            .unit("s")
+            .hard(0.0..=1e4)
+            .decimals(1)
+            .ui(ui, &mut g.drift_time_constant_s);
             c
         });
     });

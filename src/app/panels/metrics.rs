@@ -11,7 +11,14 @@ use crate::report::{paper_row, table_values};
 
 /// Draws the table for `view`; `paper` is the preset whose Table 3/4 values to show.
 pub fn metrics_ui(ui: &mut Ui, view: &RunView, paper: Option<Preset>) {
-    let heads = ["STD_x m", "MAD_x m", "STD_y m", "MAD_y m", "STD_ψ °", "MAD_ψ °"];
+    let heads = [
+        "STD_x m",
+        "MAD_x m",
+        "STD_y m",
+        "MAD_y m",
+        "STD_ψ °",
+        "MAD_ψ °",
+    ];
     egui::ScrollArea::horizontal().id_salt("metrics_scroll").show(ui, |ui| {
         egui::Grid::new("metrics")
             .striped(true)

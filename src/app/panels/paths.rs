@@ -38,7 +38,14 @@ fn vehicle_outline(x: f64, y: f64, psi: f64, length: f64) -> Vec<[f64; 2]> {
 
 impl PathEditor {
     /// Draws the view; returns true when the trajectory was edited.
-    pub fn ui(&mut self, ui: &mut Ui, traj: &mut Trajectory, view: Option<&RunView>, cursor: f64, show_vehicles: bool) -> bool {
+    pub fn ui(
+        &mut self,
+        ui: &mut Ui,
+        traj: &mut Trajectory,
+        view: Option<&RunView>,
+        cursor: f64,
+        show_vehicles: bool,
+    ) -> bool {
         let mut changed = false;
         ui.horizontal(|ui| {
             ui.toggle_value(&mut self.editing, "Edit trajectory")
@@ -56,7 +63,9 @@ impl PathEditor {
         });
         if self.editing {
             if let Some(i) = self.selected {
-                let del = ui.input(|inp| inp.key_pressed(egui::Key::Delete) || inp.key_pressed(egui::Key::Backspace));
+                let del = ui.input(|inp| {
+                    inp.key_pressed(egui::Key::Delete) || inp.key_pressed(egui::Key::Backspace)
+                });
                 if del && ui.memory(|m| m.focused().is_none()) {
                     changed |= self.delete(traj, i);
                 }
@@ -74,11 +83,18 @@ impl PathEditor {
                 let s = &l.series;
                 let n = (last + 1).min(s.len());
                 let stride = (n / 4000).max(1);
-                let mut pts: Vec<[f64; 2]> = s.eta[..n].iter().step_by(stride).map(|e| [e[0], e[1]]).collect();
+                let mut pts: Vec<[f64; 2]> = s.eta[..n]
+                    .iter()
+                    .step_by(stride)
+                    .map(|e| [e[0], e[1]])
+                    .collect();
                 if let Some(e) = s.eta[..n].last() {
                     pts.push([e[0], e[1]]);
                     if show_vehicles {
-                        poses.push((style::controller_color(l.controller), vehicle_outline(e[0], e[1], e[2], 2.5)));
+                        poses.push((
+                            style::controller_color(l.controller),
+                            vehicle_outline(e[0], e[1], e[2], 2.5),
+                        ));
                     }
                 }
                 let name = match &l.diverged {
@@ -102,19 +118,38 @@ impl PathEditor {
                         .style(LineStyle::dashed_loose())
                         .allow_band(false),
                 );
-                plot_ui.points(Points::new("waypoints", wp.clone()).color(refc).radius(3.5).shape(MarkerShape::Circle));
+                plot_ui.points(
+                    Points::new("waypoints", wp.clone())
+                        .color(refc)
+                        .radius(3.5)
+                        .shape(MarkerShape::Circle),
+                );
                 if let Some(i) = selected {
                     if let Some(p) = wp.get(i) {
-                        plot_ui.points(Points::new("selected", vec![*p]).color(Color32::YELLOW).radius(7.0).filled(false));
+                        plot_ui.points(
+                            Points::new("selected", vec![*p])
+                                .color(Color32::YELLOW)
+                                .radius(7.0)
+                                .filled(false),
+                        );
                     }
                 }
                 for (name, color, pts) in lines {
-                    plot_ui.line(Line::new(name, pts).color(color).width(1.5).allow_band(false));
+                    plot_ui.line(
+                        Line::new(name, pts)
+                            .color(color)
+                            .width(1.5)
+                            .allow_band(false),
+                    );
                 }
                 for (color, outline) in poses {
-                    plot_ui.polygon(Polygon::new("", outline).fill_color(color).stroke(egui::Stroke::new(1.0, color)));
+                    plot_ui.polygon(
+                        Polygon::new("", outline)
+                            .fill_color(color)
+                            .stroke(egui::Stroke::new(1.0, color)),
+                    );
                 }
-                (plot_ui.pointer_coordinate(), plot_ui.transform().clone())
+                (plot_ui.pointer_coordinate(), *plot_ui.transform())
             });
         let (pointer, transform) = resp.inner;
         if editing {
@@ -123,11 +158,22 @@ impl PathEditor {
         changed
     }
 
-    fn nearest(traj: &Trajectory, transform: &egui_plot::PlotTransform, screen: egui::Pos2) -> Option<usize> {
+    fn nearest(
+        traj: &Trajectory,
+        transform: &egui_plot::PlotTransform,
+        screen: egui::Pos2,
+    ) -> Option<usize> {
         traj.waypoints
             .iter()
             .enumerate()
-            .map(|(i, w)| (i, transform.position_from_point(&PlotPoint::new(w.x, w.y)).distance(screen)))
+            .map(|(i, w)| {
+                (
+                    i,
+                    transform
+                        .position_from_point(&PlotPoint::new(w.x, w.y))
+                        .distance(screen),
+                )
+            })
             .filter(|(_, d)| *d <= PICK_RADIUS)
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(i, _)| i)
@@ -225,34 +271,61 @@ pub fn waypoint_table_ui(ui: &mut Ui, traj: &mut Trajectory, selected: &mut Opti
         .id_salt("waypoints")
         .max_height(220.0)
         .show(ui, |ui| {
-            egui::Grid::new("waypoint_table").striped(true).num_columns(5).show(ui, |ui| {
-                ui.strong("#");
-                ui.strong("t (s)");
-                ui.strong("x (m)");
-                ui.strong("y (m)");
-                ui.label("");
-                ui.end_row();
-                for (i, w) in traj.waypoints.iter_mut().enumerate() {
-                    if ui.selectable_label(*selected == Some(i), i.to_string()).clicked() {
-                        *selected = Some(i);
-                    }
-                    changed |= ui.add(egui::DragValue::new(&mut w.t).speed(0.5).range(0.0..=7200.0)).changed();
-                    changed |= ui.add(egui::DragValue::new(&mut w.x).speed(0.2).range(-1e5..=1e5)).changed();
-                    changed |= ui.add(egui::DragValue::new(&mut w.y).speed(0.2).range(-1e5..=1e5)).changed();
-                    if ui.small_button("del").on_hover_text("Delete this waypoint").clicked() {
-                        remove = Some(i);
-                    }
+            egui::Grid::new("waypoint_table")
+                .striped(true)
+                .num_columns(5)
+                .show(ui, |ui| {
+                    ui.strong("#");
+                    ui.strong("t (s)");
+                    ui.strong("x (m)");
+                    ui.strong("y (m)");
+                    ui.label("");
                     ui.end_row();
-                }
-            });
+                    for (i, w) in traj.waypoints.iter_mut().enumerate() {
+                        if ui
+                            .selectable_label(*selected == Some(i), i.to_string())
+                            .clicked()
+                        {
+                            *selected = Some(i);
+                        }
+                        changed |= ui
+                            .add(
+                                egui::DragValue::new(&mut w.t)
+                                    .speed(0.5)
+                                    .range(0.0..=7200.0),
+                            )
+                            .changed();
+                        changed |= ui
+                            .add(egui::DragValue::new(&mut w.x).speed(0.2).range(-1e5..=1e5))
+                            .changed();
+                        changed |= ui
+                            .add(egui::DragValue::new(&mut w.y).speed(0.2).range(-1e5..=1e5))
+                            .changed();
+                        if ui
+                            .small_button("del")
+                            .on_hover_text("Delete this waypoint")
+                            .clicked()
+                        {
+                            remove = Some(i);
+                        }
+                        ui.end_row();
+                    }
+                });
         });
     if let Some(i) = remove {
         traj.waypoints.remove(i);
         *selected = None;
         changed = true;
     }
-    if ui.button("+ add waypoint").on_hover_text("Adds one 10 m further along x after the last.").clicked() {
-        let (x, y) = traj.waypoints.last().map_or((0.0, 0.0), |w| (w.x + 10.0, w.y));
+    if ui
+        .button("+ add waypoint")
+        .on_hover_text("Adds one 10 m further along x after the last.")
+        .clicked()
+    {
+        let (x, y) = traj
+            .waypoints
+            .last()
+            .map_or((0.0, 0.0), |w| (w.x + 10.0, w.y));
         changed |= append_waypoint(traj, x, y);
     }
     let mut errors: Vec<FieldError> = Vec::new();

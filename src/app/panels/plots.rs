@@ -22,7 +22,10 @@ pub fn decimated(t: &[f64], last: usize, f: impl Fn(usize) -> f64) -> Vec<[f64; 
     let buckets = MAX_POINTS / 2;
     let mut out = Vec::with_capacity(MAX_POINTS + 2);
     for b in 0..buckets {
-        let (lo, hi) = (b * n / buckets, ((b + 1) * n / buckets).max(b * n / buckets + 1));
+        let (lo, hi) = (
+            b * n / buckets,
+            ((b + 1) * n / buckets).max(b * n / buckets + 1),
+        );
         let (mut imin, mut imax) = (lo, lo);
         for i in lo..hi.min(n) {
             let v = f(i);
@@ -33,7 +36,11 @@ pub fn decimated(t: &[f64], last: usize, f: impl Fn(usize) -> f64) -> Vec<[f64; 
                 imax = i;
             }
         }
-        let (a, c) = if imin <= imax { (imin, imax) } else { (imax, imin) };
+        let (a, c) = if imin <= imax {
+            (imin, imax)
+        } else {
+            (imax, imin)
+        };
         out.push([t[a], f(a)]);
         if c != a {
             out.push([t[c], f(c)]);
@@ -55,17 +62,31 @@ pub struct Curve {
 }
 
 /// A time plot of `curves` with the playback cursor as a vertical line.
-pub fn time_plot_ui(ui: &mut Ui, id: &str, y_label: &str, curves: Vec<Curve>, cursor: f64, height: f32) {
+pub fn time_plot_ui(
+    ui: &mut Ui,
+    id: &str,
+    y_label: &str,
+    curves: Vec<Curve>,
+    cursor: f64,
+    height: f32,
+) {
     plot_ui(ui, id, y_label, curves, cursor, height, true);
 }
 
-fn plot_ui(ui: &mut Ui, id: &str, y_label: &str, curves: Vec<Curve>, cursor: f64, height: f32, legend: bool) {
+fn plot_ui(
+    ui: &mut Ui,
+    id: &str,
+    y_label: &str,
+    curves: Vec<Curve>,
+    cursor: f64,
+    height: f32,
+    legend: bool,
+) {
     let mut plot = Plot::new(id).height(height);
     if legend {
         plot = plot.legend(Legend::default());
     }
-    plot
-        .x_axis_label("t (s)")
+    plot.x_axis_label("t (s)")
         .y_axis_label(y_label)
         .link_axis(egui::Id::unique("time_axis"), [true, false])
         .link_cursor(egui::Id::unique("time_cursor"), [true, false])
@@ -77,7 +98,11 @@ fn plot_ui(ui: &mut Ui, id: &str, y_label: &str, curves: Vec<Curve>, cursor: f64
                 }
                 plot_ui.line(line);
             }
-            plot_ui.vline(VLine::new("", cursor).color(Color32::from_gray(140)).width(0.8));
+            plot_ui.vline(
+                VLine::new("", cursor)
+                    .color(Color32::from_gray(140))
+                    .width(0.8),
+            );
         });
 }
 
@@ -88,7 +113,10 @@ fn lanes(view: &RunView) -> impl Iterator<Item = &LaneResult> {
 fn diverged_note(ui: &mut Ui, view: &RunView) {
     for l in lanes(view) {
         if let Some(d) = &l.diverged {
-            ui.label(style::error_text(ui, format!("{}: {d} – its curves stop there.", l.controller)));
+            ui.label(style::error_text(
+                ui,
+                format!("{}: {d} – its curves stop there.", l.controller),
+            ));
         }
     }
 }
@@ -155,7 +183,10 @@ pub fn errors_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
     diverged_note(ui, view);
     let last = view.index_at(cursor);
     let h = (ui.available_height() / 3.0 - 8.0).max(120.0);
-    for (axis, label) in ["x_d − x (m)", "y_d − y (m)", "ψ_d − ψ (°)"].iter().enumerate() {
+    for (axis, label) in ["x_d − x (m)", "y_d − y (m)", "ψ_d − ψ (°)"]
+        .iter()
+        .enumerate()
+    {
         let curves = lanes(view)
             .map(|l| Curve {
                 name: l.controller.name().into(),
@@ -198,7 +229,10 @@ pub fn velocities_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
 pub fn pjm_ui(ui: &mut Ui, view: &RunView, cursor: f64, show_predicted: &mut bool) {
     let last = view.index_at(cursor);
     ui.horizontal(|ui| {
-        ui.checkbox(show_predicted, "also the AR prediction Φ̂(k+1) (eqs 18–20), dashed");
+        ui.checkbox(
+            show_predicted,
+            "also the AR prediction Φ̂(k+1) (eqs 18–20), dashed",
+        );
         ui.small("Normalised units (see the reset panel). Jumps back to Φ̂(1) are resets (§3.2).");
     });
     ui.horizontal(|ui| {
@@ -229,7 +263,15 @@ pub fn pjm_ui(ui: &mut Ui, view: &RunView, cursor: f64, show_predicted: &mut boo
                         });
                     }
                 }
-                plot_ui(col, &format!("phi{e}"), &format!("φ{}{}", r + 1, c + 1), curves, cursor, h, false);
+                plot_ui(
+                    col,
+                    &format!("phi{e}"),
+                    &format!("φ{}{}", r + 1, c + 1),
+                    curves,
+                    cursor,
+                    h,
+                    false,
+                );
             }
         }
     });
@@ -253,7 +295,15 @@ mod tests {
     #[test]
     fn decimation_keeps_peaks_and_bounds_the_size() {
         let t: Vec<f64> = (0..100_000).map(|i| i as f64).collect();
-        let pts = decimated(&t, t.len() - 1, |i| if i == 54_321 { 9.0 } else if i == 7 { -4.0 } else { 0.0 });
+        let pts = decimated(&t, t.len() - 1, |i| {
+            if i == 54_321 {
+                9.0
+            } else if i == 7 {
+                -4.0
+            } else {
+                0.0
+            }
+        });
         assert!(pts.len() <= MAX_POINTS);
         assert!(pts.iter().any(|p| p[1] == 9.0) && pts.iter().any(|p| p[1] == -4.0));
         assert!(pts.windows(2).all(|w| w[0][0] <= w[1][0]));

@@ -22,10 +22,16 @@ use crate::core::Mat3;
 pub struct ArPredictor {
     order: usize,
     delta: f64,
-    /// hist[0] = Φ̂(k), hist[1] = Φ̂(k−1), …
-    hist: [Mat3; MAX_AR_ORDER + 1],
-    /// theta[i][e]: coefficient i of element e (row-major index).
-    theta: [[f64; 9]; MAX_AR_ORDER],
+    /// hist[0] = Φ̂(k), hist[1] = Φ̂(k−1), …, each as nalgebra's column-major slice.
+    hist: [[f64; 9]; MAX_AR_ORDER + 1],
+    /// theta[e][i]: coefficient θ_{i+1} of element e (column-major index).
+    theta: [[f64; MAX_AR_ORDER]; 9],
+}
+
+fn flat(m: &Mat3) -> [f64; 9] {
+    let mut a = [0.0; 9];
+    a.copy_from_slice(m.as_slice());
+    a
 }
 
 impl ArPredictor {
@@ -33,12 +39,14 @@ impl ArPredictor {
     /// starts filled with `phi1`.
     pub fn new(order: usize, delta: f64, phi1: &Mat3) -> Self {
         let order = order.clamp(1, MAX_AR_ORDER);
-        let mut theta = [[0.0; 9]; MAX_AR_ORDER];
-        theta[0] = [1.0; 9];
+        let mut theta = [[0.0; MAX_AR_ORDER]; 9];
+        for t in theta.iter_mut() {
+            t[0] = 1.0;
+        }
         Self {
             order,
             delta,
-            hist: [*phi1; MAX_AR_ORDER + 1],
+            hist: [flat(phi1); MAX_AR_ORDER + 1],
             theta,
         }
     }
@@ -50,29 +58,27 @@ impl ArPredictor {
 
     /// Coefficient θ_i (i = 1..=n_p) of element (r, c).
     pub fn coefficient(&self, i: usize, r: usize, c: usize) -> f64 {
-        self.theta[i - 1][3 * r + c]
+        self.theta[3 * c + r][i - 1]
     }
 
     /// Updates the coefficients with the new estimate Φ̂(k) (eq 20) and shifts the history.
     pub fn update(&mut self, phi_k: &Mat3) {
         let n = self.order;
-        for e in 0..9 {
-            let (r, c) = (e / 3, e % 3);
-            let target = phi_k[(r, c)];
+        let target = flat(phi_k);
+        for (e, theta) in self.theta.iter_mut().enumerate() {
             let mut pred = 0.0;
             let mut norm2 = 0.0;
-            for i in 0..n {
-                let x = self.hist[i][(r, c)];
-                pred += self.theta[i][e] * x;
-                norm2 += x * x;
+            for (th, h) in theta.iter().zip(&self.hist).take(n) {
+                pred += th * h[e];
+                norm2 += h[e] * h[e];
             }
-            let g = (target - pred) / (self.delta + norm2);
-            for i in 0..n {
-                self.theta[i][e] += g * self.hist[i][(r, c)];
+            let g = (target[e] - pred) / (self.delta + norm2);
+            for (th, h) in theta.iter_mut().zip(&self.hist).take(n) {
+                *th += g * h[e];
             }
         }
         self.hist.copy_within(0..MAX_AR_ORDER, 1);
-        self.hist[0] = *phi_k;
+        self.hist[0] = target;
     }
 
     /// Fills `out[0..steps]` with Φ̂(k+1) … Φ̂(k+steps) (steps ≤ 5), each reset by `reset`
@@ -87,23 +93,22 @@ impl ArPredictor {
         let n = self.order;
         let steps = steps.min(MAX_NU);
         let mut masks = [0; MAX_NU];
-        // Window of the n most recent values, newest first: estimates, then predictions.
-        let mut window = [Mat3::zeros(); MAX_AR_ORDER + MAX_NU];
-        window[..n].copy_from_slice(&self.hist[..n]);
+        // Values newest first: window[w0] is the latest, older ones follow.
+        let mut window = [[0.0; 9]; MAX_AR_ORDER + MAX_NU];
+        window[MAX_NU..MAX_NU + n].copy_from_slice(&self.hist[..n]);
+        let mut w0 = MAX_NU;
         for j in 0..steps {
-            let mut next = Mat3::zeros();
-            for e in 0..9 {
-                let (r, c) = (e / 3, e % 3);
-                let mut v = 0.0;
-                for i in 0..n {
-                    v += self.theta[i][e] * window[i][(r, c)];
+            let mut next = [0.0; 9];
+            for (e, (v, theta)) in next.iter_mut().zip(&self.theta).enumerate() {
+                for (i, th) in theta.iter().enumerate().take(n) {
+                    *v += th * window[w0 + i][e];
                 }
-                next[(r, c)] = v;
             }
-            masks[j] = reset.apply(&mut next, phi1);
-            out[j] = next;
-            window.copy_within(0..n, 1);
-            window[0] = next;
+            let mut m = Mat3::from_column_slice(&next);
+            masks[j] = reset.apply(&mut m, phi1);
+            out[j] = m;
+            w0 -= 1;
+            window[w0] = flat(&m);
         }
         masks
     }
@@ -162,7 +167,7 @@ mod tests {
         assert_eq!(masks, [0; MAX_NU]);
         // A wild coefficient makes the prediction leave the bounds: it is reset.
         let mut wild = ArPredictor::new(1, 1.0, &phi1);
-        wild.theta[0] = [10.0; 9];
+        wild.theta = [[10.0; MAX_AR_ORDER]; 9];
         let masks = wild.predict(1, &ResetParams::default(), &phi1, &mut out);
         assert_eq!(out[0], phi1);
         assert_eq!(masks[0] & 0b1_0001_0001, 0b1_0001_0001);

@@ -254,13 +254,13 @@ mod tests {
     ) -> nalgebra::DVector<f64> {
         let mut xi = nalgebra::DMatrix::zeros(3 * n, 3 * nu);
         for i in 0..n {
-            for j in 0..nu.min(i + 1) {
-                xi.view_mut((3 * i, 3 * j), (3, 3)).copy_from(&phis[j]);
+            for (j, phi) in phis.iter().enumerate().take(nu.min(i + 1)) {
+                xi.view_mut((3 * i, 3 * j), (3, 3)).copy_from(phi);
             }
         }
         let mut rv = nalgebra::DVector::zeros(3 * n);
-        for i in 0..n {
-            rv.rows_mut(3 * i, 3).copy_from(&r[i]);
+        for (i, ri) in r.iter().enumerate().take(n) {
+            rv.rows_mut(3 * i, 3).copy_from(ri);
         }
         let h = xi.transpose() * &xi + nalgebra::DMatrix::identity(3 * nu, 3 * nu) * lambda;
         h.lu().solve(&(xi.transpose() * rv)).unwrap()
