@@ -1,0 +1,59 @@
+//! The simulation step allocates nothing: buffers are sized when the simulation is built.
+//! A counting global allocator watches every allocation made while stepping.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use auvlab::core::config::Config;
+use auvlab::core::sim::Simulation;
+use auvlab::core::trajectory::Preset;
+
+struct Counting;
+
+static COUNTING: AtomicBool = AtomicBool::new(false);
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_while_stepping(cfg: &Config, record: bool) -> usize {
+    let mut sim = Simulation::with_recording(cfg, record).unwrap();
+    ALLOCS.store(0, Ordering::SeqCst);
+    COUNTING.store(true, Ordering::SeqCst);
+    while sim.step() {}
+    COUNTING.store(false, Ordering::SeqCst);
+    ALLOCS.load(Ordering::SeqCst)
+}
+
+// One test function so that no other test thread allocates while counting.
+#[test]
+fn stepping_allocates_nothing() {
+    // The counter itself works.
+    COUNTING.store(true, Ordering::SeqCst);
+    let v: Vec<u8> = std::hint::black_box(Vec::with_capacity(64));
+    COUNTING.store(false, Ordering::SeqCst);
+    drop(v);
+    assert!(ALLOCS.load(Ordering::SeqCst) > 0);
+    for preset in [Preset::Comb, Preset::Hexagon] {
+        let mut cfg = Config::preset(preset);
+        assert_eq!(allocations_while_stepping(&cfg, false), 0, "{preset:?}, metrics only");
+        assert_eq!(allocations_while_stepping(&cfg, true), 0, "{preset:?}, recording");
+        cfg.current.variation = Some(Default::default());
+        cfg.delay.jitter_seconds = 0.3;
+        cfg.sensors.noise_std = [0.1; 6];
+        cfg.controllers.law = auvlab::core::control::ControlLaw::Eq22;
+        assert_eq!(allocations_while_stepping(&cfg, true), 0, "{preset:?}, with disturbances");
+    }
+}
