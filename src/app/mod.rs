@@ -35,6 +35,8 @@ pub enum Tab {
     Errors,
     /// PJM traces and disturbance estimate.
     Pjm,
+    /// FMFAPC's observer against the truth.
+    Observer,
 }
 
 impl Tab {
@@ -55,6 +57,7 @@ impl Tab {
             Tab::Inputs => "Inputs τ",
             Tab::Errors => "Errors",
             Tab::Pjm => "PJM Φ̂",
+            Tab::Observer => "Observer",
         }
     }
 }
@@ -444,7 +447,14 @@ impl AuvLabApp {
             Tab::Velocities => panels::plots::velocities_ui(ui, &view, cursor),
             Tab::Inputs => panels::plots::inputs_ui(ui, &view, cursor),
             Tab::Errors => panels::plots::errors_ui(ui, &view, cursor),
-            Tab::Pjm => panels::plots::pjm_ui(ui, &view, cursor, &mut self.show_predicted),
+            Tab::Pjm => {
+                let mut t = self.state.config.simulation.true_pjm;
+                if panels::plots::pjm_ui(ui, &view, cursor, &mut self.show_predicted, &mut t) {
+                    self.state.config.simulation.true_pjm = t;
+                    self.config_edited();
+                }
+            }
+            Tab::Observer => panels::plots::observer_ui(ui, &view, cursor),
         }
     }
 

@@ -131,6 +131,9 @@ pub struct SimulationConfig {
     /// Seed of every random process (current variation, delay jitter, sensor faults).
     /// Default 1.
     pub seed: u64,
+    /// Also record the plant's true one-sample Jacobian ∂ν(k+1)/∂τ(k) in the controllers'
+    /// normalised units, beside Φ̂ (costs three extra plant steps per sample). Default false.
+    pub true_pjm: bool,
 }
 
 impl Default for SimulationConfig {
@@ -139,6 +142,7 @@ impl Default for SimulationConfig {
             sample_time: 0.1,
             duration: None,
             seed: 1,
+            true_pjm: false,
         }
     }
 }

@@ -25,6 +25,7 @@ pub mod observer;
 pub mod plant;
 pub mod rng;
 pub mod sim;
+pub mod stability;
 pub mod trajectory;
 
 /// A 3-vector of f64 (η, ν, τ or a normalised signal).

@@ -350,6 +350,21 @@ struct AuvRule {
     sets: [usize; 3],
 }
 
+/// The observer's model at one premise value (see [`AuvObserver::blend`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BlendedModel {
+    /// Rule weights h_i (eq 7), summing to 1.
+    pub weights: [f64; AUV_RULES],
+    /// Σ h_i Φ_i.
+    pub phi: Mat3,
+    /// Σ h_i Γ_i.
+    pub gamma: Mat3,
+    /// Σ h_i L_ν,i.
+    pub l_nu: Mat3,
+    /// Σ h_i L_b,i.
+    pub l_b: Mat3,
+}
+
 /// What the observer believes at one sample.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct AuvEstimate {
@@ -491,6 +506,32 @@ impl AuvObserver {
         self.rules.map(|r| (r.phi, r.gamma, r.l_nu, r.l_b))
     }
 
+    /// The rule weights h_i(z) (eq 7) at premise z = (u, |v|, |r|) and the blended local
+    /// model and gains Σ h_i (Φ_i, Γ_i, L_ν,i, L_b,i).
+    pub fn blend(&self, z: &[f64; 3]) -> BlendedModel {
+        let mut weights = [0.0; AUV_RULES];
+        for (w, r) in weights.iter_mut().zip(&self.rules) {
+            *w = (0..3)
+                .map(|j| self.premise[j][r.sets[j]].ln_membership(z[j]))
+                .sum();
+        }
+        normalised_weights(&mut weights);
+        let mut b = BlendedModel {
+            weights,
+            phi: Mat3::zeros(),
+            gamma: Mat3::zeros(),
+            l_nu: Mat3::zeros(),
+            l_b: Mat3::zeros(),
+        };
+        for (r, h) in self.rules.iter().zip(&weights) {
+            b.phi += r.phi * *h;
+            b.gamma += r.gamma * *h;
+            b.l_nu += r.l_nu * *h;
+            b.l_b += r.l_b * *h;
+        }
+        b
+    }
+
     /// Input that acted on the plant during sample s (command s − n_in, zero before 0).
     fn applied(&self, s: isize) -> Vec3 {
         let c = s - self.n_in as isize;
@@ -513,24 +554,13 @@ impl AuvObserver {
         let y = measured.nu;
         // Weights from the delayed measurement (premise z = (u, |v|, |r|)).
         let z = [y.x, y.y.abs(), y.z.abs()];
-        let mut ln_w = [0.0; AUV_RULES];
-        for (w, r) in ln_w.iter_mut().zip(&self.rules) {
-            *w = (0..3)
-                .map(|j| self.premise[j][r.sets[j]].ln_membership(z[j]))
-                .sum();
-        }
-        normalised_weights(&mut ln_w);
-        let weights = ln_w;
-        let mut phi = Mat3::zeros();
-        let mut gamma = Mat3::zeros();
-        let mut l_nu = Mat3::zeros();
-        let mut l_b = Mat3::zeros();
-        for (r, h) in self.rules.iter().zip(&weights) {
-            phi += r.phi * *h;
-            gamma += r.gamma * *h;
-            l_nu += r.l_nu * *h;
-            l_b += r.l_b * *h;
-        }
+        let BlendedModel {
+            weights,
+            phi,
+            gamma,
+            l_nu,
+            l_b,
+        } = self.blend(&z);
         // B = M⁻¹ is common to all rules, so Σ h_i Γ_i M⁻¹ = (Σ h_i Γ_i) M⁻¹.
         let gamma_minv = gamma * self.minv;
         // Measurement correction of the delayed estimate (eq 26, filter form).

@@ -72,6 +72,9 @@ pub struct Series {
     pub resets: Vec<u16>,
     /// Observer rule weights h_i (FMFAPC only; empty otherwise).
     pub weights: Vec<[f64; AUV_RULES]>,
+    /// The plant's true one-sample Jacobian ∂x̄(k+1)/∂ū(k), row-major, normalised units
+    /// (only with `simulation.true_pjm`; empty otherwise).
+    pub phi_true: Vec<[f64; 9]>,
 }
 
 impl Series {
@@ -91,6 +94,7 @@ impl Series {
             error: Vec::with_capacity(n),
             resets: Vec::with_capacity(n),
             weights: Vec::with_capacity(if with_weights { n } else { 0 }),
+            phi_true: Vec::new(),
         }
     }
 
@@ -282,7 +286,11 @@ impl Simulation {
                 drift: 0.0,
                 refs: [Vec3::zeros(); MAX_N],
                 series: if record {
-                    Series::with_capacity(steps + 1, kind == ControllerKind::Fmfapc)
+                    let mut s = Series::with_capacity(steps + 1, kind == ControllerKind::Fmfapc);
+                    if cfg.simulation.true_pjm {
+                        s.phi_true.reserve_exact(steps + 1);
+                    }
+                    s
                 } else {
                     Series::default()
                 },
@@ -475,6 +483,18 @@ impl Simulation {
                 );
             }
 
+            if self.record && self.cfg.simulation.true_pjm {
+                let j = true_pjm(
+                    &lane.plant,
+                    &lane.state,
+                    &tau_applied,
+                    &current,
+                    ts,
+                    &self.tau_scale,
+                    &self.inv_nu_scale,
+                );
+                lane.series.phi_true.push(mat_to_array(&j));
+            }
             if !last_step {
                 lane.state = lane.plant.step(&lane.state, &tau_applied, &current, ts);
                 lane.diverged =
@@ -546,6 +566,34 @@ impl Simulation {
         let lost = k > 0 && self.sensor_rng.uniform() < s.dropout_probability;
         Some((noise, lost))
     }
+}
+
+/// The true plant's one-sample Jacobian ∂x̄(k+1)/∂ū(k) at state `s` and input `tau`, in the
+/// controllers' normalised units (x̄ = ν ⊘ ν_s, ū = τ ⊘ τ_s): forward differences of one
+/// plant step, with perturbations of 10⁻⁴ of each input scale. This is the Φ(k) of the data
+/// model (eq 11) that the estimator (eq 17) tries to learn.
+pub fn true_pjm(
+    plant: &Plant,
+    s: &PlantState,
+    tau: &Vec3,
+    current: &super::plant::CurrentSample,
+    ts: f64,
+    tau_scale: &Vec3,
+    inv_nu_scale: &Vec3,
+) -> Mat3 {
+    let base = plant.step(s, tau, current, ts).nu;
+    let mut j = Mat3::zeros();
+    for c in 0..3 {
+        let h = 1e-4 * tau_scale[c];
+        let mut t = *tau;
+        t[c] += h;
+        let d = (plant.step(s, &t, current, ts).nu - base) / h;
+        for r in 0..3 {
+            // ∂ν_r/∂τ_c · τ_s,c / ν_s,r
+            j[(r, c)] = d[r] * tau_scale[c] * inv_nu_scale[r];
+        }
+    }
+    j
 }
 
 fn apply_noise(meas: &mut PlantState, noise: &[f64; 6], quantisation: &[f64; 6]) {
@@ -687,6 +735,65 @@ mod tests {
         assert_eq!(a, b);
         assert_eq!(a.lanes.len(), 3);
         assert_eq!(a.lanes[0].series.len(), 601);
+    }
+
+    /// On a slowly varying plant (no delay, no current, small persistently exciting input
+    /// changes around a steady cruise) the estimator of eq 17 learns the plant's true
+    /// one-sample Jacobian: compare Φ̂ with finite differences of the plant itself.
+    #[test]
+    fn estimated_pjm_agrees_with_the_true_jacobian_on_a_slowly_varying_plant() {
+        use crate::core::control::pjm::PjmEstimator;
+        use crate::core::control::ResetParams;
+        use crate::core::plant::{CurrentSample, VehicleParams};
+        let v = VehicleParams::t_sea_i();
+        let plant = Plant::new(v);
+        let ts = 0.1;
+        let tau_s = v.tau_max_vec();
+        // Per-sample normalisation: the true Φ is of order one on every axis.
+        let nu_s = tau_s.component_div(&v.mass_diag()) * ts;
+        let inv_nu = nu_s.map(|x| 1.0 / x);
+        let reset = ResetParams {
+            beta1: 1e-3,
+            beta2: 10.0,
+            alpha: 1e4,
+        };
+        let mut est = PjmEstimator::new(1.0, 0.8, reset, Mat3::identity() * 0.5);
+        let mut rng = Rng::new(5);
+        let still = CurrentSample::default();
+        let mut s = PlantState {
+            nu: Vec3::new(0.6, 0.0, 0.0),
+            ..Default::default()
+        };
+        let cruise = Vec3::new(-v.x_u * 0.6 - v.x_uu * 0.36, 0.0, 0.0);
+        let mut u = cruise.component_div(&tau_s);
+        let (mut x_prev, mut du_prev) = (s.nu.component_mul(&inv_nu), Vec3::zeros());
+        let mut truth = Mat3::zeros();
+        for k in 0..6000 {
+            let x = s.nu.component_mul(&inv_nu);
+            est.update(&(x - x_prev), &du_prev);
+            // Small zero-mean random input changes, pulled back towards the cruise input.
+            let du = Vec3::new(rng.normal(), rng.normal(), rng.normal()) * 0.02
+                + (cruise.component_div(&tau_s) - u) * 0.05;
+            u += du;
+            let tau = u.component_mul(&tau_s);
+            if k == 5999 {
+                truth = true_pjm(&plant, &s, &tau, &still, ts, &tau_s, &inv_nu);
+            }
+            x_prev = x;
+            du_prev = du;
+            s = plant.step(&s, &tau, &still, ts);
+        }
+        let phi = est.phi();
+        for i in 0..3 {
+            let rel = (phi[(i, i)] - truth[(i, i)]).abs() / truth[(i, i)];
+            assert!(
+                rel < 0.15,
+                "diagonal {i}: estimated {} vs true {}",
+                phi[(i, i)],
+                truth[(i, i)]
+            );
+        }
+        assert!((truth - Mat3::from_diagonal(&truth.diagonal())).abs().max() < 0.2);
     }
 
     #[test]

@@ -225,16 +225,25 @@ pub fn velocities_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
     }
 }
 
-/// The 9 elements of Φ̂(k) per controller (paper Figures 2a, 4a), and f̂_d.
-pub fn pjm_ui(ui: &mut Ui, view: &RunView, cursor: f64, show_predicted: &mut bool) {
+/// The 9 elements of Φ̂(k) per controller (paper Figures 2a, 4a), and f̂_d. Returns true
+/// when the user switched the true-Jacobian comparison (which needs a new run).
+pub fn pjm_ui(
+    ui: &mut Ui,
+    view: &RunView,
+    cursor: f64,
+    show_predicted: &mut bool,
+    true_pjm: &mut bool,
+) -> bool {
     let last = view.index_at(cursor);
+    let mut rerun = false;
     ui.horizontal(|ui| {
-        ui.checkbox(
-            show_predicted,
-            "also the AR prediction Φ̂(k+1) (eqs 18–20), dashed",
-        );
-        ui.small("Normalised units (see the reset panel). Jumps back to Φ̂(1) are resets (§3.2).");
+        ui.checkbox(show_predicted, "AR prediction Φ̂(k+1) (eqs 18–20), dashed");
+        rerun = ui
+            .checkbox(true_pjm, "true Jacobian ∂x̄(k+1)/∂ū(k) of the plant, dotted")
+            .on_hover_text("Finite differences of the true plant over one sample, in the same normalised units: what the estimator (eq 17) tries to learn. MFAC and MFAPC see the state 1.2 s late, so for them the data hide this relation.")
+            .changed();
     });
+    ui.small("Normalised units (see the reset panel). Jumps back to Φ̂(1) are resets (§3.2).");
     ui.horizontal(|ui| {
         for l in lanes(view) {
             style::controller_label(ui, l.controller);
@@ -254,6 +263,18 @@ pub fn pjm_ui(ui: &mut Ui, view: &RunView, cursor: f64, show_predicted: &mut boo
                         points: decimated(&l.series.t, last, |i| l.series.phi[i][e]),
                         dashed: false,
                     });
+                    if !l.series.phi_true.is_empty() {
+                        curves.push(Curve {
+                            name: format!("{} true", l.controller.name()),
+                            color: color.gamma_multiply(0.5),
+                            points: decimated(
+                                &l.series.t,
+                                last.min(l.series.phi_true.len().saturating_sub(1)),
+                                |i| l.series.phi_true[i][e],
+                            ),
+                            dashed: true,
+                        });
+                    }
                     if *show_predicted && l.controller != ControllerKind::Mfac {
                         curves.push(Curve {
                             name: format!("{} predicted", l.controller.name()),
@@ -286,6 +307,117 @@ pub fn pjm_ui(ui: &mut Ui, view: &RunView, cursor: f64, show_predicted: &mut boo
         })
         .collect();
     time_plot_ui(ui, "fd", "f̂_d (eq 12)", curves, cursor, 140.0);
+    rerun
+}
+
+/// What FMFAPC's fuzzy state observer believes, against the delayed measurement MFAC and
+/// MFAPC use and the truth; estimation errors; rule weights h_i(z) (eq 7).
+pub fn observer_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
+    let Some(l) = view
+        .result
+        .lanes
+        .iter()
+        .find(|l| l.controller == ControllerKind::Fmfapc)
+    else {
+        ui.label("Switch FMFAPC on to see its observer.");
+        return;
+    };
+    let s = &l.series;
+    let last = view.index_at(cursor).min(s.len().saturating_sub(1));
+    ui.small("The observer corrects its estimate of the delayed state with the measurement, then predicts the present over the delay with the inputs it sent (module docs of core::observer). Its estimate targets the state when the next command acts.");
+    let green = style::controller_color(ControllerKind::Fmfapc);
+    let gray = Color32::from_gray(150);
+    let refc = style::reference_color(ui);
+    let h = ((ui.available_height() - 10.0) / 4.0 - 8.0).max(100.0);
+    ui.columns(2, |cols| {
+        for (col, (axis, label)) in cols.iter_mut().zip([(3usize, "u (m/s)"), (5, "r (°/s)")]) {
+            let sc = |v: f64| if axis == 5 { v.to_degrees() } else { v };
+            let curves = vec![
+                Curve {
+                    name: "true".into(),
+                    color: refc,
+                    points: decimated(&s.t, last, |i| sc(s.nu[i][axis - 3])),
+                    dashed: false,
+                },
+                Curve {
+                    name: "delayed measurement".into(),
+                    color: gray,
+                    points: decimated(&s.t, last, |i| sc(s.measured[i][axis])),
+                    dashed: true,
+                },
+                Curve {
+                    name: "observer estimate".into(),
+                    color: green,
+                    points: decimated(&s.t, last, |i| sc(s.believed[i][axis])),
+                    dashed: false,
+                },
+            ];
+            time_plot_ui(col, &format!("obs{axis}"), label, curves, cursor, h);
+            let err = vec![
+                Curve {
+                    name: "estimate − true".into(),
+                    color: green,
+                    points: decimated(&s.t, last, |i| sc(s.believed[i][axis] - s.nu[i][axis - 3])),
+                    dashed: false,
+                },
+                Curve {
+                    name: "measurement − true".into(),
+                    color: gray,
+                    points: decimated(&s.t, last, |i| sc(s.measured[i][axis] - s.nu[i][axis - 3])),
+                    dashed: true,
+                },
+            ];
+            time_plot_ui(
+                col,
+                &format!("obserr{axis}"),
+                &format!("error {label}"),
+                err,
+                cursor,
+                h,
+            );
+        }
+    });
+    let pos = vec![
+        Curve {
+            name: "estimate − true".into(),
+            color: green,
+            points: decimated(&s.t, last, |i| {
+                ((s.believed[i][0] - s.eta[i][0]).powi(2)
+                    + (s.believed[i][1] - s.eta[i][1]).powi(2))
+                .sqrt()
+            }),
+            dashed: false,
+        },
+        Curve {
+            name: "measurement − true".into(),
+            color: gray,
+            points: decimated(&s.t, last, |i| {
+                ((s.measured[i][0] - s.eta[i][0]).powi(2)
+                    + (s.measured[i][1] - s.eta[i][1]).powi(2))
+                .sqrt()
+            }),
+            dashed: true,
+        },
+    ];
+    time_plot_ui(ui, "obspos", "position error (m)", pos, cursor, h);
+    if !s.weights.is_empty() {
+        let names = ["u low", "u high"];
+        let curves = (0..s.weights[0].len())
+            .map(|r| Curve {
+                name: format!(
+                    "rule {}: {}, |v| {}, |r| {}",
+                    r + 1,
+                    names[r & 1],
+                    ["low", "high"][(r >> 1) & 1],
+                    ["low", "high"][(r >> 2) & 1]
+                ),
+                color: egui_plot::color_from_strength(ui, r as f32 / 7.0),
+                points: decimated(&s.t, last.min(s.weights.len() - 1), |i| s.weights[i][r]),
+                dashed: false,
+            })
+            .collect();
+        time_plot_ui(ui, "weights", "h_i(z) (eq 7)", curves, cursor, h);
+    }
 }
 
 #[cfg(test)]
