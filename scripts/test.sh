@@ -1,0 +1,121 @@
+#!/usr/bin/env bash
+# The whole check, as CI runs it (.ci/run): formatting, clippy (native and wasm32), the
+# headless-core guard, the native tests, the release web build with its size budget, and the
+# headless-Chromium smoke test of that build against the native CLI. Stages run one after the
+# other (CI machines have 2 cores) and print their times; the first failure stops the run.
+# Run scripts/setup.sh once first to install the tools.
+set -euo pipefail
+
+# shellcheck source=scripts/env.sh
+. "$(dirname "$0")/env.sh"
+cd "$AUVLAB_ROOT"
+
+# gzip'd wasm budget (bytes).
+WASM_GZIP_MAX=$((3 * 1000 * 1000))
+OUT=tests/browser/out
+mkdir -p "$OUT"
+
+timings=()
+current=""
+run_start=$SECONDS
+
+on_exit() {
+  local rc=$?
+  echo
+  echo "==== stage times ===="
+  local t
+  for t in "${timings[@]}"; do echo "  $t"; done
+  if [ "$rc" -ne 0 ] && [ -n "$current" ]; then
+    echo "  $current: FAILED after $((SECONDS - stage_start)) s"
+    echo "==== scripts/test.sh FAILED in stage '$current' (exit $rc), total $((SECONDS - run_start)) s ===="
+  elif [ "$rc" -eq 0 ]; then
+    echo "==== scripts/test.sh passed, total $((SECONDS - run_start)) s ===="
+  fi
+}
+trap on_exit EXIT
+
+# stage NAME COMMAND...: runs the command, records its time.
+stage() {
+  current=$1
+  shift
+  echo
+  echo "==== $current ===="
+  stage_start=$SECONDS
+  "$@"
+  timings+=("$(printf '%-28s %5d s' "$current:" $((SECONDS - stage_start)))")
+  current=""
+}
+
+# The headless core (src/core/) must stay free of GUI, web and clock/thread dependencies, so
+# that it runs the same natively, in wasm and in tests.
+core_guard() {
+  local pattern='use egui|use eframe|egui_plot|\begui::|\beframe::|web_sys|js_sys|wasm_bindgen|Instant::now|SystemTime::now|std::thread'
+  if grep -rnE "$pattern" src/core/; then
+    echo "src/core/ must not use GUI/web crates, clocks or threads (the lines above match: $pattern)" >&2
+    return 1
+  fi
+  echo "src/core/ is free of GUI/web crates, clocks and threads"
+}
+
+# The native tests, on a virtual X display so that GUI snapshot tests (egui_kittest on wgpu,
+# software Vulkan/GL from Mesa) can open one.
+native_tests() {
+  xvfb-run -a -s '-screen 0 1280x800x24' cargo test
+}
+
+# The headless CLI (no GUI dependencies; own target dir so that the GUI release build in
+# target/release stays) and its metrics of the comb scenario, for the browser cross-check.
+native_metrics() {
+  cargo build --release --no-default-features --target-dir target/headless
+  local cli=target/headless/release/auvlab
+  "$cli" config --preset comb >"$OUT/native-comb-config.json"
+  "$cli" run --config "$OUT/native-comb-config.json" --format json >"$OUT/native-comb-metrics.json"
+  echo "wrote $OUT/native-comb-config.json and $OUT/native-comb-metrics.json"
+}
+
+web_build() {
+  if ! trunk build --release; then
+    # Trunk picks the wasm by target name; a cdylib lib named like the bin gives two.
+    if cargo metadata --no-deps --format-version 1 2>/dev/null |
+      grep -q '"kind":\["cdylib"'; then
+      echo "hint: Cargo.toml's [lib] has crate-type cdylib and the lib and the bin are both named auvlab:" >&2
+      echo "      Trunk then finds two auvlab.wasm artifacts. The bin is the web entry point; the lib" >&2
+      echo "      needs only crate-type = [\"rlib\"]." >&2
+    fi
+    return 1
+  fi
+}
+
+wasm_size() {
+  local wasm
+  wasm=$(ls dist/*_bg.wasm)
+  local raw gz
+  raw=$(wc -c <"$wasm")
+  gz=$(gzip -9c "$wasm" | wc -c)
+  awk -v f="$wasm" -v raw="$raw" -v gz="$gz" -v max="$WASM_GZIP_MAX" 'BEGIN {
+    printf "wasm %s: %d bytes raw (%.2f MB), %d bytes gzip -9 (%.2f MB); budget %.1f MB gzip\n",
+      f, raw, raw / 1e6, gz, gz / 1e6, max / 1e6 }'
+  if [ "$gz" -gt "$WASM_GZIP_MAX" ]; then
+    echo "the gzip'd wasm is over budget" >&2
+    return 1
+  fi
+}
+
+browser_test() {
+  node tests/browser/smoke.mjs --dist dist \
+    --native-config "$OUT/native-comb-config.json" \
+    --native-metrics "$OUT/native-comb-metrics.json"
+}
+
+stage "cargo fmt --check" cargo fmt --check
+stage "clippy (native)" cargo clippy --all-targets -- -D warnings
+# wasm32: the library and the binary only. --all-targets would also build the tests, whose
+# dev-dependencies do not compile for wasm32 (proptest's default fork feature pulls in
+# wait-timeout, which has no wasm32 implementation).
+stage "clippy (wasm32)" cargo clippy --lib --bins --target wasm32-unknown-unknown -- -D warnings
+stage "core guard" core_guard
+stage "cargo test (native)" native_tests
+stage "native CLI metrics" native_metrics
+stage "trunk build --release" web_build
+stage "wasm size" wasm_size
+stage "browser smoke test" browser_test
