@@ -7,7 +7,7 @@
 #   * trunk 0.21.14 and wasm-bindgen-cli at the wasm-bindgen version of Cargo.lock
 #     (cargo install; ~10 and ~7 minutes from cold on 2 cores);
 #   * npm's binaryen (wasm-opt) and playwright-core in tests/browser (npm ci).
-# Needs rustup, cargo, node and npm already installed (Rust from https://rustup.rs).
+# Needs rustup, cargo, Node.js >= 20 and npm already installed.
 set -euo pipefail
 
 # shellcheck source=scripts/env.sh
@@ -30,10 +30,10 @@ done
 if [ "${#missing[@]}" -gt 0 ]; then
   die "missing: ${missing[*]}.
   Rust: install rustup from https://rustup.rs (then open a new shell or run: . \"\$HOME/.cargo/env\").
-  Node.js >= 18 with npm: e.g. 'apt-get install nodejs npm' on Debian 12, or https://nodejs.org."
+  Node.js >= 20 with npm (Debian 12's own nodejs is 18, too old for playwright-core)."
 fi
 node_major=$(node -p 'process.versions.node.split(".")[0]')
-[ "$node_major" -ge 18 ] || die "Node.js $(node --version) is too old: playwright-core needs Node.js >= 18"
+[ "$node_major" -ge 20 ] || die "Node.js $(node --version) is too old: playwright-core 1.64 needs Node.js >= 20"
 
 # ---------------------------------------------------------------------------------------------
 # Debian packages.

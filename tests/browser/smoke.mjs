@@ -72,11 +72,13 @@ function usage(problem) {
 // Failures are collected so that one run reports everything it found.
 
 const failures = [];
+let passed = 0;
 function fail(msg) {
   failures.push(msg);
   console.error(`FAIL: ${msg}`);
 }
 function ok(msg) {
+  passed += 1;
   console.log(`ok: ${msg}`);
 }
 const t0 = Date.now();
@@ -238,9 +240,11 @@ async function main() {
   if (failures.length > 0) {
     console.error(`\nbrowser smoke test FAILED (${failures.length} problem(s), ${elapsed()}):`);
     for (const f of failures) console.error(`  - ${f}`);
+    console.log(`browser: ${passed} passed, ${failures.length} failed`);
     process.exit(1);
   }
   console.log(`\nbrowser smoke test passed (${elapsed()})`);
+  console.log(`browser: ${passed} passed, 0 failed`);
 }
 
 async function run(context, url, args) {
@@ -299,7 +303,7 @@ async function run(context, url, args) {
   const bgShare = stats.counts[rgbKey(pageBg)] / stats.pixels || 0;
   console.log(
     `  screenshot ${shotPath}: ${stats.width}×${stats.height}, ${stats.colours} colours, ` +
-      `${(100 * stats.topShare).toFixed(1)}% in the most common one, ${(100 * bgShare).toFixed(1)}% page background`,
+      `${(100 * stats.topShare).toFixed(2)}% in the most common one, ${(100 * bgShare).toFixed(2)}% page background`,
   );
   if (stats.colours < MIN_COLOURS) {
     fail(`the canvas looks blank: ${stats.colours} colours in the screenshot (want ≥ ${MIN_COLOURS}); see ${shotPath}`);
