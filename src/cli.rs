@@ -7,7 +7,11 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+use crate::core::batch::{
+    Axis, MonteCarloSpec, RunMetrics, Spread, SweepMetric, SweepParam, SweepSpec,
+};
 use crate::core::config::{Config, ControllerKind};
+use crate::core::error::ConfigError;
 use crate::core::sim::{RunResult, Simulation};
 use crate::core::trajectory::Preset;
 use crate::{figures, report};
@@ -37,6 +41,15 @@ pub enum TableFormat {
     /// Tables 3 and 4 as text, ours beside the paper's.
     Text,
     /// `{"comb": {"FMFAPC": {...}, ...}, "hexagon": {...}}`.
+    Json,
+}
+
+/// Output format of `sweep` and `montecarlo`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum BatchFormat {
+    /// One row per run (and per controller).
+    Csv,
+    /// Everything as JSON.
     Json,
 }
 
@@ -84,6 +97,67 @@ pub enum Command {
         /// Which scenario.
         #[arg(long, value_enum, default_value_t = PresetArg::Comb)]
         preset: PresetArg,
+    },
+    /// Two-parameter sensitivity sweep on all cores: a grid of runs, one metric per
+    /// controller and cell. Example: `auvlab sweep --x delay=0:2:11 --y lambda=0.1:2:10`.
+    Sweep {
+        /// Base config (default: scenario 1).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Scenario when no config is given.
+        #[arg(long, value_enum, default_value_t = PresetArg::Comb)]
+        preset: PresetArg,
+        /// x axis as PARAM=FROM:TO:STEPS (params: lambda, mu, zeta, delay, current_speed,
+        /// current_direction, horizon_n, horizon_nu, observer_mismatch, damping_scale,
+        /// position_gain).
+        #[arg(long)]
+        x: String,
+        /// y axis, same form.
+        #[arg(long)]
+        y: String,
+        /// Metric: mad_x, mad_y, mad_yaw_deg, rmse_position, cross_track_mean, control_effort.
+        #[arg(long, default_value = "mad_x")]
+        metric: String,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = BatchFormat::Csv)]
+        format: BatchFormat,
+        /// Write here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Monte Carlo study on all cores: seeded runs with a random current and delay jitter;
+    /// prints mean and spread of each metric per controller.
+    Montecarlo {
+        /// Base config (default: scenario 1).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Scenario when no config is given.
+        #[arg(long, value_enum, default_value_t = PresetArg::Comb)]
+        preset: PresetArg,
+        /// Number of runs.
+        #[arg(long, default_value_t = 100)]
+        runs: usize,
+        /// Current speed range FROM:TO in m/s.
+        #[arg(long, default_value = "0:0.3")]
+        current_speed: String,
+        /// Delay jitter band ± in s.
+        #[arg(long, default_value_t = 0.2)]
+        delay_jitter: f64,
+        /// Seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = BatchFormat::Csv)]
+        format: BatchFormat,
+        /// Write here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
     },
     /// Run both paper scenarios and write the analogues of Figures 1–4 as SVG files:
     /// `OUT/comb/*.svg` and `OUT/hexagon/*.svg` (paths, outputs, inputs, pjm, errors).
@@ -156,6 +230,241 @@ fn run_command(cmd: Command) -> Result<(), String> {
         }
         Command::Config { preset } => write_out(None, &Config::preset(preset.into()).to_json()),
         Command::Figures { out } => write_figures(&out),
+        Command::Sweep {
+            config,
+            preset,
+            x,
+            y,
+            metric,
+            format,
+            out,
+            threads,
+        } => {
+            let base = base_config(config.as_deref(), preset)?;
+            let spec = SweepSpec {
+                x: parse_axis(&x)?,
+                y: parse_axis(&y)?,
+            };
+            let metric = SweepMetric::from_key(&metric).ok_or_else(|| {
+                let keys: Vec<&str> = SweepMetric::ALL.iter().map(|m| m.key()).collect();
+                format!("unknown metric {metric:?}; use one of {}", keys.join(", "))
+            })?;
+            spec.validate(&base).map_err(|e| e.to_string())?;
+            let results = run_parallel(spec.runs(), threads, |i| spec.run(&base, i))?;
+            let text = match format {
+                BatchFormat::Csv => sweep_csv(&spec, metric, &results),
+                BatchFormat::Json => serde_json::to_string_pretty(&serde_json::json!({
+                    "x": spec.x, "y": spec.y, "metric": metric.key(),
+                    "cells": results.iter().enumerate().map(|(i, r)| {
+                        let (ix, iy) = spec.cell(i);
+                        serde_json::json!({
+                            "x": spec.x.value(ix), "y": spec.y.value(iy),
+                            "FMFAPC": r.metrics[0].map(|m| metric.of(&m)),
+                            "MFAPC": r.metrics[1].map(|m| metric.of(&m)),
+                            "MFAC": r.metrics[2].map(|m| metric.of(&m)),
+                        })
+                    }).collect::<Vec<_>>(),
+                }))
+                .unwrap_or_default(),
+            };
+            write_out(out.as_deref(), &text)
+        }
+        Command::Montecarlo {
+            config,
+            preset,
+            runs,
+            current_speed,
+            delay_jitter,
+            seed,
+            format,
+            out,
+            threads,
+        } => {
+            let base = base_config(config.as_deref(), preset)?;
+            let (a, b) = parse_range(&current_speed)?;
+            let spec = MonteCarloSpec {
+                runs,
+                current_speed: (a, b),
+                current_direction_deg: (0.0, 360.0),
+                delay_jitter,
+                seed,
+            };
+            spec.validate(&base).map_err(|e| e.to_string())?;
+            let results = run_parallel(spec.runs, threads, |i| spec.run(&base, i))?;
+            let text = montecarlo_report(&spec, &base, &results, format);
+            write_out(out.as_deref(), &text)
+        }
+    }
+}
+
+fn base_config(path: Option<&Path>, preset: PresetArg) -> Result<Config, String> {
+    match path {
+        Some(p) => read_config(p),
+        None => Ok(Config::preset(preset.into())),
+    }
+}
+
+/// Parses `PARAM=FROM:TO:STEPS`.
+pub fn parse_axis(text: &str) -> Result<Axis, String> {
+    let err = || format!("axis {text:?} is not PARAM=FROM:TO:STEPS, e.g. lambda=0.1:2:10");
+    let (name, range) = text.split_once('=').ok_or_else(err)?;
+    let param = SweepParam::from_key(name.trim()).ok_or_else(|| {
+        let keys: Vec<&str> = SweepParam::ALL.iter().map(|p| p.key()).collect();
+        format!(
+            "unknown sweep parameter {name:?}; use one of {}",
+            keys.join(", ")
+        )
+    })?;
+    let parts: Vec<&str> = range.split(':').collect();
+    let [from, to, steps] = parts.as_slice() else {
+        return Err(err());
+    };
+    let num = |s: &str| s.trim().parse::<f64>().map_err(|_| err());
+    let steps = steps.trim().parse::<usize>().map_err(|_| err())?;
+    Ok(Axis {
+        param,
+        from: num(from)?,
+        to: num(to)?,
+        steps,
+    })
+}
+
+fn parse_range(text: &str) -> Result<(f64, f64), String> {
+    let err = || format!("range {text:?} is not FROM:TO");
+    let (a, b) = text.split_once(':').ok_or_else(err)?;
+    Ok((
+        a.trim().parse().map_err(|_| err())?,
+        b.trim().parse().map_err(|_| err())?,
+    ))
+}
+
+/// Runs `n` independent jobs on `threads` workers (default: all cores), with a progress line
+/// on standard error; results are in job order whatever thread ran them.
+pub fn run_parallel<T: Send>(
+    n: usize,
+    threads: Option<usize>,
+    job: impl Fn(usize) -> Result<T, ConfigError> + Sync,
+) -> Result<Vec<T>, String> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Mutex;
+    let workers = threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .clamp(1, 256);
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let slots: Vec<Mutex<Option<Result<T, ConfigError>>>> =
+        (0..n).map(|_| Mutex::new(None)).collect();
+    let progress = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    std::thread::scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                if i >= n {
+                    break;
+                }
+                let r = job(i);
+                if let Ok(mut slot) = slots[i].lock() {
+                    *slot = Some(r);
+                }
+                let d = done.fetch_add(1, Ordering::Relaxed) + 1;
+                if progress && (d.is_multiple_of(10) || d == n) {
+                    eprint!("\r{d}/{n} runs ({:.0} %)", 100.0 * d as f64 / n as f64);
+                }
+            });
+        }
+    });
+    if progress {
+        eprintln!();
+    }
+    slots
+        .into_iter()
+        .map(|m| match m.into_inner() {
+            Ok(Some(r)) => r.map_err(|e| e.to_string()),
+            _ => Err("a worker thread failed".to_string()),
+        })
+        .collect()
+}
+
+fn sweep_csv(spec: &SweepSpec, metric: SweepMetric, results: &[RunMetrics]) -> String {
+    let mut s = format!(
+        "{},{},FMFAPC_{m},MFAPC_{m},MFAC_{m}\n",
+        spec.x.param.key(),
+        spec.y.param.key(),
+        m = metric.key()
+    );
+    for (i, r) in results.iter().enumerate() {
+        let (ix, iy) = spec.cell(i);
+        let v = |k: usize| {
+            r.metrics[k].map_or_else(|| "diverged".to_string(), |m| metric.of(&m).to_string())
+        };
+        s.push_str(&format!(
+            "{},{},{},{},{}\n",
+            spec.x.value(ix),
+            spec.y.value(iy),
+            v(0),
+            v(1),
+            v(2)
+        ));
+    }
+    s
+}
+
+fn montecarlo_report(
+    spec: &MonteCarloSpec,
+    base: &Config,
+    results: &[RunMetrics],
+    format: BatchFormat,
+) -> String {
+    let kinds = ControllerKind::ALL;
+    match format {
+        BatchFormat::Csv => {
+            let mut s = String::from("run,current_speed,current_direction_deg,controller,diverged");
+            for m in SweepMetric::ALL {
+                s.push(',');
+                s.push_str(m.key());
+            }
+            s.push('\n');
+            for (i, r) in results.iter().enumerate() {
+                let c = spec.config(base, i);
+                for (k, kind) in kinds.iter().enumerate() {
+                    s.push_str(&format!(
+                        "{i},{},{},{},{}",
+                        c.current.speed,
+                        c.current.direction_deg,
+                        kind.name(),
+                        r.metrics[k].is_none()
+                    ));
+                    for m in SweepMetric::ALL {
+                        s.push(',');
+                        if let Some(x) = r.metrics[k] {
+                            s.push_str(&m.of(&x).to_string());
+                        }
+                    }
+                    s.push('\n');
+                }
+            }
+            s
+        }
+        BatchFormat::Json => {
+            let mut top = serde_json::Map::new();
+            for (k, kind) in kinds.iter().enumerate() {
+                let mut per = serde_json::Map::new();
+                for m in SweepMetric::ALL {
+                    let vals: Vec<f64> = results
+                        .iter()
+                        .filter_map(|r| r.metrics[k].map(|x| m.of(&x)))
+                        .collect();
+                    per.insert(
+                        m.key().into(),
+                        serde_json::to_value(Spread::of(&vals)).unwrap_or_default(),
+                    );
+                }
+                let diverged = results.iter().filter(|r| r.metrics[k].is_none()).count();
+                per.insert("diverged_runs".into(), diverged.into());
+                top.insert(kind.name().into(), per.into());
+            }
+            serde_json::to_string_pretty(&top).unwrap_or_default()
+        }
     }
 }
 

@@ -13,6 +13,7 @@ use egui_kittest::Harness;
 fn harness() -> Harness<'static, AuvLabApp> {
     let mut h = Harness::builder()
         .with_size([1280.0, 800.0])
+        .with_context_setup(auvlab::app::style::install_fonts)
         .build_ui_state(
             |ui, app: &mut AuvLabApp| app.frame_ui(ui),
             AuvLabApp::default(),
@@ -139,4 +140,52 @@ fn snapshots_of_the_main_views() {
     h.state_mut().tab = Tab::Outputs;
     h.run_steps(3);
     h.snapshot("outputs_hexagon");
+}
+
+#[test]
+fn stability_and_step_views_show_their_numbers() {
+    let mut h = harness();
+    h.state_mut().tab = Tab::Stability;
+    h.run_steps(2);
+    assert!(h.query_all_by_label("PASS").count() >= 3);
+    assert!(
+        h.query_all_by_label("FAIL").count() >= 1,
+        "the sufficient λ bound is not met and must say so"
+    );
+    h.state_mut().tab = Tab::Step;
+    h.state_mut().runner.cursor = 10.0;
+    h.run_steps(2);
+    assert!(h
+        .query_by_label_contains("PJM estimation (eqs 12, 16–17)")
+        .is_some());
+    assert!(h.query_by_label_contains("sample k = 100").is_some());
+}
+
+#[test]
+fn a_small_sweep_runs_to_heat_maps() {
+    let mut h = harness();
+    h.state_mut().tab = Tab::Sweep;
+    h.state_mut().state.config.simulation.duration = Some(20.0);
+    h.run_steps(2);
+    // 2 × 2 grid.
+    for steps in h
+        .query_all_by_value("9")
+        .chain(h.query_all_by_value("8"))
+        .collect::<Vec<_>>()
+    {
+        steps.set_value_accesskit(2.0);
+    }
+    h.run_steps(2);
+    h.get_by_label("Run sweep (4 runs)").click();
+    for _ in 0..600 {
+        h.run_steps(1);
+        if h.query_by_label_contains("colour from").is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(
+        h.query_by_label_contains("colour from").is_some(),
+        "no heat map"
+    );
 }

@@ -41,8 +41,10 @@ prop_compose! {
         dropout in 0.0f64..0.5,
         seed in any::<u64>(),
     ) -> Config {
-        let mut c = Config::default();
-        c.trajectory = Trajectory { waypoints: wps };
+        let mut c = Config {
+            trajectory: Trajectory { waypoints: wps },
+            ..Default::default()
+        };
         let p = &mut c.controllers;
         p.lambda = lambda;
         p.mu = mu;

@@ -37,16 +37,29 @@ pub enum Tab {
     Pjm,
     /// FMFAPC's observer against the truth.
     Observer,
+    /// Theorems 1 and 2 checked numerically.
+    Stability,
+    /// One controller step, number by number.
+    Step,
+    /// Two-parameter sensitivity sweep.
+    Sweep,
+    /// Monte Carlo study.
+    MonteCarlo,
 }
 
 impl Tab {
-    const ALL: [Tab; 6] = [
+    const ALL: [Tab; 11] = [
         Tab::Paths,
         Tab::Outputs,
         Tab::Velocities,
         Tab::Inputs,
         Tab::Errors,
         Tab::Pjm,
+        Tab::Observer,
+        Tab::Stability,
+        Tab::Step,
+        Tab::Sweep,
+        Tab::MonteCarlo,
     ];
 
     fn label(self) -> &'static str {
@@ -56,8 +69,12 @@ impl Tab {
             Tab::Velocities => "Velocities u, v, r",
             Tab::Inputs => "Inputs τ",
             Tab::Errors => "Errors",
-            Tab::Pjm => "PJM Φ̂",
+            Tab::Pjm => "PJM traces",
             Tab::Observer => "Observer",
+            Tab::Stability => "Stability",
+            Tab::Step => "Step by step",
+            Tab::Sweep => "Sweep",
+            Tab::MonteCarlo => "Monte Carlo",
         }
     }
 }
@@ -86,6 +103,8 @@ pub struct AuvLabApp {
     /// Why the current config cannot run, if it cannot.
     pub config_error: Option<String>,
     show_predicted: bool,
+    analysis: panels::analysis::AnalysisPanel,
+    batch: panels::batch::BatchPanel,
     inbox: Inbox,
     #[cfg(target_arch = "wasm32")]
     last_hash: String,
@@ -100,6 +119,7 @@ impl Default for AuvLabApp {
 impl AuvLabApp {
     /// Creates the app, restoring saved state (and, on the web, a config from the link).
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        style::install_fonts(&cc.egui_ctx);
         let mut notices = Vec::new();
         let mut state = Persisted::default();
         if let Some(text) = cc.storage.and_then(|s| s.get_string(state::STORAGE_KEY)) {
@@ -143,6 +163,8 @@ impl AuvLabApp {
             notices,
             config_error: None,
             show_predicted: false,
+            analysis: Default::default(),
+            batch: Default::default(),
             inbox: Inbox::default(),
             #[cfg(target_arch = "wasm32")]
             last_hash: String::new(),
@@ -424,6 +446,11 @@ impl AuvLabApp {
         ui.separator();
         let view = self.runner.view.clone();
         let cursor = self.runner.cursor;
+        match self.tab {
+            Tab::Sweep => return self.batch.sweep_ui(ui, &self.state.config),
+            Tab::MonteCarlo => return self.batch.monte_carlo_ui(ui, &self.state.config),
+            _ => {}
+        }
         if self.tab == Tab::Paths {
             let show = self.state.show_vehicles;
             if self.editor.ui(
@@ -455,6 +482,18 @@ impl AuvLabApp {
                 }
             }
             Tab::Observer => panels::plots::observer_ui(ui, &view, cursor),
+            Tab::Stability => {
+                self.analysis
+                    .stability_ui(ui, &self.state.config, &view, self.runner.generation)
+            }
+            Tab::Step => self.analysis.teaching_ui(
+                ui,
+                &self.state.config,
+                &view,
+                cursor,
+                self.runner.generation,
+            ),
+            Tab::Sweep | Tab::MonteCarlo => {}
         }
     }
 
@@ -502,7 +541,7 @@ impl AuvLabApp {
         }
         let dt = ctx.input(|i| i.stable_dt) as f64;
         self.runner.tick(dt.min(0.1), self.state.speed.factor());
-        if self.runner.busy() || self.runner.playing {
+        if self.runner.busy() || self.runner.playing || self.batch.busy() {
             ctx.request_repaint();
         }
 

@@ -4,6 +4,34 @@ use egui::{Color32, RichText, Ui};
 
 use crate::core::config::ControllerKind;
 
+/// Adds the bundled math-symbol fonts (subsets of DejaVu Sans and Sans Mono, see
+/// `scripts/make-font-subset.sh`) as fallbacks, so that labels like Φ̂, ᵀ, ‖·‖, ⊘ and β₁
+/// render: egui's own fonts lack these glyphs.
+pub fn install_fonts(ctx: &egui::Context) {
+    use egui::epaint::text::{FontInsert, FontPriority, InsertFontFamily};
+    for (name, bytes, family) in [
+        (
+            "dejavu-math",
+            include_bytes!("../../assets/fonts/DejaVuSans-math.ttf").as_slice(),
+            egui::FontFamily::Proportional,
+        ),
+        (
+            "dejavu-mono-math",
+            include_bytes!("../../assets/fonts/DejaVuSansMono-math.ttf").as_slice(),
+            egui::FontFamily::Monospace,
+        ),
+    ] {
+        ctx.add_font(FontInsert {
+            name: name.to_string(),
+            data: egui::FontData::from_static(bytes),
+            families: vec![InsertFontFamily {
+                family,
+                priority: FontPriority::Lowest,
+            }],
+        });
+    }
+}
+
 /// The fixed colour of a controller, used in every plot, table and export.
 pub fn controller_color(kind: ControllerKind) -> Color32 {
     match kind {

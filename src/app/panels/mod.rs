@@ -1,5 +1,7 @@
 //! The dashboard's panels, one per file.
 
+pub mod analysis;
+pub mod batch;
 pub mod controls;
 pub mod metrics;
 pub mod paths;

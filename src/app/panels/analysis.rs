@@ -1,0 +1,293 @@
+//! Stability indicators (Theorems 1 and 2, checked numerically) and the step-by-step view of
+//! one controller sample with the equation behind every number.
+
+use egui::{RichText, Ui};
+
+use crate::app::runner::RunView;
+use crate::app::style;
+use crate::core::config::{Config, ControllerKind};
+use crate::core::control::mfapc::MfapcTrace;
+use crate::core::sim::Simulation;
+use crate::core::stability::{theorem1, theorem2, Check};
+use crate::core::{Mat3, Vec3};
+
+/// Titled groups of checks.
+type Sections = Vec<(String, Vec<Check>)>;
+
+/// Cached results of the expensive views.
+#[derive(Default)]
+pub struct AnalysisPanel {
+    stability: Option<(u64, Sections)>,
+    teaching: Option<(u64, usize, ControllerKind, Result<Step, String>)>,
+    /// Controller shown in the step view.
+    pub teach_kind: Option<ControllerKind>,
+}
+
+/// The numbers of one controller sample.
+#[derive(Clone, Debug)]
+struct Step {
+    t: f64,
+    trace: Option<MfapcTrace>,
+    mfac: Option<(Vec3, Vec3, Mat3, Mat3, u16, Vec3)>,
+    x: Vec3,
+    x_d: Vec3,
+}
+
+fn checks_ui(ui: &mut Ui, checks: &[Check]) {
+    egui::Grid::new(ui.next_auto_id())
+        .striped(true)
+        .num_columns(3)
+        .show(ui, |ui| {
+            for c in checks {
+                let verdict = if c.passed {
+                    RichText::new("PASS")
+                        .color(egui::Color32::from_rgb(60, 170, 60))
+                        .strong()
+                } else {
+                    RichText::new("FAIL")
+                        .color(ui.visuals().error_fg_color)
+                        .strong()
+                };
+                ui.label(verdict);
+                ui.label(&c.name);
+                ui.vertical(|ui| {
+                    ui.label(&c.detail);
+                    if !c.caveat.is_empty() {
+                        ui.small(&c.caveat);
+                    }
+                });
+                ui.end_row();
+            }
+        });
+}
+
+fn mat_ui(ui: &mut Ui, m: &Mat3, mask: u16) {
+    egui::Grid::new(ui.next_auto_id()).show(ui, |ui| {
+        for r in 0..3 {
+            for c in 0..3 {
+                let text = RichText::new(format!("{:>9.4}", m[(r, c)])).monospace();
+                if mask & (1 << (3 * r + c)) != 0 {
+                    ui.label(text.color(ui.visuals().warn_fg_color))
+                        .on_hover_text("reset to Φ̂(1) this sample (§3.2)");
+                } else {
+                    ui.label(text);
+                }
+            }
+            ui.end_row();
+        }
+    });
+}
+
+fn vec_text(v: &Vec3) -> String {
+    format!("[{:.4}, {:.4}, {:.4}]", v.x, v.y, v.z)
+}
+
+impl AnalysisPanel {
+    /// Theorem 1 per controller and Theorem 2 for the observer, for the latest run.
+    pub fn stability_ui(&mut self, ui: &mut Ui, cfg: &Config, view: &RunView, generation: u64) {
+        if self
+            .stability
+            .as_ref()
+            .is_none_or(|(g, _)| *g != generation)
+        {
+            let mut sections = vec![(
+                "Theorem 1 – parameters (Assumption 3, eq A14)".to_string(),
+                theorem1(cfg, None),
+            )];
+            for l in &view.result.lanes {
+                let own: Vec<Check> = theorem1(cfg, Some(l)).into_iter().skip(3).collect();
+                sections.push((format!("Theorem 1 – what {} estimated", l.controller), own));
+            }
+            if cfg.controllers.enabled.fmfapc {
+                sections.push((
+                    "Theorem 2 – the fuzzy state observer (eqs 28–33)".to_string(),
+                    theorem2(cfg),
+                ));
+            }
+            self.stability = Some((generation, sections));
+        }
+        ui.small("Checked numerically for the current parameters and the last run. A FAIL means the paper's sufficient condition is not met here, not that the run diverged; a PASS is only as strong as its caveat.");
+        egui::ScrollArea::vertical()
+            .id_salt("stability")
+            .show(ui, |ui| {
+                if let Some((_, sections)) = &self.stability {
+                    for (title, checks) in sections {
+                        ui.heading(title);
+                        checks_ui(ui, checks);
+                        ui.separator();
+                    }
+                }
+            });
+    }
+
+    /// One controller step at the playback cursor, recomputed by re-running to that sample.
+    pub fn teaching_ui(
+        &mut self,
+        ui: &mut Ui,
+        cfg: &Config,
+        view: &RunView,
+        cursor: f64,
+        generation: u64,
+    ) {
+        let kinds: Vec<ControllerKind> = view.result.lanes.iter().map(|l| l.controller).collect();
+        let Some(&first) = kinds.first() else {
+            ui.label("No controller is running.");
+            return;
+        };
+        let mut kind = self
+            .teach_kind
+            .filter(|k| kinds.contains(k))
+            .unwrap_or(first);
+        let k = view.index_at(cursor);
+        ui.horizontal(|ui| {
+            ui.label("controller");
+            for c in &kinds {
+                ui.selectable_value(&mut kind, *c, c.name());
+            }
+            ui.separator();
+            ui.label(format!(
+                "sample k = {k} (t = {:.1} s). Pause and use Step or the time slider to move.",
+                k as f64 * view.sample_time
+            ));
+        });
+        self.teach_kind = Some(kind);
+        let stale = self
+            .teaching
+            .as_ref()
+            .is_none_or(|(g, kk, kd, _)| *g != generation || *kk != k || *kd != kind);
+        if stale {
+            self.teaching = Some((generation, k, kind, replay(cfg, k, kind)));
+        }
+        let Some((_, _, _, result)) = &self.teaching else {
+            return;
+        };
+        let step = match result {
+            Ok(s) => s.clone(),
+            Err(e) => {
+                ui.label(style::error_text(ui, e.as_str()));
+                return;
+            }
+        };
+        egui::ScrollArea::vertical().id_salt("teaching").show(ui, |ui| {
+            ui.label(format!("All in normalised units (ū = τ ⊘ τ_max, x̄ = ν ⊘ ν_max). t = {:.1} s.", step.t));
+            ui.label(format!("x̄(k), the state the controller believes: {}", vec_text(&step.x)));
+            ui.label(format!("x̄_d(k+1), from the shared guidance law: {}", vec_text(&step.x_d)));
+            if let Some(tr) = &step.trace {
+                ui.heading("1. PJM estimation (eqs 12, 16–17) and reset (§3.2)");
+                ui.label(format!("Δx̂(k) = {}    Δu(k−1) = {}", vec_text(&tr.dx), vec_text(&tr.du_prev)));
+                ui.label(format!("f̂_d(k) = Δx̂(k) − Φ̂(k−1)Δu(k−1) = {} (eq 12)", vec_text(&tr.update.f_d)));
+                ui.columns(3, |c| {
+                    c[0].label("Φ̂(k−1)");
+                    mat_ui(&mut c[0], &tr.update.phi_before, 0);
+                    c[1].label("after eq 17");
+                    mat_ui(&mut c[1], &tr.update.phi_raw, 0);
+                    c[2].label("Φ̂(k) after reset (resets highlighted)");
+                    mat_ui(&mut c[2], &tr.phis[0], tr.update.reset);
+                });
+                let (n, nu) = tr.horizons;
+                if nu > 1 {
+                    ui.heading("2. AR prediction of future PJMs (eqs 18–20)");
+                    ui.columns(nu - 1, |c| {
+                        for j in 1..nu {
+                            c[j - 1].label(format!("Φ̂(k+{j})"));
+                            mat_ui(&mut c[j - 1], &tr.phis[j], tr.predicted_resets[j]);
+                        }
+                    });
+                }
+                ui.heading(format!("3. Ξ̂₁ (eq 15): {}×{} blocks, N = {n}, N_u = {nu}", n, nu));
+                ui.label(format!(
+                    "Row i holds Φ̂(k) … Φ̂(k+min(i, {nu})−1); column block j appears in {} rows, so (Ξ̂₁ᵀΞ̂₁)_jl = (N − max(j,l)) Φ̂ᵀ(k+j)Φ̂(k+l).",
+                    (0..nu).map(|j| (n - j).to_string()).collect::<Vec<_>>().join(", ")
+                ));
+                ui.heading(format!("4. ΔU_N_u(k) by eq {}", match cfg.controllers.law {
+                    crate::core::control::ControlLaw::Eq22 => "22 (Cholesky solve)",
+                    crate::core::control::ControlLaw::Eq23 => "23",
+                }));
+                for j in 0..nu {
+                    ui.monospace(format!(
+                        "Δu(k+{j}) = [{:.5}, {:.5}, {:.5}]",
+                        tr.delta_u[3 * j],
+                        tr.delta_u[3 * j + 1],
+                        tr.delta_u[3 * j + 2]
+                    ));
+                }
+                ui.heading("5. Applied input (eq 24, saturated)");
+                ui.label(format!("u(k) = u(k−1) + ρ gᵀΔU = {}", vec_text(&tr.u)));
+            }
+            if let Some((dx, du_prev, before, after, mask, u)) = &step.mfac {
+                ui.heading("1. PJM estimation (eqs 12, 17) and reset (§3.2)");
+                ui.label(format!("Δx̂(k) = {}    Δu(k−1) = {}", vec_text(dx), vec_text(du_prev)));
+                ui.columns(2, |c| {
+                    c[0].label("Φ̂(k−1)");
+                    mat_ui(&mut c[0], before, 0);
+                    c[1].label("Φ̂(k) (resets highlighted)");
+                    mat_ui(&mut c[1], after, *mask);
+                });
+                let e = step.x_d - step.x;
+                let gain = cfg.controllers.rho / (cfg.controllers.lambda + after.norm_squared());
+                ui.heading("2. MFAC law (eq 34)");
+                ui.label(format!(
+                    "Δu = ρΦ̂ᵀ(k)[x̄_d(k+1) − x̄(k)] / (λ + ‖Φ̂‖²_F) = {} (before saturation)",
+                    vec_text(&(after.transpose() * e * gain))
+                ));
+                ui.label(format!("u(k) = {}", vec_text(u)));
+            }
+        });
+    }
+}
+
+/// Re-runs `cfg` to sample `k` and returns that step's numbers for `kind`.
+fn replay(cfg: &Config, k: usize, kind: ControllerKind) -> Result<Step, String> {
+    let mut sim = Simulation::with_recording(cfg, true).map_err(|e| e.to_string())?;
+    for _ in 0..=k {
+        if !sim.step() {
+            break;
+        }
+    }
+    let lane = sim.lane(kind).ok_or("that controller is not running")?;
+    if let Some(d) = lane.diverged() {
+        return Err(format!("{kind} had diverged before this sample: {d}"));
+    }
+    let s = lane.series();
+    let i = s.len().checked_sub(1).ok_or("no sample yet")?;
+    let inv_nu = cfg.nu_scale().map(|v| 1.0 / v);
+    let b = &s.believed[i];
+    let x = Vec3::new(b[3], b[4], b[5]).component_mul(&inv_nu);
+    let x_d = Vec3::from(s.nu_ref[i]).component_mul(&inv_nu);
+    let trace = lane.mfapc_trace().copied();
+    let mfac = match lane.controller() {
+        crate::core::sim::LaneController::Mfac(c) => {
+            let u = c.last_update();
+            let tau = Vec3::from(s.tau[i]).component_div(&cfg.tau_scale());
+            // Δu(k−1) is what the estimator used: the change applied at the previous sample.
+            let du_prev = if i >= 2 {
+                (Vec3::from(s.tau[i - 1]) - Vec3::from(s.tau[i - 2]))
+                    .component_div(&cfg.tau_scale())
+            } else {
+                Vec3::zeros()
+            };
+            let dx = if i >= 1 {
+                let p = &s.believed[i - 1];
+                x - Vec3::new(p[3], p[4], p[5]).component_mul(&inv_nu)
+            } else {
+                Vec3::zeros()
+            };
+            Some((
+                dx,
+                du_prev,
+                u.phi_before,
+                *c.estimator().phi(),
+                u.reset,
+                tau,
+            ))
+        }
+        _ => None,
+    };
+    Ok(Step {
+        t: s.t[i],
+        trace,
+        mfac,
+        x,
+        x_d,
+    })
+}
