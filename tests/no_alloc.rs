@@ -48,12 +48,24 @@ fn stepping_allocates_nothing() {
     assert!(ALLOCS.load(Ordering::SeqCst) > 0);
     for preset in [Preset::Comb, Preset::Hexagon] {
         let mut cfg = Config::preset(preset);
-        assert_eq!(allocations_while_stepping(&cfg, false), 0, "{preset:?}, metrics only");
-        assert_eq!(allocations_while_stepping(&cfg, true), 0, "{preset:?}, recording");
+        assert_eq!(
+            allocations_while_stepping(&cfg, false),
+            0,
+            "{preset:?}, metrics only"
+        );
+        assert_eq!(
+            allocations_while_stepping(&cfg, true),
+            0,
+            "{preset:?}, recording"
+        );
         cfg.current.variation = Some(Default::default());
         cfg.delay.jitter_seconds = 0.3;
         cfg.sensors.noise_std = [0.1; 6];
         cfg.controllers.law = auvlab::core::control::ControlLaw::Eq22;
-        assert_eq!(allocations_while_stepping(&cfg, true), 0, "{preset:?}, with disturbances");
+        assert_eq!(
+            allocations_while_stepping(&cfg, true),
+            0,
+            "{preset:?}, with disturbances"
+        );
     }
 }
