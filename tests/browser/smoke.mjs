@@ -1,6 +1,6 @@
 // Browser smoke test of the built web app (dist/ from `trunk build --release`).
 //
-//   node tests/browser/smoke.mjs [--dist DIR] [--native-metrics FILE] [--native-config FILE]
+//   node tests/browser/smoke.mjs [--dist DIR | --url URL] [--native-metrics FILE] [--native-config FILE]
 //
 // Serves DIR (default: dist/ at the repository root) on 127.0.0.1 on a free port, opens it in
 // headless Chromium (Debian's `chromium` package, driven by playwright-core) and fails (exit 1)
@@ -14,6 +14,8 @@
 //     --native-metrics or $AUVLAB_NATIVE_METRICS), to 1e-9 absolute/relative;
 //   * simulate("{") does not throw an Error about the config, or the page dies afterwards.
 // Without native metrics the cross-check is skipped with a notice (the rest still runs).
+// --url tests a page that is already served instead, e.g. `trunk serve`'s http://127.0.0.1:8080/
+// (a dev build from dist/ needs `trunk serve`: its live-reload script wants Trunk's websocket).
 //
 // Environment: CHROMIUM (path of the real chromium binary, not /usr/bin's wrapper script),
 // LOAD_TIMEOUT_MS (default 60000), MIN_COLOURS (default 16).
@@ -43,6 +45,7 @@ const TOLERANCE = 1e-9;
 function parseArgs(argv) {
   const args = {
     dist: join(repo, "dist"),
+    url: null,
     nativeMetrics: process.env.AUVLAB_NATIVE_METRICS || null,
     nativeConfig: process.env.AUVLAB_NATIVE_CONFIG || null,
   };
@@ -53,6 +56,7 @@ function parseArgs(argv) {
     };
     switch (argv[i]) {
       case "--dist": args.dist = resolve(next()); break;
+      case "--url": args.url = next(); break;
       case "--native-metrics": args.nativeMetrics = resolve(next()); break;
       case "--native-config": args.nativeConfig = resolve(next()); break;
       case "-h": case "--help": usage(); break;
@@ -64,7 +68,7 @@ function parseArgs(argv) {
 
 function usage(problem) {
   if (problem) console.error(`smoke.mjs: ${problem}`);
-  console.error("usage: node tests/browser/smoke.mjs [--dist DIR] [--native-metrics FILE] [--native-config FILE]");
+  console.error("usage: node tests/browser/smoke.mjs [--dist DIR | --url URL] [--native-metrics FILE] [--native-config FILE]");
   process.exit(problem ? 2 : 0);
 }
 
@@ -201,16 +205,21 @@ function withTimeout(promise, ms, what) {
 
 async function main() {
   const args = parseArgs(process.argv.slice(2));
-  const root = resolve(args.dist);
-  if (!existsSync(join(root, "index.html"))) {
-    console.error(`smoke.mjs: ${root}/index.html does not exist: run \`trunk build --release\` first`);
-    process.exit(2);
-  }
   mkdirSync(outDir, { recursive: true });
-
-  const server = await serve(root);
-  const url = `http://127.0.0.1:${server.address().port}/`;
-  console.log(`serving ${root} at ${url}`);
+  let server = null;
+  let url = args.url;
+  if (!url) {
+    const root = resolve(args.dist);
+    if (!existsSync(join(root, "index.html"))) {
+      console.error(`smoke.mjs: ${root}/index.html does not exist: run \`trunk build --release\` first`);
+      process.exit(2);
+    }
+    server = await serve(root);
+    url = `http://127.0.0.1:${server.address().port}/`;
+    console.log(`serving ${root} at ${url}`);
+  } else {
+    console.log(`testing ${url}`);
+  }
 
   const executablePath = findChromium();
   const userDataDir = mkdtempSync(join(tmpdir(), "auvlab-chromium-"));
@@ -233,7 +242,7 @@ async function main() {
     await run(context, url, args);
   } finally {
     await context.close().catch(() => {});
-    server.close();
+    server?.close();
     rmSync(userDataDir, { recursive: true, force: true });
   }
 
