@@ -5,6 +5,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use auvlab::core::batch::{Axis, SweepParam, SweepSpec};
 use auvlab::core::config::Config;
 use auvlab::core::sim::Simulation;
 use auvlab::core::trajectory::Preset;
@@ -52,6 +53,33 @@ fn main() {
                 let r = Simulation::new(black_box(&cfg)).unwrap().run();
                 black_box(r);
             },
+        );
+    }
+    // A 1,000-run sweep of scenario 1 (three controllers per run) on every core.
+    if !quick {
+        let base = Config::preset(Preset::Comb);
+        let spec = SweepSpec {
+            x: Axis {
+                param: SweepParam::Delay,
+                from: 0.0,
+                to: 2.0,
+                steps: 40,
+            },
+            y: Axis {
+                param: SweepParam::Lambda,
+                from: 0.1,
+                to: 3.0,
+                steps: 25,
+            },
+        };
+        let t0 = Instant::now();
+        let r = auvlab::cli::run_parallel(spec.runs(), None, |i| spec.run(&base, i)).unwrap();
+        black_box(r);
+        println!(
+            "{:<48} {:>7.2} s on {} threads",
+            "Sweep of 1000 comb runs (3 controllers each)",
+            t0.elapsed().as_secs_f64(),
+            std::thread::available_parallelism().map_or(1, |n| n.get())
         );
     }
     let mut one = Config::preset(Preset::Comb);

@@ -106,22 +106,21 @@ pub type ResetMask = u16;
 impl ResetParams {
     /// Applies the reset rules to `phi` in place, resetting towards `phi1` = Φ̂(1).
     pub fn apply(&self, phi: &mut Mat3, phi1: &Mat3) -> ResetMask {
+        let (lo, hi) = (self.beta1, self.alpha * self.beta1);
         let mut mask = 0;
-        for i in 0..3 {
-            for j in 0..3 {
-                let (x, x1) = (phi[(i, j)], phi1[(i, j)]);
-                let sign_flipped = x1 != 0.0 && (x == 0.0 || (x > 0.0) != (x1 > 0.0));
-                let reset = if !x.is_finite() {
-                    true
-                } else if i == j {
-                    x.abs() <= self.beta1 || x.abs() >= self.alpha * self.beta1 || sign_flipped
-                } else {
-                    x.abs() >= self.beta2 || sign_flipped
-                };
-                if reset {
-                    phi[(i, j)] = x1;
-                    mask |= 1 << (3 * i + j);
-                }
+        // nalgebra stores column-major: slice index 3c + r holds element (r, c).
+        let target = phi1.as_slice();
+        for (idx, x) in phi.as_mut_slice().iter_mut().enumerate() {
+            let (r, c) = (idx % 3, idx / 3);
+            let x1 = target[idx];
+            let a = x.abs();
+            // A sign change (or a zero) relative to a non-zero initial value.
+            let sign_flipped = x1 != 0.0 && *x * x1 <= 0.0;
+            let out_of_bounds = if r == c { a <= lo || a >= hi } else { a >= self.beta2 };
+            // NaN fails every comparison, so test finiteness explicitly.
+            if !a.is_finite() || out_of_bounds || sign_flipped {
+                *x = x1;
+                mask |= 1 << (3 * r + c);
             }
         }
         mask
