@@ -284,6 +284,24 @@ impl AuvLabApp {
                             io::save_dialog(ui.ctx(), &self.inbox, "auvlab-results.csv", crate::report::series_csv(&v.result).into_bytes());
                         }
                     }
+                    ui.menu_button("Export figure (SVG)", |ui| {
+                        type Draw = fn(&crate::core::sim::RunResult) -> String;
+                        let figures: [(&str, Draw); 5] = [
+                            ("paths.svg", crate::figures::paths_svg),
+                            ("outputs.svg", crate::figures::outputs_svg),
+                            ("inputs.svg", crate::figures::inputs_svg),
+                            ("pjm.svg", crate::figures::pjm_svg),
+                            ("errors.svg", crate::figures::errors_svg),
+                        ];
+                        for (name, draw) in figures {
+                            if ui.button(name).clicked() {
+                                if let Some(v) = &self.runner.view {
+                                    let svg = draw(&v.result);
+                                    io::save_dialog(ui.ctx(), &self.inbox, &format!("auvlab-{name}"), svg.into_bytes());
+                                }
+                            }
+                        }
+                    });
                     if ui.button("Export metrics (JSON)…").clicked() {
                         if let Some(v) = &self.runner.view {
                             io::save_dialog(ui.ctx(), &self.inbox, "auvlab-metrics.json", crate::report::metrics_json(&v.result).into_bytes());
