@@ -60,7 +60,12 @@ core_guard() {
 # The native tests, on a virtual X display so that GUI snapshot tests (egui_kittest on wgpu,
 # software Vulkan/GL from Mesa) can open one.
 native_tests() {
-  xvfb-run -a -s '-screen 0 1280x800x24' cargo test
+  # A private runtime dir: without one the Vulkan/Wayland client code logs
+  # "XDG_RUNTIME_DIR is invalid or not set" (harmless, but noise).
+  local runtime_dir
+  runtime_dir=$(mktemp -d)
+  XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$runtime_dir}" xvfb-run -a -s '-screen 0 1280x800x24' cargo test
+  rm -rf "$runtime_dir"
 }
 
 # The headless CLI (no GUI dependencies; own target dir so that the GUI release build in
