@@ -100,3 +100,17 @@ fn the_observer_removes_most_of_the_delays_harm() {
         );
     }
 }
+
+/// Remark 4: the method is only as good as its measurements. Noise on the measured state
+/// degrades every controller's tracking.
+#[test]
+fn measurement_noise_degrades_tracking() {
+    let clean = metrics(&Config::preset(Preset::Comb));
+    let mut cfg = Config::preset(Preset::Comb);
+    cfg.sensors.noise_std = [0.5, 0.5, 2.0, 0.05, 0.02, 1.0];
+    let noisy = metrics(&cfg);
+    for (c, n) in clean.iter().zip(&noisy) {
+        let (a, b) = (c.x.mad + c.y.mad, n.x.mad + n.y.mad);
+        assert!(b > a, "MAD_x + MAD_y: clean {a:.3}, noisy {b:.3}");
+    }
+}

@@ -1,0 +1,101 @@
+//! The command line as a user runs it: outputs and error handling.
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::process::Command;
+
+fn auvlab(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_auvlab"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn config_then_run_gives_metrics_for_every_controller() {
+    let dir = std::env::temp_dir().join(format!("auvlab-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (code, cfg, _) = auvlab(&["config", "--preset", "hexagon"]);
+    assert_eq!(code, 0);
+    let mut v: serde_json::Value = serde_json::from_str(&cfg).unwrap();
+    v["simulation"]["duration"] = serde_json::json!(30.0);
+    let path = dir.join("hex.json");
+    std::fs::write(&path, v.to_string()).unwrap();
+    let (code, out, err) = auvlab(&["run", "--config", path.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let m: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for k in ["FMFAPC", "MFAPC", "MFAC"] {
+        assert!(
+            m[k]["mad_x"].is_number() && m[k]["diverged"].is_null(),
+            "{k}: {}",
+            m[k]
+        );
+    }
+    let csv = dir.join("s.csv");
+    let (code, _, _) = auvlab(&[
+        "run",
+        "--config",
+        path.to_str().unwrap(),
+        "--format",
+        "csv",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0);
+    assert_eq!(
+        std::fs::read_to_string(&csv).unwrap().lines().count(),
+        1 + 3 * 301
+    );
+}
+
+#[test]
+fn bad_input_gives_one_clear_message_and_a_failure_code() {
+    let dir = std::env::temp_dir().join(format!("auvlab-cli-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, r#"{"controllers": {"zeta": 3.0}}"#).unwrap();
+    let (code, out, err) = auvlab(&["run", "--config", bad.to_str().unwrap()]);
+    assert_ne!(code, 0);
+    assert!(out.is_empty());
+    assert!(
+        err.contains("controllers.zeta = 3") && err.contains("(0, 2]"),
+        "{err}"
+    );
+    let (code, _, err) = auvlab(&["run", "--config", "/nonexistent/x.json"]);
+    assert_ne!(code, 0);
+    assert!(
+        err.starts_with("error: cannot read /nonexistent/x.json"),
+        "{err}"
+    );
+    let (code, _, err) = auvlab(&["sweep", "--x", "lambda=1:2", "--y", "delay=0:1:2"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("PARAM=FROM:TO:STEPS"), "{err}");
+    let (code, _, err) = auvlab(&["reproduce", "--format", "xml"]);
+    assert_ne!(code, 0);
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn reproduce_json_has_both_scenarios_and_the_documented_keys() {
+    let (code, out, _) = auvlab(&["reproduce", "--format", "json"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for sc in ["comb", "hexagon"] {
+        for k in ["FMFAPC", "MFAPC", "MFAC"] {
+            for key in [
+                "std_x",
+                "mad_x",
+                "std_y",
+                "mad_y",
+                "std_yaw_deg",
+                "mad_yaw_deg",
+            ] {
+                assert!(v[sc][k][key].is_number(), "{sc}.{k}.{key}");
+            }
+        }
+    }
+}
