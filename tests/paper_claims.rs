@@ -102,15 +102,22 @@ fn the_observer_removes_most_of_the_delays_harm() {
 }
 
 /// Remark 4: the method is only as good as its measurements. Noise on the measured state
-/// degrades every controller's tracking.
+/// degrades FMFAPC, whose observer and estimator both work on it. (MFAC and MFAPC are already
+/// in delay-driven limit cycles; noise can even dither those down, so no claim is made there.)
 #[test]
-fn measurement_noise_degrades_tracking() {
-    let clean = metrics(&Config::preset(Preset::Comb));
-    let mut cfg = Config::preset(Preset::Comb);
-    cfg.sensors.noise_std = [0.5, 0.5, 2.0, 0.05, 0.02, 1.0];
-    let noisy = metrics(&cfg);
-    for (c, n) in clean.iter().zip(&noisy) {
-        let (a, b) = (c.x.mad + c.y.mad, n.x.mad + n.y.mad);
-        assert!(b > a, "MAD_x + MAD_y: clean {a:.3}, noisy {b:.3}");
+fn measurement_noise_degrades_fmfapc() {
+    for preset in [Preset::Comb, Preset::Hexagon] {
+        let clean = metrics(&Config::preset(preset));
+        let mut cfg = Config::preset(preset);
+        cfg.sensors.noise_std = [0.5, 0.5, 2.0, 0.05, 0.02, 1.0];
+        let noisy = metrics(&cfg);
+        let (a, b) = (
+            clean[0].x.mad + clean[0].y.mad,
+            noisy[0].x.mad + noisy[0].y.mad,
+        );
+        assert!(
+            b > a * 1.05,
+            "{preset:?} FMFAPC MAD_x + MAD_y: clean {a:.3}, noisy {b:.3}"
+        );
     }
 }
