@@ -3,7 +3,8 @@
 # headless-core guard, the native tests, the release web build with its size budget, and the
 # headless-Chromium smoke test of that build against the native CLI. Stages run one after the
 # other (CI machines have 2 cores) and print their times; the first failure stops the run.
-# Run scripts/setup.sh once first to install the tools.
+# It starts with scripts/setup.sh, which installs what is missing (a no-op, ~2 s, when all is
+# there), so that it works on a fresh machine.
 set -euo pipefail
 
 # shellcheck source=scripts/env.sh
@@ -112,6 +113,7 @@ browser_test() {
     --native-metrics "$OUT/native-comb-metrics.json"
 }
 
+stage "setup" scripts/setup.sh
 stage "cargo fmt --check" cargo fmt --check
 stage "clippy (native)" cargo clippy --all-targets -- -D warnings
 # wasm32: the library and the binary only. --all-targets would also build the tests, whose
