@@ -66,10 +66,14 @@ fn show_error(msg: &str) {
 /// input.
 #[wasm_bindgen]
 pub fn simulate(config_json: &str) -> Result<String, JsValue> {
-    let cfg = Config::from_json(config_json).map_err(|e| JsValue::from_str(&e.to_string()))?;
-    let sim =
-        Simulation::with_recording(&cfg, false).map_err(|e| JsValue::from_str(&e.to_string()))?;
+    let cfg = Config::from_json(config_json).map_err(js_error)?;
+    let sim = Simulation::with_recording(&cfg, false).map_err(js_error)?;
     Ok(crate::report::metrics_json(&sim.run()))
+}
+
+/// A JavaScript `Error` carrying `msg`, so that callers can `catch (e) { e.message }`.
+fn js_error(msg: impl std::fmt::Display) -> JsValue {
+    js_sys::Error::new(&msg.to_string()).into()
 }
 
 /// The complete config of a paper scenario (`"comb"` or `"hexagon"`) as JSON text.
@@ -79,7 +83,7 @@ pub fn preset_config(name: &str) -> Result<String, JsValue> {
         "comb" => Preset::Comb,
         "hexagon" => Preset::Hexagon,
         other => {
-            return Err(JsValue::from_str(&format!(
+            return Err(js_error(format!(
                 "unknown preset {other:?}: use \"comb\" or \"hexagon\""
             )))
         }
