@@ -116,7 +116,11 @@ impl ResetParams {
             let a = x.abs();
             // A sign change (or a zero) relative to a non-zero initial value.
             let sign_flipped = x1 != 0.0 && *x * x1 <= 0.0;
-            let out_of_bounds = if r == c { a <= lo || a >= hi } else { a >= self.beta2 };
+            let out_of_bounds = if r == c {
+                a <= lo || a >= hi
+            } else {
+                a >= self.beta2
+            };
             // NaN fails every comparison, so test finiteness explicitly.
             if !a.is_finite() || out_of_bounds || sign_flipped {
                 *x = x1;
