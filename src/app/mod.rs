@@ -579,7 +579,7 @@ impl AuvLabApp {
             .show(ui, |ui| match self.runner.view.clone() {
                 Some(v) => {
                     let paper = self.state.scenario.preset();
-                    panels::metrics::metrics_ui(ui, &v, paper);
+                    panels::metrics_table::metrics_ui(ui, &v, paper);
                 }
                 None => {
                     ui.label("No results yet.");

@@ -3,6 +3,6 @@
 pub mod analysis;
 pub mod batch;
 pub mod controls;
-pub mod metrics;
+pub mod metrics_table;
 pub mod paths;
 pub mod plots;
