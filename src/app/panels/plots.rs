@@ -2,7 +2,7 @@
 //! the latest run up to the playback cursor.
 
 use egui::{Color32, Ui};
-use egui_plot::{Legend, Line, LineStyle, Plot, VLine};
+use egui_plot::{AxisHints, Legend, Line, LineStyle, Plot, VLine};
 
 use crate::app::runner::RunView;
 use crate::app::style;
@@ -86,7 +86,11 @@ fn plot_ui(
     if legend {
         plot = plot.legend(Legend::default());
     }
-    plot.x_axis_label("t (s)")
+    // Time labels 40 px apart at full strength (egui_plot's default wants 60–80 px, which
+    // leaves the narrow PJM plots with a lone "0").
+    plot.custom_x_axes(vec![AxisHints::new_x()
+        .label("t (s)")
+        .label_spacing(30.0..=40.0)])
         .y_axis_label(y_label)
         .link_axis(egui::Id::unique("time_axis"), [true, false])
         .link_cursor(egui::Id::unique("time_cursor"), [true, false])
