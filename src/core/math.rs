@@ -29,10 +29,14 @@ pub fn sin_cos_small(d: f64) -> (f64, f64) {
     if d.abs() >= 0.05 {
         return sin_cos(d);
     }
+    // Terms up to d⁹ / 9! and d⁸ / 8!: the remainder is below 1e-19 here. Horner form with
+    // reciprocal factorials: divisions here would form a long latency chain in RK4 and in
+    // the observer's prediction loop.
+    const S: [f64; 4] = [-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362_880.0];
+    const C: [f64; 4] = [-1.0 / 2.0, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40_320.0];
     let d2 = d * d;
-    // Terms up to d⁹ / 9! and d⁸ / 8!: the remainder is below 1e-19 here.
-    let s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
-    let c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+    let s = d + d * d2 * (S[0] + d2 * (S[1] + d2 * (S[2] + d2 * S[3])));
+    let c = 1.0 + d2 * (C[0] + d2 * (C[1] + d2 * (C[2] + d2 * C[3])));
     (s, c)
 }
 

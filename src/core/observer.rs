@@ -346,6 +346,8 @@ struct AuvRule {
     gamma: Mat3,
     l_nu: Mat3,
     l_b: Mat3,
+    /// Φ, Γ, L_ν, L_b column-major in one array, so that blending is one vectorisable loop.
+    packed: [f64; 36],
     /// Fuzzy set (0 = low, 1 = high) of each premise variable.
     sets: [usize; 3],
 }
@@ -416,6 +418,7 @@ impl AuvObserver {
             gamma: Mat3::identity(),
             l_nu: Mat3::zeros(),
             l_b: Mat3::zeros(),
+            packed: [0.0; 36],
             sets: [0; 3],
         }; AUV_RULES];
         for (i, rule) in rules.iter_mut().enumerate() {
@@ -430,11 +433,18 @@ impl AuvObserver {
             // Both are invertible for a damped vehicle and a positive sample time.
             let phi_inv = phi.try_inverse().unwrap_or_else(Mat3::identity);
             let gamma_inv = gamma.try_inverse().unwrap_or_else(|| Mat3::identity() / ts);
+            let l_nu = Mat3::identity() - phi_inv * (p * p);
+            let l_b = gamma_inv * ((1.0 - p) * (1.0 - p));
+            let mut packed = [0.0; 36];
+            for (chunk, m) in packed.chunks_exact_mut(9).zip([&phi, &gamma, &l_nu, &l_b]) {
+                chunk.copy_from_slice(m.as_slice());
+            }
             *rule = AuvRule {
                 phi,
                 gamma,
-                l_nu: Mat3::identity() - phi_inv * (p * p),
-                l_b: gamma_inv * ((1.0 - p) * (1.0 - p)),
+                l_nu,
+                l_b,
+                packed,
                 sets,
             };
         }
@@ -509,27 +519,41 @@ impl AuvObserver {
     /// The rule weights h_i(z) (eq 7) at premise z = (u, |v|, |r|) and the blended local
     /// model and gains Σ h_i (Φ_i, Γ_i, L_ν,i, L_b,i).
     pub fn blend(&self, z: &[f64; 3]) -> BlendedModel {
+        // The rules form the full grid of the premise sets, so Σ_i Π_j F_j = Π_j (F_j,low +
+        // F_j,high) and eq 7's h_i factorises into per-variable normalised weights: 3
+        // exponentials instead of 8, same values to round-off.
+        let per_variable = [0, 1, 2].map(|j| {
+            let [low, high] = self.premise[j];
+            let gap = high.ln_membership(z[j]) - low.ln_membership(z[j]);
+            // exp of a non-positive number: no overflow however far z is from both sets.
+            let e = math::exp(-gap.abs());
+            let (near, far) = (1.0 / (1.0 + e), e / (1.0 + e));
+            if gap >= 0.0 {
+                [far, near]
+            } else if gap < 0.0 {
+                [near, far]
+            } else {
+                [0.5, 0.5]
+            }
+        });
         let mut weights = [0.0; AUV_RULES];
         for (w, r) in weights.iter_mut().zip(&self.rules) {
-            *w = (0..3)
-                .map(|j| self.premise[j][r.sets[j]].ln_membership(z[j]))
-                .sum();
+            *w = (0..3).map(|j| per_variable[j][r.sets[j]]).product();
         }
-        normalised_weights(&mut weights);
-        let mut b = BlendedModel {
-            weights,
-            phi: Mat3::zeros(),
-            gamma: Mat3::zeros(),
-            l_nu: Mat3::zeros(),
-            l_b: Mat3::zeros(),
-        };
+        let mut sum = [0.0; 36];
         for (r, h) in self.rules.iter().zip(&weights) {
-            b.phi += r.phi * *h;
-            b.gamma += r.gamma * *h;
-            b.l_nu += r.l_nu * *h;
-            b.l_b += r.l_b * *h;
+            for (acc, v) in sum.iter_mut().zip(&r.packed) {
+                *acc += h * v;
+            }
         }
-        b
+        let block = |i: usize| Mat3::from_column_slice(&sum[9 * i..9 * i + 9]);
+        BlendedModel {
+            weights,
+            phi: block(0),
+            gamma: block(1),
+            l_nu: block(2),
+            l_b: block(3),
+        }
     }
 
     /// Input that acted on the plant during sample s (command s − n_in, zero before 0).
@@ -575,8 +599,19 @@ impl AuvObserver {
         let drift = gamma * b;
         // sin/cos of the mid-step heading, carried along by small rotations.
         let (mut mid, mut sn, mut cs) = (eta.z, 0.0, 0.0);
+        // Ring-buffer index of the command acting in sample j + s, advanced without a
+        // division per step (see `applied`).
+        let len = self.commands.len();
+        let first_command = j - self.n_in as isize;
+        let mut slot = first_command.rem_euclid(len as isize) as usize;
         for s in 0..steps {
-            let next = phi * nu + drift + gamma_minv * self.applied(j + s as isize);
+            let applied = if first_command + (s as isize) < 0 {
+                Vec3::zeros()
+            } else {
+                self.commands[slot]
+            };
+            slot = if slot + 1 == len { 0 } else { slot + 1 };
+            let next = phi * nu + drift + gamma_minv * applied;
             if s == 0 {
                 self.nu_prior = next;
             }

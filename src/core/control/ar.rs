@@ -77,7 +77,8 @@ impl ArPredictor {
                 *th += g * h[e];
             }
         }
-        self.hist.copy_within(0..MAX_AR_ORDER, 1);
+        // Only the newest n estimates are ever read.
+        self.hist.copy_within(0..n, 1);
         self.hist[0] = target;
     }
 
