@@ -342,11 +342,8 @@ pub const AUV_RULES: usize = 8;
 
 #[derive(Clone, Copy, Debug)]
 struct AuvRule {
-    phi: Mat3,
-    gamma: Mat3,
-    l_nu: Mat3,
-    l_b: Mat3,
-    /// Φ, Γ, L_ν, L_b column-major in one array, so that blending is one vectorisable loop.
+    /// Φ_i, Γ_i, L_ν,i, L_b,i column-major in one array, so that blending is one
+    /// vectorisable loop.
     packed: [f64; 36],
     /// Fuzzy set (0 = low, 1 = high) of each premise variable.
     sets: [usize; 3],
@@ -382,6 +379,11 @@ pub struct AuvEstimate {
     pub weights: [f64; AUV_RULES],
 }
 
+/// The four 3×3 blocks of an [`AuvRule::packed`]-style array.
+fn unpack(a: &[f64; 36]) -> [Mat3; 4] {
+    [0, 1, 2, 3].map(|i| Mat3::from_column_slice(&a[9 * i..9 * i + 9]))
+}
+
 /// The fuzzy state observer that feeds FMFAPC (see the module docs).
 #[derive(Clone, Debug)]
 pub struct AuvObserver {
@@ -414,10 +416,6 @@ impl AuvObserver {
         let minv = Mat3::from_diagonal(&Vec3::new(1.0 / m.x, 1.0 / m.y, 1.0 / m.z));
         let p = cfg.pole;
         let mut rules = [AuvRule {
-            phi: Mat3::identity(),
-            gamma: Mat3::identity(),
-            l_nu: Mat3::zeros(),
-            l_b: Mat3::zeros(),
             packed: [0.0; 36],
             sets: [0; 3],
         }; AUV_RULES];
@@ -439,14 +437,7 @@ impl AuvObserver {
             for (chunk, m) in packed.chunks_exact_mut(9).zip([&phi, &gamma, &l_nu, &l_b]) {
                 chunk.copy_from_slice(m.as_slice());
             }
-            *rule = AuvRule {
-                phi,
-                gamma,
-                l_nu,
-                l_b,
-                packed,
-                sets,
-            };
+            *rule = AuvRule { packed, sets };
         }
         let premise = [0, 1, 2].map(|j| {
             let top = cfg.premise_max[j];
@@ -513,7 +504,10 @@ impl AuvObserver {
     /// Discrete local models (Φ_i, Γ_i) and gains (L_ν,i, L_b,i) of every rule, for
     /// stability checks.
     pub fn local_models(&self) -> [(Mat3, Mat3, Mat3, Mat3); AUV_RULES] {
-        self.rules.map(|r| (r.phi, r.gamma, r.l_nu, r.l_b))
+        self.rules.map(|r| {
+            let m = unpack(&r.packed);
+            (m[0], m[1], m[2], m[3])
+        })
     }
 
     /// The rule weights h_i(z) (eq 7) at premise z = (u, |v|, |r|) and the blended local
@@ -533,7 +527,7 @@ impl AuvObserver {
             } else if gap < 0.0 {
                 [near, far]
             } else {
-                [0.5, 0.5]
+                [0.5, 0.5] // NaN premise
             }
         });
         let mut weights = [0.0; AUV_RULES];
@@ -546,13 +540,13 @@ impl AuvObserver {
                 *acc += h * v;
             }
         }
-        let block = |i: usize| Mat3::from_column_slice(&sum[9 * i..9 * i + 9]);
+        let [phi, gamma, l_nu, l_b] = unpack(&sum);
         BlendedModel {
             weights,
-            phi: block(0),
-            gamma: block(1),
-            l_nu: block(2),
-            l_b: block(3),
+            phi,
+            gamma,
+            l_nu,
+            l_b,
         }
     }
 
