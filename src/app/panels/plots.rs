@@ -381,25 +381,19 @@ pub fn observer_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
             );
         }
     });
+    // Horizontal distance (m) of a recorded [x, y, …] from the true position.
+    let position_error = |v: &[f64; 6], i: usize| (v[0] - s.eta[i][0]).hypot(v[1] - s.eta[i][1]);
     let pos = vec![
         Curve {
             name: "estimate − true".into(),
             color: green,
-            points: decimated(&s.t, last, |i| {
-                ((s.believed[i][0] - s.eta[i][0]).powi(2)
-                    + (s.believed[i][1] - s.eta[i][1]).powi(2))
-                .sqrt()
-            }),
+            points: decimated(&s.t, last, |i| position_error(&s.believed[i], i)),
             dashed: false,
         },
         Curve {
             name: "measurement − true".into(),
             color: gray,
-            points: decimated(&s.t, last, |i| {
-                ((s.measured[i][0] - s.eta[i][0]).powi(2)
-                    + (s.measured[i][1] - s.eta[i][1]).powi(2))
-                .sqrt()
-            }),
+            points: decimated(&s.t, last, |i| position_error(&s.measured[i], i)),
             dashed: true,
         },
     ];
