@@ -14,24 +14,37 @@
 //! θ starts at [1, 0, …, 0] (tomorrow's PJM is today's), and the history before the first
 //! estimate is Φ̂(1). The reset rules are applied to every predicted matrix.
 
-use super::{ResetMask, ResetParams, MAX_AR_ORDER, MAX_NU};
+use super::{element_bit, ResetMask, ResetParams, MAX_AR_ORDER};
 use crate::core::Mat3;
 
+/// Calls `$self.$method::<N>($args)` with the order `N` = `$order` (1..=7) as a constant,
+/// so that the loops over the order unroll.
+macro_rules! by_order {
+    ($order:expr, $method:ident, $self:ident $(, $arg:expr)*) => {
+        match $order {
+            1 => $self.$method::<1>($($arg),*),
+            2 => $self.$method::<2>($($arg),*),
+            3 => $self.$method::<3>($($arg),*),
+            4 => $self.$method::<4>($($arg),*),
+            5 => $self.$method::<5>($($arg),*),
+            6 => $self.$method::<6>($($arg),*),
+            _ => $self.$method::<MAX_AR_ORDER>($($arg),*),
+        }
+    };
+}
+
 /// AR predictor of the PJM.
+///
+/// Stored per element (the nine models are independent, and so are the element-wise reset
+/// rules), so that each model's history and coefficients are contiguous.
 #[derive(Clone, Debug)]
 pub struct ArPredictor {
     order: usize,
     delta: f64,
-    /// hist[0] = Φ̂(k), hist[1] = Φ̂(k−1), …, each as nalgebra's column-major slice.
-    hist: [[f64; 9]; MAX_AR_ORDER + 1],
-    /// theta[e][i]: coefficient θ_{i+1} of element e (column-major index).
+    /// hist[e][i] = element e of Φ̂(k−i), e the column-major index 3c + r.
+    hist: [[f64; MAX_AR_ORDER]; 9],
+    /// theta[e][i]: coefficient θ_{i+1} of element e.
     theta: [[f64; MAX_AR_ORDER]; 9],
-}
-
-fn flat(m: &Mat3) -> [f64; 9] {
-    let mut a = [0.0; 9];
-    a.copy_from_slice(m.as_slice());
-    a
 }
 
 impl ArPredictor {
@@ -46,7 +59,7 @@ impl ArPredictor {
         Self {
             order,
             delta,
-            hist: [flat(phi1); MAX_AR_ORDER + 1],
+            hist: core::array::from_fn(|e| [phi1[e]; MAX_AR_ORDER]),
             theta,
         }
     }
@@ -63,61 +76,75 @@ impl ArPredictor {
 
     /// Updates the coefficients with the new estimate Φ̂(k) (eq 20) and shifts the history.
     pub fn update(&mut self, phi_k: &Mat3) {
-        let n = self.order;
-        let target = flat(phi_k);
-        for (e, theta) in self.theta.iter_mut().enumerate() {
-            let mut pred = 0.0;
-            let mut norm2 = 0.0;
-            for (th, h) in theta.iter().zip(&self.hist).take(n) {
-                pred += th * h[e];
-                norm2 += h[e] * h[e];
-            }
-            let g = (target[e] - pred) / (self.delta + norm2);
-            for (th, h) in theta.iter_mut().zip(&self.hist).take(n) {
-                *th += g * h[e];
-            }
-        }
-        // Only the newest n estimates are ever read.
-        self.hist.copy_within(0..n, 1);
-        self.hist[0] = target;
+        by_order!(self.order, update_n, self, phi_k)
     }
 
-    /// Fills `out[0..steps]` with Φ̂(k+1) … Φ̂(k+steps) (steps ≤ 5), each reset by `reset`
-    /// towards `phi1`; returns the reset masks.
+    /// Fills `out` with Φ̂(k+1) … Φ̂(k+out.len()) (at most 4), each reset by `reset`
+    /// towards `phi1`, and `masks` (same length) with their reset masks.
     pub fn predict(
         &self,
-        steps: usize,
         reset: &ResetParams,
         phi1: &Mat3,
-        out: &mut [Mat3; MAX_NU],
-    ) -> [ResetMask; MAX_NU] {
-        let n = self.order;
-        let steps = steps.min(MAX_NU);
-        let mut masks = [0; MAX_NU];
-        // Values newest first: window[w0] is the latest, older ones follow.
-        let mut window = [[0.0; 9]; MAX_AR_ORDER + MAX_NU];
-        window[MAX_NU..MAX_NU + n].copy_from_slice(&self.hist[..n]);
-        let mut w0 = MAX_NU;
-        for j in 0..steps {
-            let mut next = [0.0; 9];
-            for (e, (v, theta)) in next.iter_mut().zip(&self.theta).enumerate() {
-                for (i, th) in theta.iter().enumerate().take(n) {
-                    *v += th * window[w0 + i][e];
-                }
+        out: &mut [Mat3],
+        masks: &mut [ResetMask],
+    ) {
+        by_order!(self.order, predict_n, self, reset, phi1, out, masks)
+    }
+
+    /// [`ArPredictor::update`] for order `N` = n_p.
+    fn update_n<const N: usize>(&mut self, phi_k: &Mat3) {
+        for e in 0..9 {
+            let (theta, hist, target) = (&mut self.theta[e], &mut self.hist[e], phi_k[e]);
+            let mut pred = 0.0;
+            let mut norm2 = 0.0;
+            for i in 0..N {
+                pred += theta[i] * hist[i];
+                norm2 += hist[i] * hist[i];
             }
-            let mut m = Mat3::from_column_slice(&next);
-            masks[j] = reset.apply(&mut m, phi1);
-            out[j] = m;
-            w0 -= 1;
-            window[w0] = flat(&m);
+            let g = (target - pred) / (self.delta + norm2);
+            for i in 0..N {
+                theta[i] += g * hist[i];
+            }
+            // Only the newest N are ever read.
+            hist.copy_within(0..MAX_AR_ORDER - 1, 1);
+            hist[0] = target;
         }
-        masks
+    }
+
+    /// [`ArPredictor::predict`] for order `N` = n_p.
+    fn predict_n<const N: usize>(
+        &self,
+        reset: &ResetParams,
+        phi1: &Mat3,
+        out: &mut [Mat3],
+        masks: &mut [ResetMask],
+    ) {
+        // window[e]: element e of the newest N matrices (measured or predicted), newest
+        // first. The nine recursions are independent: step j of all nine runs together.
+        let mut window: [[f64; N]; 9] =
+            core::array::from_fn(|e| core::array::from_fn(|i| self.hist[e][i]));
+        for (m, mask) in out.iter_mut().zip(masks.iter_mut()) {
+            *mask = 0;
+            for (e, w) in window.iter_mut().enumerate() {
+                let theta = &self.theta[e];
+                let mut v = 0.0;
+                for i in 0..N {
+                    v += theta[i] * w[i];
+                }
+                let (v, was_reset) = reset.apply_element(v, phi1[e], e % 4 == 0);
+                m[e] = v;
+                *mask |= (was_reset as ResetMask) << element_bit(e);
+                w.copy_within(0..N - 1, 1);
+                w[0] = v;
+            }
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::core::control::MAX_NU;
 
     fn no_reset() -> ResetParams {
         ResetParams {
@@ -143,7 +170,7 @@ mod tests {
                 ar.update(&phi_at(k as f64));
             }
             let mut out = [Mat3::zeros(); MAX_NU];
-            ar.predict(4, &no_reset(), &phi1, &mut out);
+            ar.predict(&no_reset(), &phi1, &mut out[..4], &mut [0; 4]);
             for (j, m) in out.iter().take(4).enumerate() {
                 let ahead = (j + 1) as f64;
                 let expect = phi_at(steps as f64 + ahead);
@@ -163,13 +190,15 @@ mod tests {
         let phi1 = Mat3::identity() * 0.8;
         let ar = ArPredictor::new(3, 1.0, &phi1);
         let mut out = [Mat3::zeros(); MAX_NU];
-        let masks = ar.predict(3, &ResetParams::default(), &phi1, &mut out);
+        let mut masks = [1; 3];
+        ar.predict(&ResetParams::default(), &phi1, &mut out[..3], &mut masks);
         assert_eq!(out[2], phi1);
-        assert_eq!(masks, [0; MAX_NU]);
+        assert_eq!(masks, [0; 3]);
         // A wild coefficient makes the prediction leave the bounds: it is reset.
         let mut wild = ArPredictor::new(1, 1.0, &phi1);
         wild.theta = [[10.0; MAX_AR_ORDER]; 9];
-        let masks = wild.predict(1, &ResetParams::default(), &phi1, &mut out);
+        let mut masks = [0; 1];
+        wild.predict(&ResetParams::default(), &phi1, &mut out[..1], &mut masks);
         assert_eq!(out[0], phi1);
         assert_eq!(masks[0] & 0b1_0001_0001, 0b1_0001_0001);
     }

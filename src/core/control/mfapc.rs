@@ -136,24 +136,25 @@ impl Mfapc {
         let (n, nu) = (self.n, self.nu);
         let dx = self.x_prev.map_or(Vec3::zeros(), |p| x - p);
         self.x_prev = Some(*x);
-        let update = self.estimator.update(&dx, &self.du_prev);
+        // The step's numbers are written straight into the trace (no copy of it per step).
+        let tr = &mut self.trace;
+        tr.dx = dx;
+        tr.du_prev = self.du_prev;
+        tr.horizons = (n, nu);
+        tr.update = self.estimator.update(&dx, &self.du_prev);
         let phi_k = *self.estimator.phi();
         let f_d = *self.estimator.f_d();
         self.ar.update(&phi_k);
 
         // Φ̂(k), Φ̂(k+1), …, Φ̂(k+N_u−1).
-        let mut phis = [Mat3::zeros(); MAX_NU];
-        let mut predicted = [Mat3::zeros(); MAX_NU];
-        let pred_masks = self.ar.predict(
-            nu - 1,
+        tr.phis[0] = phi_k;
+        self.ar.predict(
             self.estimator.reset_params(),
             self.estimator.phi_init(),
-            &mut predicted,
+            &mut tr.phis[1..nu],
+            &mut tr.predicted_resets[1..nu],
         );
-        phis[0] = phi_k;
-        phis[1..nu].copy_from_slice(&predicted[..nu - 1]);
-        let mut predicted_resets = [0; MAX_NU];
-        predicted_resets[1..nu].copy_from_slice(&pred_masks[..nu - 1]);
+        let phis = &tr.phis;
 
         // Residuals r_i = x_d(k+i) − x̂(k) − F_N,i (see `DisturbancePrediction`), i = 1..=N, and for each column block j
         // (0-based) the sum over the rows that contain it: S_j = Σ_{i ≥ j+1} r_i.
@@ -211,22 +212,10 @@ impl Mfapc {
         if !u_new.iter().all(|v| v.is_finite()) {
             u_new = self.u;
         }
-        let du_prev = self.du_prev;
         self.du_prev = u_new - self.u;
         self.u = u_new;
-
-        let mut delta_u = [0.0; DIM];
-        delta_u.copy_from_slice(delta.as_slice());
-        self.trace = MfapcTrace {
-            dx,
-            du_prev,
-            update,
-            phis,
-            predicted_resets,
-            delta_u,
-            u: u_new,
-            horizons: (n, nu),
-        };
+        tr.delta_u.copy_from_slice(delta.as_slice());
+        tr.u = u_new;
         u_new
     }
 }

@@ -106,29 +106,40 @@ pub type ResetMask = u16;
 impl ResetParams {
     /// Applies the reset rules to `phi` in place, resetting towards `phi1` = Φ̂(1).
     pub fn apply(&self, phi: &mut Mat3, phi1: &Mat3) -> ResetMask {
-        let (lo, hi) = (self.beta1, self.alpha * self.beta1);
         let mut mask = 0;
         // nalgebra stores column-major: slice index 3c + r holds element (r, c).
         let target = phi1.as_slice();
         for (idx, x) in phi.as_mut_slice().iter_mut().enumerate() {
-            let (r, c) = (idx % 3, idx / 3);
-            let x1 = target[idx];
-            let a = x.abs();
-            // A sign change (or a zero) relative to a non-zero initial value.
-            let sign_flipped = x1 != 0.0 && *x * x1 <= 0.0;
-            let out_of_bounds = if r == c {
-                a <= lo || a >= hi
-            } else {
-                a >= self.beta2
-            };
-            // NaN fails every comparison, so test finiteness explicitly.
-            if !a.is_finite() || out_of_bounds || sign_flipped {
-                *x = x1;
-                mask |= 1 << (3 * r + c);
-            }
+            let (value, reset) = self.apply_element(*x, target[idx], idx % 4 == 0);
+            *x = value;
+            mask |= (reset as ResetMask) << element_bit(idx);
         }
         mask
     }
+
+    /// The rules for one element: `x` its value, `x1` its initial value φ(1), `diagonal`
+    /// whether it is a φ_ii. Returns the value after the rules and whether it was reset.
+    #[inline(always)]
+    pub fn apply_element(&self, x: f64, x1: f64, diagonal: bool) -> (f64, bool) {
+        let a = x.abs();
+        // A sign change (or a zero) relative to a non-zero initial value. Non-short-circuit
+        // `&`/`|`: every test is cheap, and branches on them mispredict.
+        let sign_flipped = (x1 != 0.0) & (x * x1 <= 0.0);
+        let out_of_bounds = if diagonal {
+            (a <= self.beta1) | (a >= self.alpha * self.beta1)
+        } else {
+            a >= self.beta2
+        };
+        // NaN fails every comparison, so test finiteness explicitly.
+        let reset = !a.is_finite() | out_of_bounds | sign_flipped;
+        (if reset { x1 } else { x }, reset)
+    }
+}
+
+/// Bit of [`ResetMask`] for column-major slice index `idx` = 3c + r: 3r + c.
+#[inline(always)]
+pub fn element_bit(idx: usize) -> usize {
+    3 * (idx % 3) + idx / 3
 }
 
 /// Input/output scales of the normalisation (see the module docs).
