@@ -400,6 +400,9 @@ pub struct AuvObserver {
     nu_prior: Vec3,
     b_prior: Vec3,
     last: AuvEstimate,
+    /// Scratch of the prediction, one entry per predicted sample: mean surge and sway
+    /// (m/s) and mid-sample heading (rad). Allocated once.
+    mid_samples: Vec<[f64; 3]>,
 }
 
 impl AuvObserver {
@@ -463,6 +466,7 @@ impl AuvObserver {
             nu_prior: Vec3::zeros(),
             b_prior: Vec3::zeros(),
             last: AuvEstimate::default(),
+            mid_samples: vec![[0.0; 3]; n_meas + n_in],
         }
     }
 
@@ -591,14 +595,15 @@ impl AuvObserver {
         let mut nu = nu_corr;
         let mut eta = measured.eta;
         let drift = gamma * b;
-        // sin/cos of the mid-step heading, carried along by small rotations.
-        let (mut mid, mut sn, mut cs) = (eta.z, 0.0, 0.0);
         // Ring-buffer index of the command acting in sample j + s, advanced without a
         // division per step (see `applied`).
         let len = self.commands.len();
         let first_command = j - self.n_in as isize;
         let mut slot = first_command.rem_euclid(len as isize) as usize;
-        for s in 0..steps {
+        // Two passes with the operations of one: the velocity recursion and the heading
+        // first (the loop-carried chain), then the positions. The positions never feed back,
+        // and apart they let the CPU overlap the sin/cos rotations of successive samples.
+        for (s, sample) in self.mid_samples.iter_mut().enumerate() {
             let applied = if first_command + (s as isize) < 0 {
                 Vec3::zeros()
             } else {
@@ -610,18 +615,22 @@ impl AuvObserver {
                 self.nu_prior = next;
             }
             let psi_next = eta.z + 0.5 * self.ts * (nu.z + next.z);
-            let new_mid = 0.5 * (eta.z + psi_next);
+            let mid = 0.5 * (eta.z + psi_next);
+            *sample = [0.5 * (nu.x + next.x), 0.5 * (nu.y + next.y), mid];
+            eta.z = psi_next;
+            nu = next;
+        }
+        // sin/cos of the mid-step heading, carried along by small rotations.
+        let (mut mid, mut sn, mut cs) = (0.0, 0.0, 0.0);
+        for (s, &[um, vm, new_mid]) in self.mid_samples.iter().enumerate() {
             (sn, cs) = if s == 0 {
                 math::sin_cos(new_mid)
             } else {
                 math::rotate_sin_cos(sn, cs, new_mid - mid)
             };
             mid = new_mid;
-            let (um, vm) = (0.5 * (nu.x + next.x), 0.5 * (nu.y + next.y));
             eta.x += self.ts * (cs * um - sn * vm);
             eta.y += self.ts * (sn * um + cs * vm);
-            eta.z = psi_next;
-            nu = next;
         }
         if steps == 0 {
             self.nu_prior = phi * nu_corr + drift + gamma_minv * self.applied(j);
