@@ -71,7 +71,7 @@ impl StateHistory {
             self.buf.fill(self.initial);
             self.head = 0;
         } else {
-            self.head = (self.head + 1) % self.buf.len();
+            self.head = ring_next(self.head, self.buf.len());
         }
         self.buf[self.head] = s;
         self.newest = k;
@@ -86,7 +86,13 @@ impl StateHistory {
 
     fn get(&self, k: usize) -> PlantState {
         let back = self.newest.saturating_sub(k).min(self.buf.len() - 1);
-        let idx = (self.head + self.buf.len() - back) % self.buf.len();
+        // back < len, so one conditional subtraction replaces the (slow) modulo.
+        let len = self.buf.len();
+        let idx = if self.head >= back {
+            self.head - back
+        } else {
+            self.head + len - back
+        };
         self.buf[idx]
     }
 
@@ -101,6 +107,15 @@ impl StateHistory {
         }
         let b = self.at_sample(k0 as isize + 1);
         interpolate(&a, &b, frac)
+    }
+}
+
+/// The ring-buffer index after `i` in a buffer of `len` entries, without a division.
+fn ring_next(i: usize, len: usize) -> usize {
+    if i + 1 >= len {
+        0
+    } else {
+        i + 1
     }
 }
 
@@ -176,7 +191,7 @@ impl InputDelay {
     /// Pushes the command of this sample and returns the one that acts now.
     pub fn push(&mut self, tau: Vec3) -> Vec3 {
         self.buf[self.head] = tau;
-        self.head = (self.head + 1) % self.buf.len();
+        self.head = ring_next(self.head, self.buf.len());
         self.buf[self.head]
     }
 }

@@ -497,8 +497,9 @@ impl Simulation {
             }
             if !last_step {
                 lane.state = lane.plant.step(&lane.state, &tau_applied, &current, ts);
+                // preview[1] is the reference at t + T_s (the preview has at least 2 entries).
                 lane.diverged =
-                    check_divergence(&lane.state, &tau_cmd, &phi, t + ts, &self.path.at(t + ts));
+                    check_divergence(&lane.state, &tau_cmd, &phi, t + ts, &self.preview[1]);
             }
         }
         self.k += 1;

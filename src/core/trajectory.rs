@@ -189,8 +189,21 @@ pub struct TrajectorySampler {
     points: Vec<Waypoint>,
     /// Continuous heading of each leg (leg i goes from point i to i + 1).
     headings: Vec<f64>,
+    /// Per-leg constants, computed once (the sampler is queried a dozen times per sample).
+    legs: Vec<Leg>,
     /// Leg found by the last lookup, to make monotone queries O(1).
     hint: core::cell::Cell<usize>,
+}
+
+/// Constants of the leg from point i to point i + 1.
+#[derive(Clone, Debug)]
+struct Leg {
+    /// b − a (m), inertial frame.
+    delta: Vec2,
+    /// ‖b − a‖² (m²).
+    len2: f64,
+    /// Velocity along the leg (m/s): (b − a) / (t_b − t_a).
+    velocity: Vec2,
 }
 
 impl TrajectorySampler {
@@ -223,9 +236,21 @@ impl TrajectorySampler {
                 *x = h;
             }
         }
+        let legs = points
+            .windows(2)
+            .map(|w| {
+                let delta = w[1].pos() - w[0].pos();
+                Leg {
+                    delta,
+                    len2: delta.norm_squared(),
+                    velocity: delta / (w[1].t - w[0].t),
+                }
+            })
+            .collect();
         Self {
             points,
             headings,
+            legs,
             hint: core::cell::Cell::new(0),
         }
     }
@@ -257,9 +282,8 @@ impl TrajectorySampler {
             };
         }
         let i = self.leg_at(t);
-        let (a, b) = (&p[i], &p[i + 1]);
-        let dt = b.t - a.t;
-        let vel = (b.pos() - a.pos()) / dt;
+        let a = &p[i];
+        let vel = self.legs[i].velocity;
         Reference {
             position: a.pos() + vel * (t - a.t),
             velocity: vel,
@@ -290,10 +314,8 @@ impl TrajectorySampler {
     /// waypoints), whatever the time: the cross-track error.
     pub fn distance_to_path(&self, pos: &Vec2) -> f64 {
         let mut best = f64::INFINITY;
-        for w in self.points.windows(2) {
-            let (a, b) = (w[0].pos(), w[1].pos());
-            let ab = b - a;
-            let len2 = ab.norm_squared();
+        for (w, leg) in self.points.iter().zip(&self.legs) {
+            let (a, ab, len2) = (w.pos(), leg.delta, leg.len2);
             let s = if len2 > 0.0 {
                 ((pos - a).dot(&ab) / len2).clamp(0.0, 1.0)
             } else {

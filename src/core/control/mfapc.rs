@@ -203,7 +203,11 @@ impl Mfapc {
                 for (j, phi) in phis.iter().enumerate().take(nu) {
                     norm2 += (n - j) as f64 * phi.norm_squared();
                 }
-                delta = rhs / (self.lambda + norm2);
+                // Only the 3·N_u entries in use (the rest of rhs is 0).
+                let denominator = self.lambda + norm2;
+                for (d, r) in delta.iter_mut().zip(rhs.iter()).take(3 * nu) {
+                    *d = r / denominator;
+                }
             }
         }
 
