@@ -14,7 +14,7 @@
 //! θ starts at [1, 0, …, 0] (tomorrow's PJM is today's), and the history before the first
 //! estimate is Φ̂(1). The reset rules are applied to every predicted matrix.
 
-use super::{element_bit, ResetMask, ResetParams, MAX_AR_ORDER};
+use super::{ResetMask, ResetParams, MAX_AR_ORDER};
 use crate::core::Mat3;
 
 /// Calls `$self.$method::<N>($args)` with the order `N` = `$order` (1..=7) as a constant,
@@ -35,16 +35,22 @@ macro_rules! by_order {
 
 /// AR predictor of the PJM.
 ///
-/// Stored per element (the nine models are independent, and so are the element-wise reset
-/// rules), so that each model's history and coefficients are contiguous.
+/// The nine element models are independent; stored lag-major (all nine elements of one lag
+/// side by side), so that the per-element arithmetic runs on all nine at once (SIMD).
 #[derive(Clone, Debug)]
 pub struct ArPredictor {
     order: usize,
     delta: f64,
-    /// hist[e][i] = element e of Φ̂(k−i), e the column-major index 3c + r.
-    hist: [[f64; MAX_AR_ORDER]; 9],
-    /// theta[e][i]: coefficient θ_{i+1} of element e.
-    theta: [[f64; MAX_AR_ORDER]; 9],
+    /// hist[i] = Φ̂(k−i) as nalgebra's column-major slice (element e = 3c + r).
+    hist: [[f64; 9]; MAX_AR_ORDER],
+    /// theta[i][e]: coefficient θ_{i+1} of element e.
+    theta: [[f64; 9]; MAX_AR_ORDER],
+}
+
+fn flat(m: &Mat3) -> [f64; 9] {
+    let mut a = [0.0; 9];
+    a.copy_from_slice(m.as_slice());
+    a
 }
 
 impl ArPredictor {
@@ -52,14 +58,12 @@ impl ArPredictor {
     /// starts filled with `phi1`.
     pub fn new(order: usize, delta: f64, phi1: &Mat3) -> Self {
         let order = order.clamp(1, MAX_AR_ORDER);
-        let mut theta = [[0.0; MAX_AR_ORDER]; 9];
-        for t in theta.iter_mut() {
-            t[0] = 1.0;
-        }
+        let mut theta = [[0.0; 9]; MAX_AR_ORDER];
+        theta[0] = [1.0; 9];
         Self {
             order,
             delta,
-            hist: core::array::from_fn(|e| [phi1[e]; MAX_AR_ORDER]),
+            hist: [flat(phi1); MAX_AR_ORDER],
             theta,
         }
     }
@@ -71,7 +75,7 @@ impl ArPredictor {
 
     /// Coefficient θ_i (i = 1..=n_p) of element (r, c).
     pub fn coefficient(&self, i: usize, r: usize, c: usize) -> f64 {
-        self.theta[3 * c + r][i - 1]
+        self.theta[i - 1][3 * c + r]
     }
 
     /// Updates the coefficients with the new estimate Φ̂(k) (eq 20) and shifts the history.
@@ -79,8 +83,8 @@ impl ArPredictor {
         by_order!(self.order, update_n, self, phi_k)
     }
 
-    /// Fills `out` with Φ̂(k+1) … Φ̂(k+out.len()) (at most 4), each reset by `reset`
-    /// towards `phi1`, and `masks` (same length) with their reset masks.
+    /// Fills `out` with Φ̂(k+1) … Φ̂(k+out.len()), each reset by `reset` towards `phi1`,
+    /// and `masks` (same length) with their reset masks.
     pub fn predict(
         &self,
         reset: &ResetParams,
@@ -93,22 +97,27 @@ impl ArPredictor {
 
     /// [`ArPredictor::update`] for order `N` = n_p.
     fn update_n<const N: usize>(&mut self, phi_k: &Mat3) {
-        for e in 0..9 {
-            let (theta, hist, target) = (&mut self.theta[e], &mut self.hist[e], phi_k[e]);
-            let mut pred = 0.0;
-            let mut norm2 = 0.0;
-            for i in 0..N {
-                pred += theta[i] * hist[i];
-                norm2 += hist[i] * hist[i];
+        let target = flat(phi_k);
+        let mut pred = [0.0; 9];
+        let mut norm2 = [0.0; 9];
+        for (theta, hist) in self.theta[..N].iter().zip(&self.hist[..N]) {
+            for e in 0..9 {
+                pred[e] += theta[e] * hist[e];
+                norm2[e] += hist[e] * hist[e];
             }
-            let g = (target - pred) / (self.delta + norm2);
-            for i in 0..N {
-                theta[i] += g * hist[i];
-            }
-            // Only the newest N are ever read.
-            hist.copy_within(0..MAX_AR_ORDER - 1, 1);
-            hist[0] = target;
         }
+        let mut g = [0.0; 9];
+        for e in 0..9 {
+            g[e] = (target[e] - pred[e]) / (self.delta + norm2[e]);
+        }
+        for (theta, hist) in self.theta[..N].iter_mut().zip(&self.hist[..N]) {
+            for e in 0..9 {
+                theta[e] += g[e] * hist[e];
+            }
+        }
+        // Only the newest N are ever read.
+        self.hist.copy_within(0..N - 1, 1);
+        self.hist[0] = target;
     }
 
     /// [`ArPredictor::predict`] for order `N` = n_p.
@@ -119,24 +128,19 @@ impl ArPredictor {
         out: &mut [Mat3],
         masks: &mut [ResetMask],
     ) {
-        // window[e]: element e of the newest N matrices (measured or predicted), newest
-        // first. The nine recursions are independent: step j of all nine runs together.
-        let mut window: [[f64; N]; 9] =
-            core::array::from_fn(|e| core::array::from_fn(|i| self.hist[e][i]));
+        // The newest N matrices (estimated, then predicted), newest first.
+        let mut window: [[f64; 9]; N] = core::array::from_fn(|i| self.hist[i]);
         for (m, mask) in out.iter_mut().zip(masks.iter_mut()) {
-            *mask = 0;
-            for (e, w) in window.iter_mut().enumerate() {
-                let theta = &self.theta[e];
-                let mut v = 0.0;
-                for i in 0..N {
-                    v += theta[i] * w[i];
+            let mut v = [0.0; 9];
+            for (theta, w) in self.theta[..N].iter().zip(&window) {
+                for e in 0..9 {
+                    v[e] += theta[e] * w[e];
                 }
-                let (v, was_reset) = reset.apply_element(v, phi1[e], e % 4 == 0);
-                m[e] = v;
-                *mask |= (was_reset as ResetMask) << element_bit(e);
-                w.copy_within(0..N - 1, 1);
-                w[0] = v;
             }
+            *m = Mat3::from_column_slice(&v);
+            *mask = reset.apply(m, phi1);
+            window.copy_within(0..N - 1, 1);
+            window[0] = flat(m);
         }
     }
 }
@@ -196,7 +200,7 @@ mod tests {
         assert_eq!(masks, [0; 3]);
         // A wild coefficient makes the prediction leave the bounds: it is reset.
         let mut wild = ArPredictor::new(1, 1.0, &phi1);
-        wild.theta = [[10.0; MAX_AR_ORDER]; 9];
+        wild.theta = [[10.0; 9]; MAX_AR_ORDER];
         let mut masks = [0; 1];
         wild.predict(&ResetParams::default(), &phi1, &mut out[..1], &mut masks);
         assert_eq!(out[0], phi1);
