@@ -316,8 +316,14 @@ impl TrajectorySampler {
         let mut best = f64::INFINITY;
         for (w, leg) in self.points.iter().zip(&self.legs) {
             let (a, ab, len2) = (w.pos(), leg.delta, leg.len2);
-            let s = if len2 > 0.0 {
-                ((pos - a).dot(&ab) / len2).clamp(0.0, 1.0)
+            // Projections beyond an end clamp to it: no division needed there.
+            let along = (pos - a).dot(&ab);
+            let s = if len2 > 0.0 && along > 0.0 {
+                if along >= len2 {
+                    1.0
+                } else {
+                    (along / len2).clamp(0.0, 1.0)
+                }
             } else {
                 0.0
             };
