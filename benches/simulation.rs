@@ -72,13 +72,21 @@ fn main() {
                 steps: 25,
             },
         };
-        let t0 = Instant::now();
-        let r = auvlab::cli::run_parallel(spec.runs(), None, |i| spec.run(&base, i)).unwrap();
-        black_box(r);
+        // Five sweeps: the machine's noise is a few per cent, so report median and best.
+        let mut secs: Vec<f64> = (0..5)
+            .map(|_| {
+                let t0 = Instant::now();
+                let r = auvlab::cli::run_parallel(spec.runs(), None, |i| spec.run(&base, i));
+                black_box(r.unwrap());
+                t0.elapsed().as_secs_f64()
+            })
+            .collect();
+        secs.sort_by(f64::total_cmp);
         println!(
-            "{:<48} {:>7.2} s on {} threads",
+            "{:<48} median {:>7.2} s   min {:>7.2} s   (5 sweeps on {} threads)",
             "Sweep of 1000 comb runs (3 controllers each)",
-            t0.elapsed().as_secs_f64(),
+            secs[2],
+            secs[0],
             std::thread::available_parallelism().map_or(1, |n| n.get())
         );
     }

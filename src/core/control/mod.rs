@@ -105,6 +105,7 @@ pub type ResetMask = u16;
 
 impl ResetParams {
     /// Applies the reset rules to `phi` in place, resetting towards `phi1` = Φ̂(1).
+    #[inline]
     pub fn apply(&self, phi: &mut Mat3, phi1: &Mat3) -> ResetMask {
         let mut mask = 0;
         // nalgebra stores column-major: slice index 3c + r holds element (r, c).
