@@ -54,6 +54,19 @@ fn main() {
                 black_box(r);
             },
         );
+        // What the desktop dashboard does on every parameter change.
+        let mut previous = None;
+        time_runs(
+            &format!("{preset:?}: 3 controllers, series, buffers reused"),
+            reps,
+            || {
+                let sim = match previous.take() {
+                    Some(old) => Simulation::recycling(black_box(&cfg), old),
+                    None => Simulation::new(black_box(&cfg)),
+                };
+                previous = Some(black_box(sim.unwrap().run()));
+            },
+        );
     }
     // A 1,000-run sweep of scenario 1 (three controllers per run) on every core.
     if !quick {

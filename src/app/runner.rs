@@ -52,12 +52,18 @@ pub struct Runner {
     pub playing: bool,
     /// Completed runs so far (lets views notice a new result).
     pub generation: u64,
+    /// The result before the latest, whose buffers the next run records into.
+    spare: Option<RunResult>,
 }
 
 impl Runner {
-    /// Starts simulating `cfg` (dropping any run in progress).
+    /// Starts simulating `cfg` (dropping any run in progress, but not its buffers).
     pub fn request(&mut self, cfg: &Config) -> Result<(), ConfigError> {
-        self.job = Some(Simulation::new(cfg)?);
+        let old = self.job.take().map(Simulation::into_result);
+        self.job = Some(match old.or_else(|| self.spare.take()) {
+            Some(old) => Simulation::recycling(cfg, old)?,
+            None => Simulation::new(cfg)?,
+        });
         Ok(())
     }
 
@@ -92,11 +98,15 @@ impl Runner {
         let at_end = old_duration.is_none_or(|d| self.cursor >= d - 1e-9);
         let duration = job.config().duration();
         let sample_time = job.config().simulation.sample_time;
-        self.view = Some(Arc::new(RunView {
+        let previous = self.view.replace(Arc::new(RunView {
             result: job.into_result(),
             duration,
             sample_time,
         }));
+        // Unless a panel still holds it, the replaced result lends its buffers to the next run.
+        self.spare = previous
+            .and_then(|v| Arc::try_unwrap(v).ok())
+            .map(|v| v.result);
         self.cursor = if at_end {
             duration
         } else {

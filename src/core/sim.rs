@@ -78,24 +78,28 @@ pub struct Series {
 }
 
 impl Series {
-    fn with_capacity(n: usize, with_weights: bool) -> Self {
-        Self {
-            t: Vec::with_capacity(n),
-            eta: Vec::with_capacity(n),
-            nu: Vec::with_capacity(n),
-            reference: Vec::with_capacity(n),
-            nu_ref: Vec::with_capacity(n),
-            tau: Vec::with_capacity(n),
-            phi: Vec::with_capacity(n),
-            phi_pred: Vec::with_capacity(n),
-            f_d: Vec::with_capacity(n),
-            believed: Vec::with_capacity(n),
-            measured: Vec::with_capacity(n),
-            error: Vec::with_capacity(n),
-            resets: Vec::with_capacity(n),
-            weights: Vec::with_capacity(if with_weights { n } else { 0 }),
-            phi_true: Vec::new(),
+    /// Empties the series for a run of `n` samples, keeping (and where needed growing) the
+    /// buffers it has: a re-run then writes into memory that is already mapped.
+    fn prepare(&mut self, n: usize, with_weights: bool, with_true_pjm: bool) {
+        fn reuse<T>(v: &mut Vec<T>, n: usize) {
+            v.clear();
+            v.reserve_exact(n);
         }
+        reuse(&mut self.t, n);
+        reuse(&mut self.eta, n);
+        reuse(&mut self.nu, n);
+        reuse(&mut self.reference, n);
+        reuse(&mut self.nu_ref, n);
+        reuse(&mut self.tau, n);
+        reuse(&mut self.phi, n);
+        reuse(&mut self.phi_pred, n);
+        reuse(&mut self.f_d, n);
+        reuse(&mut self.believed, n);
+        reuse(&mut self.measured, n);
+        reuse(&mut self.error, n);
+        reuse(&mut self.resets, n);
+        reuse(&mut self.weights, if with_weights { n } else { 0 });
+        reuse(&mut self.phi_true, if with_true_pjm { n } else { 0 });
     }
 
     /// Number of samples recorded.
@@ -244,7 +248,28 @@ impl Simulation {
 
     /// As [`Simulation::new`]; with `record` false only metrics are kept (for batch runs).
     pub fn with_recording(cfg: &Config, record: bool) -> Result<Self, ConfigError> {
+        Self::build(cfg, record, None)
+    }
+
+    /// As [`Simulation::new`], recording into the time-series buffers of an earlier result
+    /// (whatever they held is dropped). For runs one after another, as the dashboard makes
+    /// while a slider moves: the memory is already the process's, so the operating system
+    /// need not map and zero fresh pages (natively about 2.5 ms of a 12 ms comb run on this
+    /// machine). The results are the same as [`Simulation::new`]'s.
+    pub fn recycling(cfg: &Config, old: RunResult) -> Result<Self, ConfigError> {
+        Self::build(cfg, true, Some(old))
+    }
+
+    fn build(cfg: &Config, record: bool, old: Option<RunResult>) -> Result<Self, ConfigError> {
         cfg.validate()?;
+        let mut spare: Vec<(ControllerKind, Series)> = old
+            .map(|r| {
+                r.lanes
+                    .into_iter()
+                    .map(|l| (l.controller, l.series))
+                    .collect()
+            })
+            .unwrap_or_default();
         let ts = cfg.simulation.sample_time;
         let steps = cfg.steps();
         let n_meas = cfg.delay_samples();
@@ -286,10 +311,16 @@ impl Simulation {
                 drift: 0.0,
                 refs: [Vec3::zeros(); MAX_N],
                 series: if record {
-                    let mut s = Series::with_capacity(steps + 1, kind == ControllerKind::Fmfapc);
-                    if cfg.simulation.true_pjm {
-                        s.phi_true.reserve_exact(steps + 1);
-                    }
+                    let mut s = spare
+                        .iter_mut()
+                        .find(|(k, _)| *k == kind)
+                        .map(|(_, s)| core::mem::take(s))
+                        .unwrap_or_default();
+                    s.prepare(
+                        steps + 1,
+                        kind == ControllerKind::Fmfapc,
+                        cfg.simulation.true_pjm,
+                    );
                     s
                 } else {
                     Series::default()
@@ -795,6 +826,24 @@ mod tests {
             );
         }
         assert!((truth - Mat3::from_diagonal(&truth.diagonal())).abs().max() < 0.2);
+    }
+
+    #[test]
+    fn a_run_recording_into_recycled_buffers_equals_a_fresh_one() {
+        let comb = Config::preset(Preset::Comb);
+        let mut hexagon = Config::preset(Preset::Hexagon);
+        hexagon.controllers.enabled.mfapc = false;
+        hexagon.simulation.true_pjm = true;
+        hexagon.simulation.duration = Some(60.0);
+        let first = Simulation::new(&comb).unwrap().run();
+        // A shorter run of another scenario with one controller fewer, into comb's buffers,
+        // and comb again into those.
+        let recycled = Simulation::recycling(&hexagon, first.clone())
+            .unwrap()
+            .run();
+        assert_eq!(recycled, Simulation::new(&hexagon).unwrap().run());
+        let again = Simulation::recycling(&comb, recycled).unwrap().run();
+        assert_eq!(again, first);
     }
 
     #[test]
