@@ -59,6 +59,8 @@ pub struct Runner {
 impl Runner {
     /// Starts simulating `cfg` (dropping any run in progress, but not its buffers).
     pub fn request(&mut self, cfg: &Config) -> Result<(), ConfigError> {
+        // An invalid config must leave the run in progress (of the last valid one) alone.
+        cfg.validate()?;
         let old = self.job.take().map(Simulation::into_result);
         self.job = Some(match old.or_else(|| self.spare.take()) {
             Some(old) => Simulation::recycling(cfg, old)?,
@@ -188,5 +190,29 @@ mod tests {
         assert!(!r.playing);
         cfg.controllers.zeta = 3.0;
         assert!(r.request(&cfg).is_err());
+    }
+
+    #[test]
+    fn re_runs_reuse_buffers_and_an_invalid_request_keeps_the_run_in_progress() {
+        let mut cfg = Config::default();
+        cfg.simulation.duration = Some(10.0);
+        let mut r = Runner::default();
+        r.request(&cfg).unwrap();
+        while !r.advance() {}
+        cfg.controllers.lambda = 1.0;
+        r.request(&cfg).unwrap();
+        while !r.advance() {}
+        // The first result was replaced and nobody holds it: it waits as the spare.
+        assert!(r.spare.is_some());
+        cfg.controllers.lambda = 2.0;
+        r.request(&cfg).unwrap();
+        assert!(r.spare.is_none() && r.busy());
+        let mut bad = cfg.clone();
+        bad.controllers.zeta = 3.0;
+        assert!(r.request(&bad).is_err());
+        assert!(r.busy(), "the valid run in progress was dropped");
+        while !r.advance() {}
+        let fresh = Simulation::new(&cfg).unwrap().run();
+        assert_eq!(r.view.as_ref().unwrap().result, fresh);
     }
 }

@@ -121,10 +121,10 @@ impl ResetParams {
     /// The rules for one element: `x` its value, `x1` its initial value φ(1), `diagonal`
     /// whether it is a φ_ii. Returns the value after the rules and whether it was reset.
     #[inline(always)]
-    pub fn apply_element(&self, x: f64, x1: f64, diagonal: bool) -> (f64, bool) {
+    fn apply_element(&self, x: f64, x1: f64, diagonal: bool) -> (f64, bool) {
         let a = x.abs();
-        // A sign change (or a zero) relative to a non-zero initial value. Non-short-circuit
-        // `&`/`|`: every test is cheap, and branches on them mispredict.
+        // A sign change (or a zero) relative to a non-zero initial value. `&` and `|`, not
+        // `&&` and `||`: the tests are cheap, and this way the rule needs no branches.
         let sign_flipped = (x1 != 0.0) & (x * x1 <= 0.0);
         let out_of_bounds = if diagonal {
             (a <= self.beta1) | (a >= self.alpha * self.beta1)
@@ -139,7 +139,7 @@ impl ResetParams {
 
 /// Bit of [`ResetMask`] for column-major slice index `idx` = 3c + r: 3r + c.
 #[inline(always)]
-pub fn element_bit(idx: usize) -> usize {
+fn element_bit(idx: usize) -> usize {
     3 * (idx % 3) + idx / 3
 }
 
