@@ -96,3 +96,73 @@ proptest! {
         }
     }
 }
+
+/// Every number in a config JSON file, as a JSON pointer.
+fn numeric_leaves(v: &serde_json::Value, path: String, out: &mut Vec<(String, bool)>) {
+    match v {
+        serde_json::Value::Number(n) => out.push((path, n.is_u64() || n.is_i64())),
+        serde_json::Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                numeric_leaves(x, format!("{path}/{i}"), out);
+            }
+        }
+        serde_json::Value::Object(m) => {
+            for (k, x) in m {
+                numeric_leaves(x, format!("{path}/{k}"), out);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// Regression (a negative `guidance.max_sway_change` passed validation and panicked in the
+/// first step): each number of a config file, set alone to an extreme or edge value, is
+/// either refused by validation or simulated without a panic.
+#[test]
+fn every_config_number_at_an_edge_is_refused_or_simulated() {
+    let mut base = Config::default();
+    // Fill the optional parts so that their fields are swept too.
+    base.current.variation = Some(CurrentVariation::default());
+    base.controllers.normalisation.tau_scale = Some(base.tau_scale().into());
+    base.controllers.normalisation.nu_scale = Some(base.nu_scale().into());
+    base.simulation.duration = Some(8.0);
+    base.validate().unwrap();
+    let json: serde_json::Value = serde_json::from_str(&base.to_json()).unwrap();
+    let mut leaves = Vec::new();
+    numeric_leaves(&json, String::new(), &mut leaves);
+    assert!(leaves.len() > 60, "only {} numbers found", leaves.len());
+
+    let floats = [
+        -1e12, -10.0, -1.0, -1e-6, 0.0, 1e-6, 0.5, 1.0, 2.0, 10.0, 1e4, 1e12,
+    ];
+    let mut failures = Vec::new();
+    let mut simulated = 0;
+    for (pointer, integer) in &leaves {
+        let mut values: Vec<serde_json::Value> = floats.iter().map(|&f| f.into()).collect();
+        if *integer {
+            values.extend([0u64, 1, 2, 1000, 1 << 40].map(serde_json::Value::from));
+        }
+        for value in values {
+            let mut edited = json.clone();
+            *edited.pointer_mut(pointer).unwrap() = value.clone();
+            let Ok(cfg) = Config::from_json(&edited.to_string()) else {
+                continue;
+            };
+            // Keep each run short whatever the edit did to the duration.
+            if cfg.steps() > 2000 {
+                continue;
+            }
+            simulated += 1;
+            let outcome = std::panic::catch_unwind(|| {
+                Simulation::with_recording(&cfg, true).map(|s| s.run().lanes.len())
+            });
+            match outcome {
+                Ok(Ok(3)) => {}
+                Ok(other) => failures.push(format!("{pointer} = {value}: {other:?}")),
+                Err(_) => failures.push(format!("{pointer} = {value}: panicked")),
+            }
+        }
+    }
+    assert!(simulated > 200, "only {simulated} edits were accepted");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

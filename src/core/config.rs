@@ -574,6 +574,24 @@ impl Config {
             true,
             false,
         );
+        range(
+            &mut e,
+            "guidance.max_sway_change",
+            g.max_sway_change,
+            0.0,
+            5.0,
+            true,
+            false,
+        );
+        range(
+            &mut e,
+            "guidance.drift_time_constant_s",
+            g.drift_time_constant_s,
+            0.0,
+            1e4,
+            false,
+            false,
+        );
 
         let o = &self.observer;
         range(
@@ -825,6 +843,12 @@ mod tests {
             ("delay.seconds", |c| c.delay.seconds = f64::INFINITY),
             ("delay.jitter_period_s", |c| c.delay.jitter_period_s = 0.0),
             ("guidance.position_gain", |c| c.guidance.position_gain = 0.0),
+            ("guidance.max_sway_change", |c| {
+                c.guidance.max_sway_change = -0.01
+            }),
+            ("guidance.drift_time_constant_s", |c| {
+                c.guidance.drift_time_constant_s = -1.0
+            }),
             ("observer.pole", |c| c.observer.pole = 1.0),
             ("observer.model_mismatch", |c| {
                 c.observer.model_mismatch = -1.0

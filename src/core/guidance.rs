@@ -50,11 +50,11 @@ pub struct GuidanceConfig {
     /// Largest commanded yaw rate r_max in deg/s (> 0). Default 5 (full yaw moment holds about
     /// 6.8 °/s on the T-SEA I, so the reference stays reachable).
     pub max_yaw_rate_deg_s: f64,
-    /// Largest sway-speed change Δv_max the reference asks for, in m/s (> 0). Default 0.05
+    /// Largest sway-speed change Δv_max the reference asks for, in m/s, in (0, 5]. Default 0.05
     /// (the sway thrust holds about 0.08 m/s through the water).
     pub max_sway_change: f64,
-    /// Time constant T_β in s of the low-pass filter on the measured drift angle; 0 switches
-    /// drift compensation off. Default 10 (slow enough not to chase the sway of a turn).
+    /// Time constant T_β in s of the low-pass filter on the measured drift angle, in [0, 10⁴];
+    /// 0 switches drift compensation off. Default 10 (slow enough not to chase the sway of a turn).
     pub drift_time_constant_s: f64,
 }
 
