@@ -398,6 +398,9 @@ pub struct AuvObserver {
     commands: Vec<Vec3>,
     minv: Mat3,
     nu_prior: Vec3,
+    /// Σ h_i Γ_i M⁻¹ of the last sample. With no delay at all the time update needs the
+    /// command computed from this very estimate, so [`AuvObserver::record_command`] adds it.
+    input_gain: Mat3,
     b_prior: Vec3,
     last: AuvEstimate,
     /// Scratch of the prediction, one entry per predicted sample: mean surge and sway
@@ -464,6 +467,7 @@ impl AuvObserver {
             commands: vec![Vec3::zeros(); n_meas + n_in + 2],
             minv,
             nu_prior: Vec3::zeros(),
+            input_gain: Mat3::zeros(),
             b_prior: Vec3::zeros(),
             last: AuvEstimate::default(),
             mid_samples: vec![[0.0; 3]; n_meas + n_in],
@@ -554,20 +558,15 @@ impl AuvObserver {
         }
     }
 
-    /// Input that acted on the plant during sample s (command s − n_in, zero before 0).
-    fn applied(&self, s: isize) -> Vec3 {
-        let c = s - self.n_in as isize;
-        if c < 0 {
-            Vec3::zeros()
-        } else {
-            self.commands[c as usize % self.commands.len()]
-        }
-    }
-
-    /// Remembers the command sent at sample `k`.
+    /// Remembers the command sent at sample `k`; call it after [`AuvObserver::step`] for the
+    /// same `k`.
     pub fn record_command(&mut self, k: usize, tau: &Vec3) {
         let len = self.commands.len();
         self.commands[k % len] = *tau;
+        if self.n_meas + self.n_in == 0 {
+            // ν(k+1) = Φ ν(k) + Γ b + Γ M⁻¹ τ(k): the last term waited for τ(k).
+            self.nu_prior += self.input_gain * tau;
+        }
     }
 
     /// Processes the measurement of sample `k` (the state seen d seconds late) and returns the
@@ -583,7 +582,8 @@ impl AuvObserver {
             l_nu,
             l_b,
         } = self.blend(&z);
-        // B = M⁻¹ is common to all rules, so Σ h_i Γ_i M⁻¹ = (Σ h_i Γ_i) M⁻¹.
+        // B = M⁻¹ is common to all rules, so Σ h_i Γ_i M⁻¹ = (Σ h_i Γ_i) M⁻¹. (Eq 4 prints
+        // B = −M⁻¹, which contradicts eq 2's M ν̇ + … = τ: read as a sign typo.)
         let gamma_minv = gamma * self.minv;
         // Measurement correction of the delayed estimate (eq 26, filter form).
         let innovation = y - self.nu_prior;
@@ -633,7 +633,9 @@ impl AuvObserver {
             eta.y += self.ts * (sn * um + cs * vm);
         }
         if steps == 0 {
-            self.nu_prior = phi * nu_corr + drift + gamma_minv * self.applied(j);
+            // Completed by `record_command` once τ(k) is known.
+            self.nu_prior = phi * nu_corr + drift;
+            self.input_gain = gamma_minv;
         }
         self.b_prior = b;
         self.last = AuvEstimate {
@@ -743,6 +745,44 @@ mod tests {
             "closed loop state {}",
             plant.state()
         );
+    }
+
+    /// Largest error of the observer's present-velocity estimate over a run of the true
+    /// vehicle driven by a command that changes every two samples (no current, exact model).
+    fn present_velocity_error(n_meas: usize) -> f64 {
+        use crate::core::plant::{CurrentSample, Plant};
+        let v = VehicleParams::t_sea_i();
+        let plant = Plant::new(v);
+        let mut obs = AuvObserver::new(&v, &ObserverConfig::default(), 0.1, n_meas, 0);
+        let mut history = vec![PlantState::default()];
+        let mut worst: f64 = 0.0;
+        for k in 0..300usize {
+            let measured = history[k.saturating_sub(n_meas)];
+            let est = obs.step(k, &measured);
+            if k >= 100 {
+                worst = worst.max((est.nu - history[k].nu).norm());
+            }
+            let sign = if (k / 2) % 2 == 0 { 1.0 } else { -1.0 };
+            let tau = Vec3::new(20.0 + 10.0 * sign, 8.0 * sign, 3.0 * sign);
+            obs.record_command(k, &tau);
+            let next = plant.step(&history[k], &tau, &CurrentSample::default(), 0.1);
+            history.push(next);
+        }
+        worst
+    }
+
+    /// Regression: with no delay the time update used the command of two samples before
+    /// (the current one was recorded only after the step), which made the delay-free FMFAPC
+    /// baseline worse than it is.
+    #[test]
+    fn without_delay_the_time_update_uses_the_command_just_sent() {
+        let no_delay = present_velocity_error(0);
+        let one_sample = present_velocity_error(1);
+        assert!(
+            no_delay <= one_sample,
+            "error without delay {no_delay} > with one sample of delay {one_sample}"
+        );
+        assert!(no_delay < 3e-3, "error without delay {no_delay}");
     }
 
     #[test]
