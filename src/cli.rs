@@ -220,6 +220,7 @@ fn run_command(cmd: Command) -> Result<(), String> {
             format,
             out,
         } => {
+            refuse_overwriting(out.as_deref(), Some(&config))?;
             let cfg = read_config(&config)?;
             let result = run_config(&cfg)?;
             let text = match format {
@@ -240,6 +241,7 @@ fn run_command(cmd: Command) -> Result<(), String> {
             out,
             threads,
         } => {
+            refuse_overwriting(out.as_deref(), config.as_deref())?;
             let base = base_config(config.as_deref(), preset)?;
             let spec = SweepSpec {
                 x: parse_axis(&x)?,
@@ -251,18 +253,21 @@ fn run_command(cmd: Command) -> Result<(), String> {
             })?;
             spec.validate(&base).map_err(|e| e.to_string())?;
             let results = run_parallel(spec.runs(), threads, |i| spec.run(&base, i))?;
+            let kinds = running(&base);
             let text = match format {
-                BatchFormat::Csv => sweep_csv(&spec, metric, &results),
+                BatchFormat::Csv => sweep_csv(&spec, metric, &kinds, &results),
                 BatchFormat::Json => serde_json::to_string_pretty(&serde_json::json!({
                     "x": spec.x, "y": spec.y, "metric": metric.key(),
                     "cells": results.iter().enumerate().map(|(i, r)| {
                         let (ix, iy) = spec.cell(i);
-                        serde_json::json!({
-                            "x": spec.x.value(ix), "y": spec.y.value(iy),
-                            "FMFAPC": r.metrics[0].map(|m| metric.of(&m)),
-                            "MFAPC": r.metrics[1].map(|m| metric.of(&m)),
-                            "MFAC": r.metrics[2].map(|m| metric.of(&m)),
-                        })
+                        let mut cell = serde_json::Map::new();
+                        cell.insert("x".into(), spec.x.value(ix).into());
+                        cell.insert("y".into(), spec.y.value(iy).into());
+                        // null: the controller diverged in this cell.
+                        for &(k, kind) in &kinds {
+                            cell.insert(kind.name().into(), r.metrics[k].map(|m| metric.of(&m)).into());
+                        }
+                        cell
                     }).collect::<Vec<_>>(),
                 }))
                 .unwrap_or_default(),
@@ -280,6 +285,7 @@ fn run_command(cmd: Command) -> Result<(), String> {
             out,
             threads,
         } => {
+            refuse_overwriting(out.as_deref(), config.as_deref())?;
             let base = base_config(config.as_deref(), preset)?;
             let (a, b) = parse_range(&current_speed)?;
             let spec = MonteCarloSpec {
@@ -385,26 +391,37 @@ pub fn run_parallel<T: Send>(
         .collect()
 }
 
-fn sweep_csv(spec: &SweepSpec, metric: SweepMetric, results: &[RunMetrics]) -> String {
-    let mut s = format!(
-        "{},{},FMFAPC_{m},MFAPC_{m},MFAC_{m}\n",
-        spec.x.param.key(),
-        spec.y.param.key(),
-        m = metric.key()
-    );
+/// The controllers a batch runs (switched-off ones are left out of its reports rather than
+/// counted as diverged), with their index in [`RunMetrics::metrics`].
+fn running(base: &Config) -> Vec<(usize, ControllerKind)> {
+    ControllerKind::ALL
+        .into_iter()
+        .enumerate()
+        .filter(|&(_, kind)| base.controllers.enabled.includes(kind))
+        .collect()
+}
+
+fn sweep_csv(
+    spec: &SweepSpec,
+    metric: SweepMetric,
+    kinds: &[(usize, ControllerKind)],
+    results: &[RunMetrics],
+) -> String {
+    let mut s = format!("{},{}", spec.x.param.key(), spec.y.param.key());
+    for (_, kind) in kinds {
+        s.push_str(&format!(",{}_{}", kind.name(), metric.key()));
+    }
+    s.push('\n');
     for (i, r) in results.iter().enumerate() {
         let (ix, iy) = spec.cell(i);
-        let v = |k: usize| {
-            r.metrics[k].map_or_else(|| "diverged".to_string(), |m| metric.of(&m).to_string())
-        };
-        s.push_str(&format!(
-            "{},{},{},{},{}\n",
-            spec.x.value(ix),
-            spec.y.value(iy),
-            v(0),
-            v(1),
-            v(2)
-        ));
+        s.push_str(&format!("{},{}", spec.x.value(ix), spec.y.value(iy)));
+        for &(k, _) in kinds {
+            let v =
+                r.metrics[k].map_or_else(|| "diverged".to_string(), |m| metric.of(&m).to_string());
+            s.push(',');
+            s.push_str(&v);
+        }
+        s.push('\n');
     }
     s
 }
@@ -415,7 +432,7 @@ fn montecarlo_report(
     results: &[RunMetrics],
     format: BatchFormat,
 ) -> String {
-    let kinds = ControllerKind::ALL;
+    let kinds = running(base);
     match format {
         BatchFormat::Csv => {
             let mut s = String::from("run,current_speed,current_direction_deg,controller,diverged");
@@ -426,7 +443,7 @@ fn montecarlo_report(
             s.push('\n');
             for (i, r) in results.iter().enumerate() {
                 let c = spec.config(base, i);
-                for (k, kind) in kinds.iter().enumerate() {
+                for &(k, kind) in &kinds {
                     s.push_str(&format!(
                         "{i},{},{},{},{}",
                         c.current.speed,
@@ -447,7 +464,7 @@ fn montecarlo_report(
         }
         BatchFormat::Json => {
             let mut top = serde_json::Map::new();
-            for (k, kind) in kinds.iter().enumerate() {
+            for &(k, kind) in &kinds {
                 let mut per = serde_json::Map::new();
                 for m in SweepMetric::ALL {
                     let vals: Vec<f64> = results
@@ -509,10 +526,37 @@ pub fn run_config(cfg: &Config) -> Result<RunResult, String> {
     Ok(Simulation::new(cfg).map_err(|e| e.to_string())?.run())
 }
 
+/// Refuses an output path that is the input config, which writing would destroy.
+fn refuse_overwriting(out: Option<&Path>, config: Option<&Path>) -> Result<(), String> {
+    if let (Some(out), Some(config)) = (out, config) {
+        let same = match (std::fs::canonicalize(out), std::fs::canonicalize(config)) {
+            (Ok(a), Ok(b)) => a == b,
+            _ => out == config,
+        };
+        if same {
+            return Err(format!(
+                "--out {} is the input config; choose another output file",
+                out.display()
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn write_out(path: Option<&Path>, text: &str) -> Result<(), String> {
     match path {
         Some(p) => {
-            std::fs::write(p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))
+            // Written beside the target and renamed, so that a failed write never leaves a
+            // truncated file in place of an earlier result.
+            let mut part = p.as_os_str().to_owned();
+            part.push(".part");
+            let part = std::path::PathBuf::from(part);
+            std::fs::write(&part, text)
+                .and_then(|_| std::fs::rename(&part, p))
+                .map_err(|e| {
+                    let _ = std::fs::remove_file(&part);
+                    format!("cannot write {}: {e}", p.display())
+                })
         }
         None => {
             let mut out = std::io::stdout().lock();

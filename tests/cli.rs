@@ -99,3 +99,58 @@ fn reproduce_json_has_both_scenarios_and_the_documented_keys() {
         }
     }
 }
+
+/// Regression: `--out` naming the input config replaced the config with the results.
+#[test]
+fn the_output_may_not_overwrite_the_input_config() {
+    let dir = std::env::temp_dir().join(format!("auvlab-cli-same-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (_, cfg, _) = auvlab(&["config"]);
+    let path = dir.join("c.json");
+    std::fs::write(&path, &cfg).unwrap();
+    let p = path.to_str().unwrap();
+    let (code, _, err) = auvlab(&["run", "--config", p, "--out", p]);
+    assert_ne!(code, 0);
+    assert!(err.contains("is the input config"), "{err}");
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), cfg);
+}
+
+/// Regression: controllers switched off were reported as diverged in batch outputs.
+#[test]
+fn batch_reports_leave_out_controllers_that_are_off() {
+    let dir = std::env::temp_dir().join(format!("auvlab-cli-off-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (_, cfg, _) = auvlab(&["config"]);
+    let mut v: serde_json::Value = serde_json::from_str(&cfg).unwrap();
+    v["controllers"]["enabled"]["mfac"] = serde_json::json!(false);
+    v["simulation"]["duration"] = serde_json::json!(20.0);
+    let path = dir.join("no_mfac.json");
+    std::fs::write(&path, v.to_string()).unwrap();
+    let p = path.to_str().unwrap();
+    let (code, csv, err) = auvlab(&[
+        "sweep",
+        "--config",
+        p,
+        "--x",
+        "lambda=0.3:0.6:2",
+        "--y",
+        "mu=0.5:1:2",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let header = csv.lines().next().unwrap();
+    assert_eq!(header, "lambda,mu,FMFAPC_mad_x,MFAPC_mad_x");
+    assert_eq!(csv.lines().count(), 5);
+    let (code, json, err) = auvlab(&[
+        "montecarlo",
+        "--config",
+        p,
+        "--runs",
+        "3",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let m: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert!(m.get("MFAC").is_none(), "{m}");
+    assert_eq!(m["MFAPC"]["diverged_runs"], 0);
+}

@@ -243,7 +243,8 @@ pub struct SweepSpec {
     pub y: Axis,
 }
 
-/// The outcome of one run of a batch: metrics per controller (`None` if it diverged or was off).
+/// The outcome of one run of a batch: metrics per controller (`None` if it diverged or was
+/// off; the config's `controllers.enabled` tells which).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunMetrics {
     /// In the order FMFAPC, MFAPC, MFAC.
@@ -261,9 +262,10 @@ fn run_metrics(cfg: &Config) -> Result<RunMetrics, ConfigError> {
 }
 
 impl SweepSpec {
-    /// Number of runs (x steps × y steps).
+    /// Number of runs (x steps × y steps; saturates instead of overflowing, so that an
+    /// absurd grid is refused by [`SweepSpec::validate`]).
     pub fn runs(&self) -> usize {
-        self.x.steps * self.y.steps
+        self.x.steps.saturating_mul(self.y.steps)
     }
 
     /// Checks the axes and that the corner configs are valid.
@@ -479,6 +481,23 @@ mod tests {
         let mut same = spec.clone();
         same.y.param = SweepParam::Lambda;
         assert!(same.validate(&base).is_err());
+    }
+
+    /// Regression: 2³² × 2³² steps overflowed the run count to 0, which passed the limit.
+    #[test]
+    fn a_grid_too_large_to_count_is_refused() {
+        let axis = |param| Axis {
+            param,
+            from: 0.1,
+            to: 2.0,
+            steps: 1 << 32,
+        };
+        let spec = SweepSpec {
+            x: axis(SweepParam::Lambda),
+            y: axis(SweepParam::Mu),
+        };
+        let err = spec.validate(&short()).unwrap_err().to_string();
+        assert!(err.contains("at most"), "{err}");
     }
 
     #[test]

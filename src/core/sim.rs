@@ -285,12 +285,7 @@ impl Simulation {
         let initial = PlantState::default();
         let mut lanes = Vec::new();
         for kind in ControllerKind::ALL {
-            let on = match kind {
-                ControllerKind::Fmfapc => p.enabled.fmfapc,
-                ControllerKind::Mfapc => p.enabled.mfapc,
-                ControllerKind::Mfac => p.enabled.mfac,
-            };
-            if !on {
+            if !p.enabled.includes(kind) {
                 continue;
             }
             let controller = match kind {

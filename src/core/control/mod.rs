@@ -166,6 +166,18 @@ pub struct Enabled {
     pub fmfapc: bool,
 }
 
+impl Enabled {
+    /// Whether controller `kind` runs.
+    pub fn includes(&self, kind: crate::core::config::ControllerKind) -> bool {
+        use crate::core::config::ControllerKind;
+        match kind {
+            ControllerKind::Fmfapc => self.fmfapc,
+            ControllerKind::Mfapc => self.mfapc,
+            ControllerKind::Mfac => self.mfac,
+        }
+    }
+}
+
 impl Default for Enabled {
     fn default() -> Self {
         Self {
@@ -189,7 +201,8 @@ pub struct ControllerParams {
     pub mu: f64,
     /// ζ ∈ (0, 2], step of the PJM estimator (eq 17). Default 0.8 (Table 2).
     pub zeta: f64,
-    /// ρ ∈ (0, 1], step factor of the control laws (eqs 24, 34). Default 1 (Table 2).
+    /// ρ ∈ (0, 1], step factor of the control laws: eq 34 for MFAC; eq 24 has none, so for
+    /// MFAPC it scales gᵀΔU, and ρ = 1 is eq 24 as printed. Default 1 (Table 2).
     pub rho: f64,
     /// Prediction horizon N ≥ N_u (eqs 13–15). Default 10: 1 s at T_s = 0.1 s, about the
     /// paper's delay (the paper gives no value).
