@@ -1,6 +1,9 @@
 //! Prediction of future PJMs with an auto-regressive model (§3.2, eqs 18–20).
 //!
-//! Each of the 9 elements φ_ij has its own AR model of order n_p over its estimated history:
+//! Each of the 9 elements φ_ij has its own AR model of order n_p over its estimated history
+//! (a reading: eqs 18–20 write one coefficient vector for the whole matrix stack; elements of
+//! very different size, a diagonal gain near 1 beside a coupling near 0, would then share one
+//! normalised step, and the small ones would hardly adapt):
 //!
 //! ```text
 //! φ̂(k+j) = Σ_{i=1..n_p} θ_i(k) φ̂(k+j−i),  j = 1 … N_u − 1                   (eq 18)

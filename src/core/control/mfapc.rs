@@ -9,15 +9,20 @@
 //!    (N·m × N_u·m) matrix whose row i holds Φ̂(k) … Φ̂(k+min(i, N_u)−1);
 //! 4. ΔU_{N_u}(k) by eq 22 (Cholesky solve of (Ξ̂₁ᵀΞ̂₁ + λI) ΔU = Ξ̂₁ᵀ[X_d − E x̂ − F_N]) or
 //!    eq 23;
-//! 5. u(k) = u(k−1) + ρ gᵀ ΔU_{N_u}(k) (eq 24), clamped to the actuator limits; the applied
-//!    change is what the estimator sees next, so saturation causes no wind-up.
+//! 5. u(k) = u(k−1) + ρ gᵀ ΔU_{N_u}(k) (eq 24 with eq 34's step factor ρ, see below), clamped
+//!    to the actuator limits; the applied change is what the estimator sees next, so
+//!    saturation causes no wind-up.
 //!
 //! # Readings of the printed equations
 //!
-//! * **Disturbance term.** Summing eq 13, x̂(k+i) contains f_d(k) + … + f_d(k+i−1); with
-//!   f_d held at its latest estimate (its change rate is bounded, Remark 2) row i of F_N is
-//!   i·f̂_d(k). Eq 15's F_N lists f_d(k+i−1) without the sum, and eq 22 leaves F_N out; we
-//!   keep it, cumulated like Ξ̂₁ (which eq 15 does cumulate).
+//! * **Disturbance term.** Eq 15's F_N lists f_d(k+i−1) for row i; with f_d held at its
+//!   latest estimate (its change rate is bounded, Remark 2) every row is shifted by f̂_d(k):
+//!   the default, [`DisturbancePrediction::Held`]. Summing eq 13 instead, x̂(k+i) contains
+//!   f_d(k) + … + f_d(k+i−1), i.e. row i shifted by i·f̂_d(k), cumulated like Ξ̂₁:
+//!   [`DisturbancePrediction::Accumulated`]. Eq 22 leaves F_N out: [`DisturbancePrediction::Off`].
+//! * **Step factor.** Eq 24 has no ρ; we apply eq 34's ρ to MFAPC's first input change too,
+//!   so that one ρ means the same for every controller (one parameter set). At Table 2's
+//!   ρ = 1 this is eq 24 exactly.
 //! * **Block sizes.** Eq 15 labels Ξ₁ "N × N_u"; with m = 3 it is 3N × 3N_u.
 //! * **Structure.** Column block j of Ξ̂₁ appears in the rows i > j, so
 //!   (Ξ̂₁ᵀΞ̂₁)_{jl} = (N − max(j, l)) Φ̂ᵀ(k+j) Φ̂(k+l) and (Ξ̂₁ᵀ r)_j = Φ̂ᵀ(k+j) Σ_{i>j} r_i;
