@@ -2,8 +2,8 @@
 //! command line (`auvlab reproduce`, `auvlab run`, …) with a subcommand, and the web app's
 //! entry point when compiled to wasm32 (Trunk builds this binary).
 
-// Hide the console window on Windows in release builds.
-#![cfg_attr(not(debug_assertions), windows_subsystem = "windows")]
+// No `windows_subsystem = "windows"`: the same binary is the command line, whose output a
+// Windows console would then never show. The desktop app opens beside a console there.
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> std::process::ExitCode {
