@@ -1,9 +1,10 @@
 //! Runs simulations for the dashboard and keeps the latest results with a playback cursor.
 //!
-//! A parameter change starts a new run of the whole scenario; it is stepped in chunks each
-//! frame (all at once natively, where a full run takes a few milliseconds; a bounded chunk per
-//! frame in the browser so the page never freezes). The last complete result stays on screen
-//! until the new one is ready. Playback only moves a cursor over the finished result.
+//! A parameter change starts a new run of the whole scenario; it is stepped a bounded chunk
+//! per frame (natively a chunk larger than a paper scenario, so those appear at once; in the
+//! browser a smaller one), so a long run shows its progress and the window never freezes. The
+//! last complete result stays on screen until the new one is ready. Playback only moves a
+//! cursor over the finished result.
 
 use std::sync::Arc;
 
@@ -11,11 +12,13 @@ use crate::core::config::Config;
 use crate::core::error::ConfigError;
 use crate::core::sim::{RunResult, Simulation};
 
-/// Samples simulated per frame (for all controllers together).
+/// Samples simulated per frame (for all controllers together; ~3 ms in the browser).
 #[cfg(target_arch = "wasm32")]
-const SAMPLES_PER_FRAME: usize = 1500;
+pub const SAMPLES_PER_FRAME: usize = 1500;
+/// Samples simulated per frame (for all controllers together): more than a paper scenario
+/// has (4,201), about 20 ms of a release build.
 #[cfg(not(target_arch = "wasm32"))]
-const SAMPLES_PER_FRAME: usize = usize::MAX;
+pub const SAMPLES_PER_FRAME: usize = 10_000;
 
 /// A finished run, ready to draw.
 #[derive(Debug)]
@@ -29,9 +32,16 @@ pub struct RunView {
 }
 
 impl RunView {
-    /// Index of the last sample at or before time `t` (s).
+    /// Index of the last sample at or before time `t` (s), within the longest lane (a lane
+    /// that diverged stops early; the others go on).
     pub fn index_at(&self, t: f64) -> usize {
-        let n = self.result.lanes.first().map_or(0, |l| l.series.len());
+        let n = self
+            .result
+            .lanes
+            .iter()
+            .map(|l| l.series.len())
+            .max()
+            .unwrap_or(0);
         if n == 0 {
             return 0;
         }
@@ -214,5 +224,40 @@ mod tests {
         while !r.advance() {}
         let fresh = Simulation::new(&cfg).unwrap().run();
         assert_eq!(r.view.as_ref().unwrap().result, fresh);
+    }
+
+    #[test]
+    fn a_paper_run_appears_in_one_frame_and_a_long_one_in_bounded_chunks() {
+        let mut r = Runner::default();
+        r.request(&Config::default()).unwrap();
+        assert!(r.advance(), "the comb scenario took more than one frame");
+        let mut long = Config::default();
+        long.simulation.duration = Some(2000.0);
+        r.request(&long).unwrap();
+        assert!(!r.advance(), "20,001 samples in one frame");
+        let p = r.progress().unwrap();
+        let expected = SAMPLES_PER_FRAME as f32 / 20_001.0;
+        assert!(
+            (p - expected).abs() < 1e-3,
+            "progress {p}, expected {expected}"
+        );
+    }
+
+    #[test]
+    fn the_time_index_follows_the_longest_lane() {
+        let mut cfg = Config::default();
+        cfg.simulation.duration = Some(10.0);
+        let mut result = Simulation::new(&cfg).unwrap().run();
+        // As if the first controller had diverged after 3 samples.
+        result.lanes[0].series = Default::default();
+        let s = &mut result.lanes[0].series;
+        s.t = vec![0.0, 0.1, 0.2];
+        let v = RunView {
+            result,
+            duration: 10.0,
+            sample_time: 0.1,
+        };
+        assert_eq!(v.index_at(5.0), 50);
+        assert_eq!(v.index_at(99.0), 100);
     }
 }
