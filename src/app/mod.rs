@@ -436,10 +436,13 @@ impl AuvLabApp {
                     "One plant, one guidance law, one parameter set; only the method differs.",
                 );
                 let mut changed = panels::controls::controllers_ui(ui, &mut self.state.config);
+                // A fixed id: the count in the title would change it, and so collapse the
+                // section, whenever a waypoint is added or deleted.
                 egui::CollapsingHeader::new(format!(
                     "Trajectory ({} waypoints)",
                     self.state.config.trajectory.waypoints.len()
                 ))
+                .id_salt("trajectory")
                 .default_open(false)
                 .show(ui, |ui| {
                     changed |= waypoint_table_ui(
@@ -470,13 +473,12 @@ impl AuvLabApp {
             _ => {}
         }
         if self.tab == Tab::Paths {
-            let show = self.state.show_vehicles;
             if self.editor.ui(
                 ui,
                 &mut self.state.config.trajectory,
                 view.as_deref(),
                 cursor,
-                show,
+                &mut self.state.show_vehicles,
             ) {
                 self.config_edited();
             }

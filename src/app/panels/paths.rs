@@ -44,10 +44,12 @@ impl PathEditor {
         traj: &mut Trajectory,
         view: Option<&RunView>,
         cursor: f64,
-        show_vehicles: bool,
+        show_vehicles: &mut bool,
     ) -> bool {
         let mut changed = false;
         ui.horizontal(|ui| {
+            ui.checkbox(show_vehicles, "vehicles")
+                .on_hover_text("Draw each vehicle at its pose at the playback time.");
             ui.toggle_value(&mut self.editing, "Edit trajectory")
                 .on_hover_text("Drag a waypoint to move it, click empty space to add one after the last, click a waypoint to select it, Delete removes it.");
             if self.editing {
@@ -73,6 +75,7 @@ impl PathEditor {
         }
         let refc = style::reference_color(ui);
         let editing = self.editing;
+        let show_vehicles = *show_vehicles;
         let wp: Vec<[f64; 2]> = traj.waypoints.iter().map(|w| [w.x, w.y]).collect();
         let selected = self.selected;
         let mut lines: Vec<(String, Color32, Vec<[f64; 2]>)> = Vec::new();
@@ -197,11 +200,7 @@ impl PathEditor {
         if let (Some(i), Some(p)) = (self.dragging, pointer) {
             if response.dragged() {
                 if let Some(w) = traj.waypoints.get_mut(i) {
-                    if p.x.is_finite() && p.y.is_finite() && (w.x != p.x || w.y != p.y) {
-                        w.x = (p.x * 10.0).round() / 10.0;
-                        w.y = (p.y * 10.0).round() / 10.0;
-                        changed = true;
-                    }
+                    changed |= move_waypoint(w, p.x, p.y);
                 }
             }
         }
@@ -222,6 +221,13 @@ impl PathEditor {
         changed
     }
 
+    /// Forgets the selection and any drag: they point into a trajectory that has just been
+    /// replaced (by a scenario switch, an import, a reset or an undo).
+    pub fn trajectory_replaced(&mut self) {
+        self.selected = None;
+        self.dragging = None;
+    }
+
     fn delete(&mut self, traj: &mut Trajectory, i: usize) -> bool {
         if i < traj.waypoints.len() {
             traj.waypoints.remove(i);
@@ -232,12 +238,31 @@ impl PathEditor {
     }
 }
 
+/// Rounds a coordinate to the editor's 0.1 m grid.
+fn snap(v: f64) -> f64 {
+    (v * 10.0).round() / 10.0
+}
+
+/// Moves `w` to (x, y) on the 0.1 m grid; true only if that moved it, so that holding a
+/// dragged waypoint still does not restart the run every frame.
+fn move_waypoint(w: &mut Waypoint, x: f64, y: f64) -> bool {
+    if !(x.is_finite() && y.is_finite()) {
+        return false;
+    }
+    let (x, y) = (snap(x), snap(y));
+    if (w.x, w.y) == (x, y) {
+        return false;
+    }
+    (w.x, w.y) = (x, y);
+    true
+}
+
 /// Adds a waypoint at (x, y) after the last one, timed at the previous leg's speed.
 pub fn append_waypoint(traj: &mut Trajectory, x: f64, y: f64) -> bool {
     if !(x.is_finite() && y.is_finite()) {
         return false;
     }
-    let (x, y) = ((x * 10.0).round() / 10.0, (y * 10.0).round() / 10.0);
+    let (x, y) = (snap(x), snap(y));
     let w = traj.waypoints.as_slice();
     let speed = match w {
         [.., a, b] if b.t > a.t => {
@@ -351,5 +376,17 @@ mod tests {
         append_waypoint(&mut one, 1.0, 2.0);
         assert_eq!(one.waypoints[0].t, 0.0);
         assert!(!append_waypoint(&mut one, f64::NAN, 0.0));
+    }
+
+    #[test]
+    fn holding_a_dragged_waypoint_still_is_no_change() {
+        let mut w = Waypoint::new(0.0, 1.0, 2.0);
+        assert!(move_waypoint(&mut w, 3.04, 4.96));
+        assert_eq!((w.x, w.y), (3.0, 5.0));
+        // The pointer stays (or jitters within the grid): nothing to re-run.
+        assert!(!move_waypoint(&mut w, 3.04, 4.96));
+        assert!(!move_waypoint(&mut w, 2.97, 5.01));
+        assert!(!move_waypoint(&mut w, f64::NAN, 5.0));
+        assert!(move_waypoint(&mut w, 3.1, 5.0));
     }
 }
