@@ -4,6 +4,8 @@
 
 use std::sync::{Arc, Mutex};
 
+use crate::app::Notice;
+
 /// Something that finished outside the frame loop.
 #[derive(Debug)]
 pub enum IoEvent {
@@ -15,7 +17,7 @@ pub enum IoEvent {
         text: String,
     },
     /// A message for the status line (saved, cancelled, failed…).
-    Notice(String),
+    Notice(Notice),
     /// A screenshot of the window, for PNG export.
     Screenshot(Arc<egui::ColorImage>),
 }
@@ -68,7 +70,7 @@ pub fn import_dialog(ctx: &egui::Context, inbox: &Inbox) {
         let name = file.file_name();
         let e = match bytes_to_text(&name, file.read().await) {
             Ok(text) => IoEvent::Imported { name, text },
-            Err(msg) => IoEvent::Notice(msg),
+            Err(msg) => IoEvent::Notice(Notice::error(msg)),
         };
         inbox.push(&ctx, e);
     });
@@ -82,12 +84,13 @@ pub fn save_dialog(ctx: &egui::Context, inbox: &Inbox, file_name: &str, bytes: V
     let (ctx, inbox, name) = (ctx.clone(), inbox.clone(), file_name.to_string());
     spawn(async move {
         let Some(handle) = dialog.save_file().await else {
-            inbox.push(&ctx, IoEvent::Notice(format!("Saving {name} cancelled.")));
+            let n = Notice::info(format!("Saving {name} cancelled."));
+            inbox.push(&ctx, IoEvent::Notice(n));
             return;
         };
         let msg = match handle.write(&bytes).await {
-            Ok(()) => format!("Saved {}.", handle.file_name()),
-            Err(e) => format!("Could not save {name}: {e}"),
+            Ok(()) => Notice::info(format!("Saved {}.", handle.file_name())),
+            Err(e) => Notice::error(format!("Could not save {name}: {e}")),
         };
         inbox.push(&ctx, IoEvent::Notice(msg));
     });
@@ -102,24 +105,38 @@ pub fn handle_drops(ctx: &egui::Context, inbox: &Inbox) {
             |n| n.to_string_lossy().into_owned(),
         );
         #[cfg(not(target_arch = "wasm32"))]
-        {
-            let e = match f.bytes().and_then(|b| bytes_to_text(&name, b)) {
-                Ok(text) => IoEvent::Imported { name, text },
-                Err(msg) => IoEvent::Notice(format!("Could not read {name}: {msg}")),
-            };
-            inbox.push(ctx, e);
-        }
+        inbox.push(ctx, read_dropped(&*f, name));
         #[cfg(target_arch = "wasm32")]
         {
             let (ctx, inbox) = (ctx.clone(), inbox.clone());
             spawn(async move {
                 let e = match f.bytes_async().await.and_then(|b| bytes_to_text(&name, b)) {
                     Ok(text) => IoEvent::Imported { name, text },
-                    Err(msg) => IoEvent::Notice(format!("Could not read {name}: {msg}")),
+                    Err(msg) => {
+                        IoEvent::Notice(Notice::error(format!("Could not read {name}: {msg}")))
+                    }
                 };
                 inbox.push(&ctx, e);
             });
         }
+    }
+}
+
+/// Reads a file dropped on the desktop window, refusing one that is too large by its size
+/// on disk before reading any of it (it is read on the UI thread).
+#[cfg(not(target_arch = "wasm32"))]
+fn read_dropped(f: &dyn egui::DroppedFile, name: String) -> IoEvent {
+    let size = std::fs::metadata(f.path()).map(|m| m.len());
+    let text = match size {
+        Ok(n) if n > MAX_IMPORT_BYTES as u64 => {
+            Err(format!("{name}: {n} bytes is too large for a config"))
+        }
+        // The size is checked again after reading: the file may have grown meanwhile.
+        _ => f.bytes().and_then(|b| bytes_to_text(&name, b)),
+    };
+    match text {
+        Ok(text) => IoEvent::Imported { name, text },
+        Err(msg) => IoEvent::Notice(Notice::error(format!("Could not read {name}: {msg}"))),
     }
 }
 
@@ -203,5 +220,56 @@ mod tests {
         assert_eq!(&png[1..4], b"PNG");
         assert!(bytes_to_text("x", vec![0xff, 0xfe]).is_err());
         assert_eq!(bytes_to_text("x", b"{}".to_vec()).unwrap(), "{}");
+    }
+
+    /// A dropped file that records whether it was read.
+    #[derive(Debug)]
+    struct Dropped {
+        path: std::path::PathBuf,
+        read: std::sync::atomic::AtomicBool,
+    }
+
+    impl egui::DroppedFile for Dropped {
+        fn path(&self) -> &std::path::Path {
+            &self.path
+        }
+
+        fn bytes(&self) -> Result<Vec<u8>, String> {
+            self.read.store(true, std::sync::atomic::Ordering::Relaxed);
+            std::fs::read(&self.path).map_err(|e| e.to_string())
+        }
+    }
+
+    #[test]
+    fn an_oversized_dropped_file_is_refused_unread() {
+        let dir = std::env::temp_dir().join(format!("auvlab-drop-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("big.json");
+        std::fs::write(&path, vec![b' '; MAX_IMPORT_BYTES + 1]).unwrap();
+        let f = Dropped {
+            path: path.clone(),
+            read: Default::default(),
+        };
+        match read_dropped(&f, "big.json".into()) {
+            IoEvent::Notice(n) => {
+                assert_eq!(n.severity, crate::app::Severity::Error);
+                assert!(n.text.contains("too large"), "{}", n.text);
+            }
+            e => panic!("not refused: {e:?}"),
+        }
+        assert!(
+            !f.read.into_inner(),
+            "the file was read before its size was checked"
+        );
+        std::fs::write(&path, b"{}").unwrap();
+        let small = Dropped {
+            path,
+            read: Default::default(),
+        };
+        assert!(matches!(
+            read_dropped(&small, "small.json".into()),
+            IoEvent::Imported { text, .. } if text == "{}"
+        ));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

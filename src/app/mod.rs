@@ -79,13 +79,40 @@ impl Tab {
     }
 }
 
+/// How a notice is shown.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Severity {
+    /// Information (saved, copied, loaded…).
+    Info,
+    /// Something failed or was refused.
+    Error,
+}
+
 /// A line in the status area.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Notice {
     /// The text.
     pub text: String,
-    /// Shown as an error (else as information).
-    pub error: bool,
+    /// How it is shown.
+    pub severity: Severity,
+}
+
+impl Notice {
+    /// An information line.
+    pub fn info(text: impl Into<String>) -> Self {
+        Self {
+            text: text.into(),
+            severity: Severity::Info,
+        }
+    }
+
+    /// An error line.
+    pub fn error(text: impl Into<String>) -> Self {
+        Self {
+            text: text.into(),
+            severity: Severity::Error,
+        }
+    }
 }
 
 /// The dashboard application.
@@ -125,10 +152,9 @@ impl AuvLabApp {
         if let Some(text) = cc.storage.and_then(|s| s.get_string(state::STORAGE_KEY)) {
             match Persisted::restore(&text) {
                 Ok(p) => state = p,
-                Err(msg) => notices.push(Notice {
-                    text: format!("{msg}; starting from the defaults."),
-                    error: true,
-                }),
+                Err(msg) => {
+                    notices.push(Notice::error(format!("{msg}; starting from the defaults.")))
+                }
             }
         }
         #[cfg(target_arch = "wasm32")]
@@ -138,16 +164,10 @@ impl AuvLabApp {
                     state.scenario = Scenario::Custom;
                     state.custom = Some(cfg.clone());
                     state.config = cfg;
-                    notices.push(Notice {
-                        text: "Loaded the configuration from the link.".into(),
-                        error: false,
-                    });
+                    notices.push(Notice::info("Loaded the configuration from the link."));
                 }
                 Ok(None) => {}
-                Err(msg) => notices.push(Notice {
-                    text: msg,
-                    error: true,
-                }),
+                Err(msg) => notices.push(Notice::error(msg)),
             }
         }
         Self::from_state(state, notices)
@@ -173,11 +193,8 @@ impl AuvLabApp {
         app
     }
 
-    fn notify(&mut self, text: impl Into<String>, error: bool) {
-        self.notices.push(Notice {
-            text: text.into(),
-            error,
-        });
+    fn notify(&mut self, n: Notice) {
+        self.notices.push(n);
         if self.notices.len() > 5 {
             self.notices.remove(0);
         }
@@ -227,9 +244,9 @@ impl AuvLabApp {
                 self.state.custom = Some(cfg);
                 self.state.scenario = Scenario::Custom;
                 self.rerun();
-                self.notify(format!("Imported {name}."), false);
+                self.notify(Notice::info(format!("Imported {name}.")));
             }
-            Err(e) => self.notify(format!("{name} was not imported: {e}"), true),
+            Err(e) => self.notify(Notice::error(format!("{name} was not imported: {e}"))),
         }
     }
 
@@ -238,13 +255,12 @@ impl AuvLabApp {
         for e in self.inbox.drain() {
             match e {
                 IoEvent::Imported { name, text } => self.import_config(&name, &text),
-                IoEvent::Notice(msg) => {
-                    let error = msg.starts_with("Could not");
-                    self.notify(msg, error);
-                }
+                IoEvent::Notice(n) => self.notify(n),
                 IoEvent::Screenshot(img) => match io::encode_png(&img) {
                     Ok(png) => io::save_dialog(ctx, &self.inbox, "auvlab-screenshot.png", png),
-                    Err(e) => self.notify(format!("Could not encode the screenshot: {e}"), true),
+                    Err(e) => self.notify(Notice::error(format!(
+                        "Could not encode the screenshot: {e}"
+                    ))),
                 },
             }
         }
@@ -317,17 +333,17 @@ impl AuvLabApp {
                 if ui.button("Copy link").on_hover_text("A link that opens this exact configuration.").clicked() {
                     let url = format!("{}{}", io::page_url().unwrap_or_default(), state::config_to_hash(&self.state.config));
                     ui.ctx().copy_text(url);
-                    self.notify("Link copied to the clipboard.", false);
+                    self.notify(Notice::info("Link copied to the clipboard."));
                 }
                 if ui.button("Copy config JSON").clicked() {
                     ui.ctx().copy_text(self.state.config.to_json());
-                    self.notify("Config copied to the clipboard.", false);
+                    self.notify(Notice::info("Config copied to the clipboard."));
                 }
                 ui.separator();
                 if ui.button("Reset to defaults").clicked() {
                     self.state = Persisted::default();
                     self.rerun();
-                    self.notify("Reset to the defaults (scenario 1, Table 2).", false);
+                    self.notify(Notice::info("Reset to the defaults (scenario 1, Table 2)."));
                 }
             });
             ui.separator();
@@ -521,10 +537,9 @@ impl AuvLabApp {
         let mut dismiss = None;
         for (i, n) in self.notices.iter().enumerate().rev().take(2) {
             ui.horizontal(|ui| {
-                let text = if n.error {
-                    style::error_text(ui, &n.text)
-                } else {
-                    egui::RichText::new(&n.text)
+                let text = match n.severity {
+                    Severity::Error => style::error_text(ui, &n.text),
+                    Severity::Info => egui::RichText::new(&n.text),
                 };
                 ui.label(text);
                 if ui.small_button("dismiss").clicked() {
