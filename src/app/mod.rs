@@ -518,17 +518,14 @@ impl AuvLabApp {
                 }
             }
             Tab::Observer => panels::plots::observer_ui(ui, &view, cursor),
-            Tab::Stability => {
-                self.analysis
-                    .stability_ui(ui, &self.state.config, &view, self.runner.generation)
-            }
-            Tab::Step => self.analysis.teaching_ui(
-                ui,
-                &self.state.config,
-                &view,
-                cursor,
-                self.runner.generation,
-            ),
+            // The analyses explain the result on screen, so they use its config (the
+            // editor's may be invalid or still running).
+            Tab::Stability => self
+                .analysis
+                .stability_ui(ui, &view, self.runner.generation),
+            Tab::Step => self
+                .analysis
+                .teaching_ui(ui, &view, cursor, self.runner.generation),
             Tab::Sweep | Tab::MonteCarlo => {}
         }
     }

@@ -1,9 +1,10 @@
 //! Stability indicators (Theorems 1 and 2, checked numerically) and the step-by-step view of
-//! one controller sample with the equation behind every number.
+//! one controller sample with the equation behind every number. Both explain the result on
+//! screen, so they use its config, not the editor's.
 
 use egui::{RichText, Ui};
 
-use crate::app::runner::RunView;
+use crate::app::runner::{RunView, SAMPLES_PER_FRAME};
 use crate::app::style;
 use crate::core::config::{Config, ControllerKind};
 use crate::core::control::mfapc::MfapcTrace;
@@ -18,13 +19,49 @@ type Sections = Vec<(String, Vec<Check>)>;
 #[derive(Default)]
 pub struct AnalysisPanel {
     stability: Option<(u64, Sections)>,
+    replay: Option<Replay>,
     teaching: Option<(u64, usize, ControllerKind, Result<Step, String>)>,
     /// Controller shown in the step view.
     pub teach_kind: Option<ControllerKind>,
 }
 
+/// The step view's re-run of a result, kept between frames: it moves forward with the
+/// cursor a bounded chunk per frame, and starts again only when the cursor goes back or a new
+/// result arrives (re-running from t = 0 every frame froze playback and scrubbing).
+struct Replay {
+    /// [`crate::app::runner::Runner::generation`] of the result it re-runs.
+    generation: u64,
+    sim: Simulation,
+}
+
+impl Replay {
+    fn new(cfg: &Config, generation: u64) -> Result<Self, String> {
+        Ok(Self {
+            generation,
+            sim: Simulation::with_recording(cfg, true).map_err(|e| e.to_string())?,
+        })
+    }
+
+    /// Samples processed once sample `k` is (fewer if the run ends first).
+    fn target(&self, k: usize) -> usize {
+        (k + 1).min(self.sim.samples_total())
+    }
+
+    /// Steps at most `budget` samples towards sample `k`; true once it is processed.
+    fn advance_to(&mut self, k: usize, budget: usize) -> bool {
+        let target = self.target(k);
+        for _ in 0..budget {
+            if self.sim.samples_done() >= target {
+                break;
+            }
+            self.sim.step();
+        }
+        self.sim.samples_done() >= target
+    }
+}
+
 /// The numbers of one controller sample.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 struct Step {
     t: f64,
     trace: Option<MfapcTrace>,
@@ -84,7 +121,8 @@ fn vec_text(v: &Vec3) -> String {
 
 impl AnalysisPanel {
     /// Theorem 1 per controller and Theorem 2 for the observer, for the latest run.
-    pub fn stability_ui(&mut self, ui: &mut Ui, cfg: &Config, view: &RunView, generation: u64) {
+    pub fn stability_ui(&mut self, ui: &mut Ui, view: &RunView, generation: u64) {
+        let cfg = &view.result.config;
         if self
             .stability
             .as_ref()
@@ -121,14 +159,8 @@ impl AnalysisPanel {
     }
 
     /// One controller step at the playback cursor, recomputed by re-running to that sample.
-    pub fn teaching_ui(
-        &mut self,
-        ui: &mut Ui,
-        cfg: &Config,
-        view: &RunView,
-        cursor: f64,
-        generation: u64,
-    ) {
+    pub fn teaching_ui(&mut self, ui: &mut Ui, view: &RunView, cursor: f64, generation: u64) {
+        let cfg = &view.result.config;
         let kinds: Vec<ControllerKind> = view.result.lanes.iter().map(|l| l.controller).collect();
         let Some(&first) = kinds.first() else {
             ui.label("No controller is running.");
@@ -156,7 +188,29 @@ impl AnalysisPanel {
             .as_ref()
             .is_none_or(|(g, kk, kd, _)| *g != generation || *kk != k || *kd != kind);
         if stale {
-            self.teaching = Some((generation, k, kind, replay(cfg, k, kind)));
+            match self.replay_to(cfg, generation, k, SAMPLES_PER_FRAME) {
+                Ok(false) => {
+                    // Not there yet: show how far, and come back next frame.
+                    if let Some(r) = &self.replay {
+                        let target = r.target(k).max(1);
+                        ui.add(
+                            egui::ProgressBar::new(r.sim.samples_done() as f32 / target as f32)
+                                .desired_width(300.0)
+                                .text(format!("re-running to sample {k}…")),
+                        );
+                    }
+                    ui.ctx().request_repaint();
+                    return;
+                }
+                Ok(true) => {
+                    let step = match &self.replay {
+                        Some(r) => step_of(cfg, &r.sim, kind),
+                        None => Err("no replay".into()),
+                    };
+                    self.teaching = Some((generation, k, kind, step));
+                }
+                Err(e) => self.teaching = Some((generation, k, kind, Err(e))),
+            }
         }
         let Some((_, _, _, result)) = &self.teaching else {
             return;
@@ -236,14 +290,34 @@ impl AnalysisPanel {
     }
 }
 
-/// Re-runs `cfg` to sample `k` and returns that step's numbers for `kind`.
-fn replay(cfg: &Config, k: usize, kind: ControllerKind) -> Result<Step, String> {
-    let mut sim = Simulation::with_recording(cfg, true).map_err(|e| e.to_string())?;
-    for _ in 0..=k {
-        if !sim.step() {
-            break;
+impl AnalysisPanel {
+    /// Moves the kept re-run of result `generation` (config `cfg`) at most `budget` samples
+    /// towards sample `k`, starting it again if it is of another result or already past `k`.
+    /// `Ok(true)` once sample `k` is processed, `Ok(false)` while on the way.
+    fn replay_to(
+        &mut self,
+        cfg: &Config,
+        generation: u64,
+        k: usize,
+        budget: usize,
+    ) -> Result<bool, String> {
+        let reusable = self
+            .replay
+            .as_ref()
+            .is_some_and(|r| r.generation == generation && r.sim.samples_done() <= r.target(k));
+        if !reusable {
+            self.replay = None;
+            self.replay = Some(Replay::new(cfg, generation)?);
         }
+        Ok(self
+            .replay
+            .as_mut()
+            .is_some_and(|r| r.advance_to(k, budget)))
     }
+}
+
+/// The numbers of sample `k` for `kind`, from `sim` just after it processed that sample.
+fn step_of(cfg: &Config, sim: &Simulation, kind: ControllerKind) -> Result<Step, String> {
     let lane = sim.lane(kind).ok_or("that controller is not running")?;
     if let Some(d) = lane.diverged() {
         return Err(format!("{kind} had diverged before this sample: {d}"));
@@ -290,4 +364,61 @@ fn replay(cfg: &Config, k: usize, kind: ControllerKind) -> Result<Step, String> 
         x,
         x_d,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::trajectory::Preset;
+
+    /// What the step view showed before it kept its re-run: a fresh one to sample `k`.
+    fn replay_from_scratch(cfg: &Config, k: usize, kind: ControllerKind) -> Result<Step, String> {
+        let mut sim = Simulation::with_recording(cfg, true).map_err(|e| e.to_string())?;
+        for _ in 0..=k {
+            if !sim.step() {
+                break;
+            }
+        }
+        step_of(cfg, &sim, kind)
+    }
+
+    #[test]
+    fn the_kept_replay_gives_the_numbers_of_a_fresh_one_forward_and_back() {
+        let mut cfg = Config::preset(Preset::Hexagon);
+        cfg.simulation.duration = Some(30.0);
+        let mut panel = AnalysisPanel::default();
+        let last = cfg.steps();
+        // Forward as in playback, a jump back, a new result, and past the end.
+        for (generation, k) in [
+            (1, 0),
+            (1, 1),
+            (1, 40),
+            (1, 41),
+            (1, 12),
+            (1, 200),
+            (2, 200),
+            (2, last + 5),
+        ] {
+            // A small budget: several frames per jump.
+            while !panel.replay_to(&cfg, generation, k, 16).unwrap() {}
+            let sim = &panel.replay.as_ref().unwrap().sim;
+            for kind in ControllerKind::ALL {
+                assert_eq!(
+                    step_of(&cfg, sim, kind),
+                    replay_from_scratch(&cfg, k, kind),
+                    "k = {k}, {kind}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn each_frame_of_the_replay_does_bounded_work() {
+        let cfg = Config::preset(Preset::Comb);
+        let mut panel = AnalysisPanel::default();
+        assert!(!panel.replay_to(&cfg, 1, 1000, 300).unwrap());
+        assert_eq!(panel.replay.as_ref().unwrap().sim.samples_done(), 300);
+        assert!(!panel.replay_to(&cfg, 1, 1000, 300).unwrap());
+        assert_eq!(panel.replay.as_ref().unwrap().sim.samples_done(), 600);
+    }
 }
