@@ -549,6 +549,11 @@ impl AuvLabApp {
         }
     }
 
+    /// Whether a sweep or Monte Carlo study is running.
+    pub fn batch_running(&self) -> bool {
+        self.batch.busy()
+    }
+
     /// The enabled controllers.
     pub fn enabled(&self) -> Vec<ControllerKind> {
         let e = &self.state.config.controllers.enabled;
@@ -571,6 +576,8 @@ impl AuvLabApp {
             #[cfg(target_arch = "wasm32")]
             self.update_hash();
         }
+        // Batch jobs progress whichever tab is open.
+        self.batch.poll();
         let dt = ctx.input(|i| i.stable_dt) as f64;
         self.runner.tick(dt.min(0.1), self.state.speed.factor());
         if self.runner.busy() || self.runner.playing || self.batch.busy() {

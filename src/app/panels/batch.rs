@@ -1,7 +1,7 @@
 //! Sensitivity sweeps (heat maps) and Monte Carlo studies (box plots) over the current
-//! config. Runs go to background threads on the desktop and one per frame in the browser, so
-//! the window never freezes; progress is shown and a run can be cancelled (keeping what is
-//! done).
+//! config. Runs go to background threads on the desktop; in the browser they are stepped a
+//! bounded number of samples per frame (as the main runner does), so the window never
+//! freezes. Progress is shown and a run can be cancelled (keeping what is done).
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
@@ -14,6 +14,8 @@ use crate::core::batch::{
     Axis, MonteCarloSpec, RunMetrics, Spread, SweepMetric, SweepParam, SweepSpec,
 };
 use crate::core::config::{Config, ControllerKind};
+#[cfg(any(target_arch = "wasm32", test))]
+use crate::core::sim::Simulation;
 
 /// Largest sweep the dashboard runs (the command line takes more).
 const MAX_GUI_RUNS: usize = 2000;
@@ -25,11 +27,44 @@ enum Kind {
 }
 
 impl Kind {
+    #[cfg(not(target_arch = "wasm32"))]
     fn run(&self, base: &Config, i: usize) -> Option<RunMetrics> {
         match self {
             Kind::Sweep(s) => s.run(base, i).ok(),
             Kind::MonteCarlo(m) => m.run(base, i).ok(),
         }
+    }
+
+    #[cfg(any(target_arch = "wasm32", test))]
+    fn config(&self, base: &Config, i: usize) -> Config {
+        match self {
+            Kind::Sweep(s) => s.config(base, i),
+            Kind::MonteCarlo(m) => m.config(base, i),
+        }
+    }
+}
+
+/// Whether `kind` is switched on in `cfg`.
+fn enabled(cfg: &Config, kind: ControllerKind) -> bool {
+    let e = &cfg.controllers.enabled;
+    match kind {
+        ControllerKind::Fmfapc => e.fmfapc,
+        ControllerKind::Mfapc => e.mfapc,
+        ControllerKind::Mfac => e.mfac,
+    }
+}
+
+/// The metrics of a finished metrics-only run, as `SweepSpec::run` gives them (`None` for a
+/// controller that diverged or was off).
+#[cfg(any(target_arch = "wasm32", test))]
+fn metrics_of(sim: Simulation) -> RunMetrics {
+    let r = sim.into_result();
+    RunMetrics {
+        metrics: ControllerKind::ALL.map(|k| {
+            r.lane(k)
+                .filter(|l| l.diverged.is_none())
+                .map(|l| l.metrics)
+        }),
     }
 }
 
@@ -40,22 +75,34 @@ struct Job {
     results: Arc<Mutex<Vec<Option<RunMetrics>>>>,
     done: Arc<AtomicUsize>,
     cancel: Arc<AtomicBool>,
-    #[cfg(target_arch = "wasm32")]
+    /// Next run to start (stepped in frames).
+    #[cfg(any(target_arch = "wasm32", test))]
     next: usize,
+    /// The run being stepped and its number.
+    #[cfg(any(target_arch = "wasm32", test))]
+    current: Option<(usize, Simulation)>,
 }
 
 impl Job {
-    fn start(kind: Kind, base: Config, total: usize) -> Self {
-        let job = Self {
+    /// A job that has not started working.
+    fn new(kind: Kind, base: Config, total: usize) -> Self {
+        Self {
             kind,
             base: Arc::new(base),
             total,
             results: Arc::new(Mutex::new(vec![None; total])),
             done: Arc::new(AtomicUsize::new(0)),
             cancel: Arc::new(AtomicBool::new(false)),
-            #[cfg(target_arch = "wasm32")]
+            #[cfg(any(target_arch = "wasm32", test))]
             next: 0,
-        };
+            #[cfg(any(target_arch = "wasm32", test))]
+            current: None,
+        }
+    }
+
+    /// Starts the work: worker threads on the desktop, [`Job::poll`] in the browser.
+    fn start(kind: Kind, base: Config, total: usize) -> Self {
+        let job = Self::new(kind, base, total);
         #[cfg(not(target_arch = "wasm32"))]
         {
             let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
@@ -85,18 +132,68 @@ impl Job {
         job
     }
 
-    /// Does this frame's share of the work (browser only) and returns (done, total).
-    fn poll(&mut self) -> (usize, usize) {
+    /// Does this frame's share of the work (browser only; threads do it on the desktop).
+    fn poll(&mut self) {
         #[cfg(target_arch = "wasm32")]
-        if self.next < self.total && !self.cancel.load(Ordering::Relaxed) {
-            let r = self.kind.run(&self.base, self.next);
-            if let Ok(mut v) = self.results.lock() {
-                v[self.next] = r;
+        self.step_samples(crate::app::runner::SAMPLES_PER_FRAME);
+    }
+
+    /// Simulates at most `budget` samples of the remaining runs, one run after another.
+    #[cfg(any(target_arch = "wasm32", test))]
+    fn step_samples(&mut self, mut budget: usize) {
+        while budget > 0 && !self.cancel.load(Ordering::Relaxed) {
+            if self.current.is_none() {
+                if self.next >= self.total {
+                    return;
+                }
+                let i = self.next;
+                self.next += 1;
+                match Simulation::with_recording(&self.kind.config(&self.base, i), false) {
+                    Ok(sim) => self.current = Some((i, sim)),
+                    Err(_) => {
+                        // An invalid run counts as done, without metrics, as on the desktop.
+                        self.done.fetch_add(1, Ordering::Relaxed);
+                        continue;
+                    }
+                }
             }
-            self.next += 1;
-            self.done.fetch_add(1, Ordering::Relaxed);
+            let Some((_, sim)) = &mut self.current else {
+                return;
+            };
+            while budget > 0 && !sim.finished() {
+                sim.step();
+                budget -= 1;
+            }
+            if sim.finished() {
+                if let Some((i, sim)) = self.current.take() {
+                    let r = metrics_of(sim);
+                    if let Ok(mut v) = self.results.lock() {
+                        v[i] = Some(r);
+                    }
+                    self.done.fetch_add(1, Ordering::Relaxed);
+                }
+            }
         }
-        (self.done.load(Ordering::Relaxed), self.total)
+    }
+
+    /// Fraction of the job done.
+    fn progress(&self) -> f32 {
+        let done = self.done.load(Ordering::Relaxed) as f32 + self.partial();
+        done / self.total.max(1) as f32
+    }
+
+    /// Fraction of the run being stepped, so that one long run still shows progress.
+    #[cfg(any(target_arch = "wasm32", test))]
+    fn partial(&self) -> f32 {
+        self.current.as_ref().map_or(0.0, |(_, sim)| {
+            sim.samples_done() as f32 / sim.samples_total().max(1) as f32
+        })
+    }
+
+    /// Worker threads report whole runs only.
+    #[cfg(not(any(target_arch = "wasm32", test)))]
+    fn partial(&self) -> f32 {
+        0.0
     }
 
     fn finished(&self) -> bool {
@@ -104,15 +201,10 @@ impl Job {
         d >= self.total || (self.cancel.load(Ordering::Relaxed) && self.idle())
     }
 
-    #[cfg(not(target_arch = "wasm32"))]
     fn idle(&self) -> bool {
-        // Workers hold a clone of the results; when only ours is left they have all stopped.
+        // Workers hold a clone of the results; when only ours is left they have all stopped
+        // (in the browser there are none).
         Arc::strong_count(&self.results) == 1
-    }
-
-    #[cfg(target_arch = "wasm32")]
-    fn idle(&self) -> bool {
-        true
     }
 
     fn take_results(&self) -> Vec<Option<RunMetrics>> {
@@ -129,9 +221,28 @@ pub struct BatchPanel {
     /// The Monte Carlo study to run.
     pub monte_carlo: MonteCarloSpec,
     job: Option<Job>,
-    sweep_result: Option<(SweepSpec, Vec<Option<RunMetrics>>)>,
-    mc_result: Option<(MonteCarloSpec, Vec<Option<RunMetrics>>)>,
+    sweep_result: Option<Finished<SweepSpec>>,
+    mc_result: Option<Finished<MonteCarloSpec>>,
     message: Option<String>,
+}
+
+/// The outcome of a batch job.
+struct Finished<S> {
+    spec: S,
+    /// Which controllers ran (FMFAPC, MFAPC, MFAC): the others have no metrics because they
+    /// were switched off, not because they diverged.
+    enabled: [bool; 3],
+    runs: Vec<Option<RunMetrics>>,
+}
+
+impl<S> Finished<S> {
+    fn new(spec: S, base: &Config, runs: Vec<Option<RunMetrics>>) -> Self {
+        Self {
+            spec,
+            enabled: ControllerKind::ALL.map(|k| enabled(base, k)),
+            runs,
+        }
+    }
 }
 
 impl Default for BatchPanel {
@@ -185,6 +296,36 @@ fn axis_ui(ui: &mut Ui, id: &str, a: &mut Axis) {
     });
 }
 
+/// The extent (low, high) of cell `i` of axis `a` on the heat map: halfway to the values
+/// beside it. From the values themselves, so that the rounded values of an integer axis give
+/// cells that neither overlap nor leave gaps.
+fn cell_extent(a: &Axis, i: usize) -> (f64, f64) {
+    let v = a.value(i);
+    let prev = (i > 0).then(|| a.value(i - 1));
+    let next = (i + 1 < a.steps).then(|| a.value(i + 1));
+    // The outer edge of an end cell mirrors its inner edge (half a unit if that is empty).
+    let mirror = |inner: f64, away: f64| {
+        if inner != v {
+            2.0 * v - inner
+        } else {
+            v + away * 0.5
+        }
+    };
+    let (lo, hi) = match (prev, next) {
+        (Some(p), Some(n)) => ((p + v) / 2.0, (v + n) / 2.0),
+        (Some(p), None) => {
+            let lo = (p + v) / 2.0;
+            (lo, mirror(lo, if p <= v { 1.0 } else { -1.0 }))
+        }
+        (None, Some(n)) => {
+            let hi = (v + n) / 2.0;
+            (mirror(hi, if n >= v { -1.0 } else { 1.0 }), hi)
+        }
+        (None, None) => (v - 0.5, v + 0.5),
+    };
+    (lo.min(hi), lo.max(hi))
+}
+
 /// Viridis-like colour for t in [0, 1].
 fn colormap(t: f64) -> Color32 {
     let stops = [
@@ -208,7 +349,9 @@ impl BatchPanel {
         self.job.is_some()
     }
 
-    fn poll(&mut self) {
+    /// Moves a running job on and collects it when done; call every frame, whatever tab is
+    /// open (in the browser this is where the work happens).
+    pub fn poll(&mut self) {
         let Some(job) = self.job.as_mut() else {
             return;
         };
@@ -218,8 +361,12 @@ impl BatchPanel {
             let cancelled = job.cancel.load(Ordering::Relaxed);
             let n_done = results.iter().filter(|r| r.is_some()).count();
             match &job.kind {
-                Kind::Sweep(s) => self.sweep_result = Some((s.clone(), results)),
-                Kind::MonteCarlo(m) => self.mc_result = Some((m.clone(), results)),
+                Kind::Sweep(s) => {
+                    self.sweep_result = Some(Finished::new(s.clone(), &job.base, results))
+                }
+                Kind::MonteCarlo(m) => {
+                    self.mc_result = Some(Finished::new(m.clone(), &job.base, results))
+                }
             }
             self.message = cancelled.then(|| format!("Cancelled: {n_done} runs done."));
             self.job = None;
@@ -231,7 +378,7 @@ impl BatchPanel {
             let (d, t) = (job.done.load(Ordering::Relaxed), job.total);
             ui.horizontal(|ui| {
                 ui.add(
-                    egui::ProgressBar::new(d as f32 / t.max(1) as f32)
+                    egui::ProgressBar::new(job.progress())
                         .text(format!("{d} / {t} runs"))
                         .desired_width(300.0),
                 );
@@ -247,7 +394,6 @@ impl BatchPanel {
 
     /// The sweep view.
     pub fn sweep_ui(&mut self, ui: &mut Ui, base: &Config) {
-        self.poll();
         ui.small("Runs the current configuration over a grid of two parameters, three controllers per run, metrics only.");
         axis_ui(ui, "sweep_x", &mut self.sweep.x);
         axis_ui(ui, "sweep_y", &mut self.sweep.y);
@@ -286,7 +432,12 @@ impl BatchPanel {
             }
         });
         self.progress_ui(ui);
-        let Some((spec, results)) = &self.sweep_result else {
+        let Some(Finished {
+            spec,
+            enabled,
+            runs: results,
+        }) = &self.sweep_result
+        else {
             return;
         };
         let metric = self.metric;
@@ -317,37 +468,26 @@ impl BatchPanel {
                 ui.painter().rect_filled(r, 0.0, colormap(i as f64 / 20.0));
             }
             ui.label(format!(
-                " to {hi:.3}; grey: diverged or not run. Hover a cell for its value."
+                " to {hi:.3}; grey: diverged or failed. Hover a cell for its value."
             ));
         });
-        let (dx, dy) = (
-            if spec.x.steps > 1 {
-                (spec.x.to - spec.x.from) / (spec.x.steps - 1) as f64
-            } else {
-                1.0
-            },
-            if spec.y.steps > 1 {
-                (spec.y.to - spec.y.from) / (spec.y.steps - 1) as f64
-            } else {
-                1.0
-            },
-        );
         let h = (ui.available_height() - 10.0).max(150.0);
         ui.columns(3, |cols| {
             for (k, (col, kind)) in cols.iter_mut().zip(ControllerKind::ALL).enumerate() {
                 col.horizontal(|ui| style::controller_label(ui, kind));
+                if !enabled[k] {
+                    col.label("switched off: not run");
+                    continue;
+                }
                 let cells: Vec<(String, Color32, Vec<[f64; 2]>)> = values
                     .iter()
                     .enumerate()
                     .map(|(i, v)| {
                         let (ix, iy) = spec.cell(i);
                         let (x, y) = (spec.x.value(ix), spec.y.value(iy));
-                        let rect = vec![
-                            [x - dx / 2.0, y - dy / 2.0],
-                            [x + dx / 2.0, y - dy / 2.0],
-                            [x + dx / 2.0, y + dy / 2.0],
-                            [x - dx / 2.0, y + dy / 2.0],
-                        ];
+                        let ((x0, x1), (y0, y1)) =
+                            (cell_extent(&spec.x, ix), cell_extent(&spec.y, iy));
+                        let rect = vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]];
                         match v[k] {
                             Some(val) => (
                                 format!(
@@ -359,7 +499,7 @@ impl BatchPanel {
                                 rect,
                             ),
                             None => (
-                                "diverged or not run".to_string(),
+                                "diverged or failed".to_string(),
                                 Color32::from_gray(90),
                                 rect,
                             ),
@@ -385,7 +525,6 @@ impl BatchPanel {
 
     /// The Monte Carlo view.
     pub fn monte_carlo_ui(&mut self, ui: &mut Ui, base: &Config) {
-        self.poll();
         ui.small("Seeded runs of the current configuration with a random current (uniform speed and direction) and delay jitter.");
         let mc = &mut self.monte_carlo;
         ui.horizontal(|ui| {
@@ -446,7 +585,12 @@ impl BatchPanel {
             }
         });
         self.progress_ui(ui);
-        let Some((_, results)) = &self.mc_result else {
+        let Some(Finished {
+            enabled,
+            runs: results,
+            ..
+        }) = &self.mc_result
+        else {
             return;
         };
         let metric = self.metric;
@@ -466,6 +610,16 @@ impl BatchPanel {
             }
             ui.end_row();
             for (k, kind) in ControllerKind::ALL.into_iter().enumerate() {
+                if !enabled[k] {
+                    ui.horizontal(|ui| style::controller_label(ui, kind));
+                    ui.label("–");
+                    ui.label("not run (switched off)");
+                    for _ in 0..5 {
+                        ui.label("–");
+                    }
+                    ui.end_row();
+                    continue;
+                }
                 let vals: Vec<f64> = results
                     .iter()
                     .flatten()
@@ -523,5 +677,70 @@ impl BatchPanel {
                     p.box_plot(b);
                 }
             });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stepped_jobs_do_bounded_work_per_frame_and_match_whole_runs() {
+        let mut base = Config::default();
+        base.simulation.duration = Some(15.0);
+        base.controllers.enabled.mfapc = false;
+        let spec = MonteCarloSpec {
+            runs: 3,
+            ..Default::default()
+        };
+        let kind = Kind::MonteCarlo(spec.clone());
+        let mut job = Job::new(kind, base.clone(), 3);
+        // 151 samples per run: a budget of 100 needs two frames for the first run.
+        job.step_samples(100);
+        assert_eq!(job.done.load(Ordering::Relaxed), 0);
+        let (_, sim) = job.current.as_ref().unwrap();
+        assert_eq!(sim.samples_done(), 100);
+        assert!((job.progress() - 100.0 / 151.0 / 3.0).abs() < 1e-6);
+        let mut frames = 1;
+        while !job.finished() {
+            job.step_samples(100);
+            frames += 1;
+        }
+        assert_eq!(frames, 5, "453 samples in frames of 100");
+        let expected: Vec<_> = (0..3).map(|i| spec.run(&base, i).ok()).collect();
+        assert_eq!(job.take_results(), expected);
+        assert!(expected[0].as_ref().unwrap().metrics[1].is_none());
+    }
+
+    #[test]
+    fn integer_axis_cells_tile_without_overlap() {
+        let a = Axis {
+            param: SweepParam::HorizonNu,
+            from: 1.0,
+            to: 5.0,
+            steps: 7,
+        };
+        let cells: Vec<(f64, f64)> = (0..a.steps).map(|i| cell_extent(&a, i)).collect();
+        for (i, (lo, hi)) in cells.iter().enumerate() {
+            let v = a.value(i);
+            assert!(
+                *lo <= v && v <= *hi && lo < hi,
+                "cell {i}: {lo}..{hi} for {v}"
+            );
+        }
+        for w in cells.windows(2) {
+            assert_eq!(w[0].1, w[1].0, "{cells:?}");
+        }
+        // An evenly spaced real axis keeps its cells of one step.
+        let b = Axis {
+            param: SweepParam::Lambda,
+            from: 0.5,
+            to: 2.5,
+            steps: 5,
+        };
+        assert_eq!(cell_extent(&b, 0), (0.25, 0.75));
+        assert_eq!(cell_extent(&b, 4), (2.25, 2.75));
+        let one = Axis { steps: 1, ..b };
+        assert_eq!(cell_extent(&one, 0), (0.0, 1.0));
     }
 }
