@@ -2,24 +2,34 @@
 //! snapshots of the main views (rendered on the CPU through Mesa's lavapipe in CI).
 #![cfg(all(feature = "gui", not(target_arch = "wasm32")))]
 
-use auvlab::app::state::Scenario;
+use auvlab::app::state::{Persisted, Scenario};
 use auvlab::app::{AuvLabApp, Tab};
-use auvlab::core::config::ControllerKind;
-use auvlab::core::trajectory::Trajectory;
+use auvlab::core::config::{Config, ControllerKind};
+use auvlab::core::control::ControlLaw;
+use auvlab::core::trajectory::{Preset, Trajectory};
 use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable as _;
 use egui_kittest::Harness;
 
 fn harness() -> Harness<'static, AuvLabApp> {
+    harness_with(AuvLabApp::default())
+}
+
+fn harness_with(app: AuvLabApp) -> Harness<'static, AuvLabApp> {
     let mut h = Harness::builder()
         .with_size([1280.0, 800.0])
         .with_context_setup(auvlab::app::style::install_fonts)
-        .build_ui_state(
-            |ui, app: &mut AuvLabApp| app.frame_ui(ui),
-            AuvLabApp::default(),
-        );
+        .build_ui_state(|ui, app: &mut AuvLabApp| app.frame_ui(ui), app);
     h.run_steps(3);
     h
+}
+
+/// A custom scenario of the user's: comb with λ = 2.
+fn my_custom() -> Config {
+    let mut c = Config::preset(Preset::Comb);
+    c.name = "Custom".into();
+    c.controllers.lambda = 2.0;
+    c
 }
 
 fn mad_x(app: &AuvLabApp, kind: ControllerKind) -> Option<f64> {
@@ -188,4 +198,188 @@ fn a_small_sweep_runs_to_heat_maps() {
         h.query_by_label_contains("colour from").is_some(),
         "no heat map"
     );
+}
+
+#[test]
+fn an_invalid_saved_scenario_is_restored_with_its_error() {
+    // Quit with two waypoints at the same t.
+    let mut custom = my_custom();
+    custom.trajectory.waypoints[2].t = custom.trajectory.waypoints[1].t;
+    let saved = Persisted {
+        scenario: Scenario::Custom,
+        config: custom.clone(),
+        custom: Some(custom.clone()),
+        ..Persisted::default()
+    };
+    let restored = Persisted::restore(&saved.to_storage()).expect("the state was refused");
+    let h = harness_with(AuvLabApp::from_state(restored, Vec::new()));
+    let app = h.state();
+    assert_eq!(app.state.config, custom, "the user's scenario was dropped");
+    assert_eq!(app.state.custom.as_ref(), Some(&custom));
+    let err = app.config_error.as_deref().unwrap_or("");
+    assert!(err.contains("trajectory.waypoints[2].t"), "{err}");
+    assert!(h.query_by_label_contains("Not run").is_some());
+}
+
+#[test]
+fn editing_a_preset_offers_to_bring_back_the_replaced_custom_scenario() {
+    let mut h = harness();
+    h.state_mut().state.custom = Some(my_custom());
+    h.get_by_role_and_label(Role::Slider, "λ")
+        .set_value_accesskit(3.0);
+    h.run_steps(3);
+    let app = h.state();
+    assert_eq!(app.state.scenario, Scenario::Custom);
+    assert_eq!(app.state.custom.as_ref().unwrap().controllers.lambda, 3.0);
+    assert!(app
+        .undo_offered()
+        .is_some_and(|w| w.contains("replaced your previous custom scenario")));
+    h.get_by_label("Undo").click();
+    h.run_steps(3);
+    let app = h.state();
+    assert_eq!(app.state.scenario, Scenario::Comb);
+    assert_eq!(app.state.config, Config::preset(Preset::Comb));
+    assert_eq!(app.state.custom, Some(my_custom()));
+    assert!(app.undo_offered().is_none());
+}
+
+#[test]
+fn editing_the_custom_scenario_itself_offers_no_undo() {
+    let mut h = harness();
+    h.state_mut().select_scenario(Scenario::Custom);
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "λ")
+        .set_value_accesskit(3.0);
+    h.run_steps(3);
+    assert!(h.state().undo_offered().is_none());
+}
+
+#[test]
+fn the_true_jacobian_option_keeps_the_preset_and_its_paper_values() {
+    let mut h = harness();
+    h.state_mut().tab = Tab::Pjm;
+    h.run_steps(2);
+    h.get_by_label_contains("true Jacobian").click();
+    h.run_steps(3);
+    let app = h.state();
+    assert_eq!(app.state.scenario, Scenario::Comb);
+    assert!(app.state.config.simulation.true_pjm);
+    assert!(
+        app.state.custom.is_none(),
+        "a view option made a custom scenario"
+    );
+    let shown = &app.runner.view.as_ref().unwrap().result.config;
+    assert!(shown.simulation.true_pjm, "not re-run with the option");
+    assert!(h.query_all_by_label_contains("paper (Table 3)").count() >= 1);
+}
+
+#[test]
+fn reset_to_defaults_can_be_undone() {
+    let mut h = harness();
+    h.state_mut()
+        .import_config("mine.json", &my_custom().to_json());
+    h.run_steps(2);
+    let before = h.state().state.clone();
+    h.get_by_label("File").click();
+    h.run_steps(2);
+    h.get_by_label("Reset to defaults").click();
+    h.run_steps(3);
+    assert_eq!(h.state().state, Persisted::default());
+    h.get_by_label("Undo").click();
+    h.run_steps(3);
+    assert_eq!(h.state().state, before);
+    assert_eq!(h.state().state.custom, Some(my_custom()));
+}
+
+#[test]
+fn importing_over_a_different_custom_scenario_offers_an_undo() {
+    let mut h = harness();
+    h.state_mut()
+        .import_config("mine.json", &my_custom().to_json());
+    assert!(h.state().undo_offered().is_none(), "nothing was replaced");
+    let mut other = my_custom();
+    other.controllers.lambda = 4.0;
+    h.state_mut().import_config("other.json", &other.to_json());
+    h.run_steps(2);
+    assert!(h
+        .query_by_label_contains("Importing other.json replaced")
+        .is_some());
+    h.state_mut().undo();
+    assert_eq!(h.state().state.custom, Some(my_custom()));
+}
+
+#[test]
+fn analysis_views_describe_the_result_shown_not_the_editor() {
+    let mut h = harness();
+    h.state_mut().tab = Tab::Step;
+    h.state_mut().runner.cursor = 10.0;
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("by eq 23").is_some());
+    // An edit not yet run (as while a run is in progress, or after an invalid edit).
+    h.state_mut().state.config.controllers.law = ControlLaw::Eq22;
+    h.state_mut().runner.cursor = 10.1;
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("by eq 23").is_some());
+    assert!(h.query_by_label_contains("by eq 22").is_none());
+}
+
+#[test]
+fn the_trajectory_section_stays_open_when_a_waypoint_is_added() {
+    let mut h = harness();
+    h.get_by_label("Trajectory (7 waypoints)").click();
+    h.run_steps(2);
+    h.get_by_label("+ add waypoint").click();
+    h.run_steps(3);
+    assert_eq!(h.state().state.config.trajectory.waypoints.len(), 8);
+    assert!(h.query_by_label("Trajectory (8 waypoints)").is_some());
+    assert!(
+        h.query_by_label("+ add waypoint").is_some(),
+        "the section collapsed"
+    );
+}
+
+#[test]
+fn a_study_runs_on_while_another_tab_is_open_and_skips_switched_off_controllers() {
+    let mut h = harness();
+    h.state_mut().state.config.simulation.duration = Some(20.0);
+    h.state_mut().state.config.controllers.enabled.mfac = false;
+    h.state_mut().tab = Tab::MonteCarlo;
+    h.run_steps(2);
+    h.get_by_value("60").set_value_accesskit(3.0);
+    h.run_steps(2);
+    h.get_by_label("Run 3 runs").click();
+    h.run_steps(1);
+    h.state_mut().tab = Tab::Paths;
+    for _ in 0..600 {
+        h.run_steps(1);
+        if !h.state().batch_running() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(
+        !h.state().batch_running(),
+        "the study stalled on another tab"
+    );
+    h.state_mut().tab = Tab::MonteCarlo;
+    h.run_steps(2);
+    assert!(h.query_by_label("not run (switched off)").is_some());
+}
+
+#[test]
+fn the_vehicles_checkbox_toggles_the_poses() {
+    let mut h = harness();
+    assert!(h.state().state.show_vehicles);
+    h.get_by_role_and_label(Role::CheckBox, "vehicles").click();
+    h.run_steps(2);
+    assert!(!h.state().state.show_vehicles);
+}
+
+#[test]
+fn switching_scenario_forgets_the_selected_waypoint() {
+    let mut h = harness();
+    h.state_mut().editor.selected = Some(6);
+    h.state_mut().select_scenario(Scenario::Hexagon);
+    h.run_steps(2);
+    assert_eq!(h.state().editor.selected, None);
 }

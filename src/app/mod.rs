@@ -3,6 +3,11 @@
 //!
 //! Layout: a menu bar (files, scenario, theme), a playback bar, the parameter panel on the
 //! left, the metrics table at the bottom and tabbed plots in the middle.
+//!
+//! Nothing the user made is replaced silently: an action that replaces the custom scenario
+//! (editing a preset while a different custom one exists, importing, opening a link) or
+//! resets everything offers an Undo in the status area, which brings back the whole state
+//! from before it. Only the latest such action can be undone.
 
 pub mod io;
 pub mod panels;
@@ -17,7 +22,7 @@ use crate::core::config::{Config, ControllerKind};
 use io::{Inbox, IoEvent};
 use panels::paths::{waypoint_table_ui, PathEditor};
 use runner::Runner;
-use state::{Persisted, Scenario, Speed};
+use state::{same_scenario, Persisted, Scenario, Speed};
 
 /// The central views.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -115,6 +120,14 @@ impl Notice {
     }
 }
 
+/// The way back from the latest action that replaced something the user made.
+struct Undo {
+    /// What happened, shown beside the Undo button.
+    what: String,
+    /// The whole state before it.
+    before: Persisted,
+}
+
 /// The dashboard application.
 pub struct AuvLabApp {
     /// Persisted state: config, scenario, preferences.
@@ -129,6 +142,7 @@ pub struct AuvLabApp {
     pub notices: Vec<Notice>,
     /// Why the current config cannot run, if it cannot.
     pub config_error: Option<String>,
+    undo: Option<Undo>,
     show_predicted: bool,
     analysis: panels::analysis::AnalysisPanel,
     batch: panels::batch::BatchPanel,
@@ -158,19 +172,35 @@ impl AuvLabApp {
             }
         }
         #[cfg(target_arch = "wasm32")]
+        let mut undo = None;
+        #[cfg(target_arch = "wasm32")]
         if let Some(hash) = io::page_hash() {
             match state::config_from_hash(&hash) {
                 Ok(Some(cfg)) => {
-                    state.scenario = Scenario::Custom;
-                    state.custom = Some(cfg.clone());
-                    state.config = cfg;
-                    notices.push(Notice::info("Loaded the configuration from the link."));
+                    let before = state.clone();
+                    match state.adopt_link(cfg) {
+                        state::LinkOutcome::Unchanged => {}
+                        state::LinkOutcome::Preset(s) => notices
+                            .push(Notice::info(format!("Opened {} from the link.", s.label()))),
+                        state::LinkOutcome::Custom { replaced } => {
+                            notices.push(Notice::info("Loaded the configuration from the link."));
+                            if replaced {
+                                undo = Some(Undo {
+                                    what: "The link's configuration replaced your previous custom scenario.".into(),
+                                    before,
+                                });
+                            }
+                        }
+                    }
                 }
                 Ok(None) => {}
                 Err(msg) => notices.push(Notice::error(msg)),
             }
         }
-        Self::from_state(state, notices)
+        let app = Self::from_state(state, notices);
+        #[cfg(target_arch = "wasm32")]
+        let app = Self { undo, ..app };
+        app
     }
 
     /// An app showing `state`, with `notices` to display; starts the first run.
@@ -182,6 +212,7 @@ impl AuvLabApp {
             tab: Tab::default(),
             notices,
             config_error: None,
+            undo: None,
             show_predicted: false,
             analysis: Default::default(),
             batch: Default::default(),
@@ -200,6 +231,29 @@ impl AuvLabApp {
         }
     }
 
+    /// Offers to go back to `before` (replacing any older offer, which has been on screen).
+    fn offer_undo(&mut self, what: impl Into<String>, before: Persisted) {
+        self.undo = Some(Undo {
+            what: what.into(),
+            before,
+        });
+    }
+
+    /// What the pending Undo would undo, if one is offered.
+    pub fn undo_offered(&self) -> Option<&str> {
+        self.undo.as_ref().map(|u| u.what.as_str())
+    }
+
+    /// Goes back to the state before the action of [`AuvLabApp::undo_offered`].
+    pub fn undo(&mut self) {
+        if let Some(u) = self.undo.take() {
+            self.state = u.before;
+            self.editor.trajectory_replaced();
+            self.rerun();
+            self.notify(Notice::info("Undone."));
+        }
+    }
+
     /// Validates the config and starts a new run (or records why it cannot).
     fn rerun(&mut self) {
         match self.runner.request(&self.state.config) {
@@ -209,9 +263,24 @@ impl AuvLabApp {
     }
 
     /// The user changed the config: a preset becomes Custom (the preset itself stays
-    /// available), and the scenario re-runs.
+    /// available; a different custom scenario it replaces can be had back with Undo), and
+    /// the scenario re-runs.
     fn config_edited(&mut self) {
-        if self.state.scenario != Scenario::Custom {
+        if let Some(p) = self.state.scenario.preset() {
+            if let Some(old) = &self.state.custom {
+                if !same_scenario(old, &self.state.config) {
+                    // The config is already edited; before the edit it was the preset.
+                    let mut before = self.state.clone();
+                    before.config = self.with_view_options(Config::preset(p));
+                    self.offer_undo(
+                        format!(
+                            "Editing {} replaced your previous custom scenario.",
+                            self.state.scenario.label()
+                        ),
+                        before,
+                    );
+                }
+            }
             self.state.scenario = Scenario::Custom;
             self.state.config.name = "Custom".into();
         }
@@ -219,13 +288,34 @@ impl AuvLabApp {
         self.rerun();
     }
 
+    /// `cfg` with the shown config's recording options, which are view choices that follow
+    /// the user from scenario to scenario rather than part of a scenario.
+    fn with_view_options(&self, mut cfg: Config) -> Config {
+        cfg.simulation.true_pjm = self.state.config.simulation.true_pjm;
+        cfg
+    }
+
+    /// Turns the recording of the true Jacobian on or off: a view option, so a preset stays
+    /// that preset (and keeps the paper's values beside the metrics).
+    fn set_true_pjm(&mut self, on: bool) {
+        self.state.config.simulation.true_pjm = on;
+        if self.state.scenario == Scenario::Custom {
+            if let Some(c) = &mut self.state.custom {
+                c.simulation.true_pjm = on;
+            }
+        }
+        self.rerun();
+    }
+
     /// Switches scenario; the custom scenario is kept while a preset is shown.
     pub fn select_scenario(&mut self, s: Scenario) {
         match s.preset() {
-            Some(p) => self.state.config = Config::preset(p),
+            Some(p) => self.state.config = self.with_view_options(Config::preset(p)),
             None => {
                 if let Some(c) = &self.state.custom {
-                    self.state.config = c.clone();
+                    let c = self.with_view_options(c.clone());
+                    self.state.custom = Some(c.clone());
+                    self.state.config = c;
                 } else {
                     self.state.config.name = "Custom".into();
                     self.state.custom = Some(self.state.config.clone());
@@ -233,20 +323,51 @@ impl AuvLabApp {
             }
         }
         self.state.scenario = s;
+        self.editor.trajectory_replaced();
         self.rerun();
     }
 
-    /// Replaces the config with an imported one (validated), as the custom scenario.
+    /// Replaces the config with an imported one (validated), as the custom scenario; a
+    /// different custom scenario it replaces can be had back with Undo.
     pub fn import_config(&mut self, name: &str, text: &str) {
         match Config::from_json(text) {
             Ok(cfg) => {
+                let before = self.state.clone();
+                let replaced = before
+                    .custom
+                    .as_ref()
+                    .is_some_and(|c| !same_scenario(c, &cfg));
                 self.state.config = cfg.clone();
                 self.state.custom = Some(cfg);
                 self.state.scenario = Scenario::Custom;
+                self.editor.trajectory_replaced();
                 self.rerun();
                 self.notify(Notice::info(format!("Imported {name}.")));
+                if replaced {
+                    self.offer_undo(
+                        format!("Importing {name} replaced your previous custom scenario."),
+                        before,
+                    );
+                }
             }
             Err(e) => self.notify(Notice::error(format!("{name} was not imported: {e}"))),
+        }
+    }
+
+    /// Back to the defaults (scenario 1, Table 2), with an Undo.
+    pub fn reset_to_defaults(&mut self) {
+        let before = std::mem::take(&mut self.state);
+        self.editor.trajectory_replaced();
+        self.rerun();
+        if before == self.state {
+            self.notify(Notice::info("Already at the defaults."));
+        } else {
+            let what = if before.custom.is_some() {
+                "Reset to the defaults (scenario 1, Table 2); your custom scenario was cleared."
+            } else {
+                "Reset to the defaults (scenario 1, Table 2)."
+            };
+            self.offer_undo(what, before);
         }
     }
 
@@ -340,10 +461,8 @@ impl AuvLabApp {
                     self.notify(Notice::info("Config copied to the clipboard."));
                 }
                 ui.separator();
-                if ui.button("Reset to defaults").clicked() {
-                    self.state = Persisted::default();
-                    self.rerun();
-                    self.notify(Notice::info("Reset to the defaults (scenario 1, Table 2)."));
+                if ui.button("Reset to defaults").on_hover_text("Scenario 1 with Table 2's parameters; clears the custom scenario (Undo brings it back).").clicked() {
+                    self.reset_to_defaults();
                 }
             });
             ui.separator();
@@ -356,7 +475,7 @@ impl AuvLabApp {
                     }
                 })
                 .response
-                .on_hover_text("The paper's scenarios (§4.2, Table 2) or your own. Editing a preset makes it Custom; the preset stays here.");
+                .on_hover_text("The paper's scenarios (§4.2, Table 2) or your own. Editing a preset makes it Custom; the preset stays here. If that replaces a different custom scenario, Undo brings it back.");
             if choice != self.state.scenario {
                 self.select_scenario(choice);
             }
@@ -513,8 +632,7 @@ impl AuvLabApp {
             Tab::Pjm => {
                 let mut t = self.state.config.simulation.true_pjm;
                 if panels::plots::pjm_ui(ui, &view, cursor, &mut self.show_predicted, &mut t) {
-                    self.state.config.simulation.true_pjm = t;
-                    self.config_edited();
+                    self.set_true_pjm(t);
                 }
             }
             Tab::Observer => panels::plots::observer_ui(ui, &view, cursor),
@@ -531,6 +649,22 @@ impl AuvLabApp {
     }
 
     fn status_ui(&mut self, ui: &mut Ui) {
+        if let Some(u) = &self.undo {
+            let (mut undo, mut keep) = (false, false);
+            ui.horizontal(|ui| {
+                ui.label(style::warn_text(ui, &u.what));
+                undo = ui
+                    .button("Undo")
+                    .on_hover_text("Back to everything as it was before.")
+                    .clicked();
+                keep = ui.small_button("dismiss").clicked();
+            });
+            if undo {
+                self.undo();
+            } else if keep {
+                self.undo = None;
+            }
+        }
         let mut dismiss = None;
         for (i, n) in self.notices.iter().enumerate().rev().take(2) {
             ui.horizontal(|ui| {
@@ -586,7 +720,7 @@ impl AuvLabApp {
 
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
         egui::Panel::top("playback").show(ui, |ui| self.playback_ui(ui));
-        if !self.notices.is_empty() {
+        if !self.notices.is_empty() || self.undo.is_some() {
             egui::Panel::top("status").show(ui, |ui| self.status_ui(ui));
         }
         egui::Panel::left("parameters")
@@ -599,7 +733,8 @@ impl AuvLabApp {
             .default_size(150.0)
             .show(ui, |ui| match self.runner.view.clone() {
                 Some(v) => {
-                    let paper = self.state.scenario.preset();
+                    // Judged on the result shown, which may lag behind the editor.
+                    let paper = state::preset_of(&v.result.config);
                     panels::metrics_table::metrics_ui(ui, &v, paper);
                 }
                 None => {
@@ -609,9 +744,14 @@ impl AuvLabApp {
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui));
     }
 
+    /// Puts the finished run's config in the page's link (that of the editor may be invalid
+    /// by now), so that the address bar always opens what is shown.
     #[cfg(target_arch = "wasm32")]
     fn update_hash(&mut self) {
-        let hash = state::config_to_hash(&self.state.config);
+        let Some(v) = &self.runner.view else {
+            return;
+        };
+        let hash = state::config_to_hash(&v.result.config);
         if hash != self.last_hash {
             io::set_page_hash(&hash);
             self.last_hash = hash;

@@ -1,6 +1,7 @@
 //! What the dashboard keeps between sessions and shares in links: the active config, the
 //! scenario choice (and the user's own scenario, so picking a preset never loses it), and view
-//! preferences. Everything loaded from storage or a link is re-validated.
+//! preferences. A link's config is validated when read; a stored one before it runs (an
+//! invalid stored config is kept, for the user to fix).
 
 use base64::Engine as _;
 use serde::{Deserialize, Serialize};
@@ -124,27 +125,86 @@ impl Default for Persisted {
 }
 
 impl Persisted {
-    /// Parses stored state and re-validates its configs; `Err` explains why it was refused.
+    /// Parses stored state; `Err` explains why it was refused (too large or unreadable).
+    ///
+    /// Configs that fail validation are kept: they are the user's work (say, a trajectory
+    /// left half-edited at quit), so the app shows them in the editor with the validation
+    /// error instead of dropping them.
     pub fn restore(text: &str) -> Result<Self, String> {
         if text.len() > 4 * MAX_CONFIG_BYTES {
             return Err("the saved state is too large".into());
         }
-        let p: Persisted = serde_json::from_str(text)
-            .map_err(|e| format!("the saved state could not be read ({e})"))?;
-        p.config
-            .validate()
-            .map_err(|e| format!("the saved config is not valid any more ({e})"))?;
-        if let Some(c) = &p.custom {
-            c.validate()
-                .map_err(|e| format!("the saved custom scenario is not valid any more ({e})"))?;
-        }
-        Ok(p)
+        serde_json::from_str(text).map_err(|e| format!("the saved state could not be read ({e})"))
     }
 
     /// JSON for storage.
     pub fn to_storage(&self) -> String {
         serde_json::to_string(self).unwrap_or_default()
     }
+
+    /// Shows a config that came with the page's link (see [`LinkOutcome`]). A link that
+    /// holds what is already shown or a paper preset changes no user data, so reloading a
+    /// page (whose link the app rewrites after every run) never touches the custom scenario.
+    pub fn adopt_link(&mut self, cfg: Config) -> LinkOutcome {
+        if same_scenario(&cfg, &self.config) {
+            return LinkOutcome::Unchanged;
+        }
+        if let Some(p) = preset_of(&cfg) {
+            let s = Scenario::of_preset(p);
+            self.scenario = s;
+            self.config = cfg;
+            return LinkOutcome::Preset(s);
+        }
+        let replaced = self
+            .custom
+            .as_ref()
+            .is_some_and(|c| !same_scenario(c, &cfg));
+        self.custom = Some(cfg.clone());
+        self.config = cfg;
+        self.scenario = Scenario::Custom;
+        LinkOutcome::Custom { replaced }
+    }
+}
+
+/// What [`Persisted::adopt_link`] did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LinkOutcome {
+    /// The link holds the config already shown; nothing changed.
+    Unchanged,
+    /// The link holds this paper preset, which is now shown; the custom scenario is kept.
+    Preset(Scenario),
+    /// The link's config is now the custom scenario; `replaced` when a different custom
+    /// scenario was there before.
+    Custom {
+        /// A different custom scenario was replaced.
+        replaced: bool,
+    },
+}
+
+impl Scenario {
+    /// The choice that shows preset `p`.
+    pub fn of_preset(p: Preset) -> Self {
+        match p {
+            Preset::Comb => Scenario::Comb,
+            Preset::Hexagon => Scenario::Hexagon,
+        }
+    }
+}
+
+/// Whether `a` and `b` describe the same scenario: equal but for the label and the
+/// recording options (`simulation.true_pjm` only adds a trace to the plots).
+pub fn same_scenario(a: &Config, b: &Config) -> bool {
+    let mut b = b.clone();
+    b.name.clone_from(&a.name);
+    b.simulation.true_pjm = a.simulation.true_pjm;
+    *a == b
+}
+
+/// The paper preset that `cfg` is (by [`same_scenario`]), if any.
+pub fn preset_of(cfg: &Config) -> Option<Preset> {
+    [Preset::Comb, Preset::Hexagon]
+        .into_iter()
+        .find(|p| same_scenario(cfg, &Config::preset(*p)))
 }
 
 /// The URL fragment (`#cfg=…`) that carries `cfg`: compact JSON, base64url without padding.
@@ -205,13 +265,62 @@ mod tests {
     }
 
     #[test]
-    fn stored_state_is_revalidated() {
+    fn stored_state_keeps_invalid_configs_and_refuses_unreadable_text() {
         let p = Persisted::default();
         assert_eq!(Persisted::restore(&p.to_storage()).unwrap(), p);
         assert!(Persisted::restore("not json").is_err());
+        let huge = format!("\"{}\"", "x".repeat(4 * MAX_CONFIG_BYTES));
+        assert!(Persisted::restore(&huge).unwrap_err().contains("too large"));
+        // A custom scenario left with two waypoints at the same t, and an invalid active
+        // config: both survive, for the editor to show with their errors.
         let mut broken = p;
         broken.config.controllers.mu = -1.0;
-        let err = Persisted::restore(&broken.to_storage()).unwrap_err();
-        assert!(err.contains("controllers.mu"), "{err}");
+        let mut custom = Config::preset(Preset::Hexagon);
+        custom.trajectory.waypoints[2].t = custom.trajectory.waypoints[1].t;
+        assert!(custom.validate().is_err());
+        broken.custom = Some(custom);
+        assert_eq!(Persisted::restore(&broken.to_storage()).unwrap(), broken);
+    }
+
+    #[test]
+    fn a_link_to_the_shown_config_or_a_preset_keeps_the_custom_scenario() {
+        let mut mine = Config::preset(Preset::Comb);
+        mine.name = "Custom".into();
+        mine.controllers.lambda = 2.0;
+        let stored = Persisted {
+            scenario: Scenario::Hexagon,
+            config: Config::preset(Preset::Hexagon),
+            custom: Some(mine.clone()),
+            ..Persisted::default()
+        };
+        // Reloading the page: its link holds the shown preset.
+        let mut p = stored.clone();
+        assert_eq!(
+            p.adopt_link(Config::preset(Preset::Hexagon)),
+            LinkOutcome::Unchanged
+        );
+        assert_eq!(p, stored);
+        // A link to the other preset shows it and keeps the custom scenario.
+        let mut comb = Config::preset(Preset::Comb);
+        comb.simulation.true_pjm = true;
+        assert_eq!(p.adopt_link(comb), LinkOutcome::Preset(Scenario::Comb));
+        assert_eq!(p.custom.as_ref(), Some(&mine));
+        // A link to the custom scenario itself replaces nothing.
+        assert_eq!(
+            p.adopt_link(mine.clone()),
+            LinkOutcome::Custom { replaced: false }
+        );
+        assert_eq!(
+            (p.scenario, p.custom.as_ref()),
+            (Scenario::Custom, Some(&mine))
+        );
+        // Someone else's scenario replaces it, and says so.
+        let mut theirs = mine.clone();
+        theirs.controllers.lambda = 3.0;
+        assert_eq!(
+            p.adopt_link(theirs.clone()),
+            LinkOutcome::Custom { replaced: true }
+        );
+        assert_eq!(p.custom, Some(theirs));
     }
 }
