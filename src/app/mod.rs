@@ -452,9 +452,15 @@ impl AuvLabApp {
                 ui.separator();
                 #[cfg(target_arch = "wasm32")]
                 if ui.button("Copy link").on_hover_text("A link that opens this exact configuration.").clicked() {
-                    let url = format!("{}{}", io::page_url().unwrap_or_default(), state::config_to_hash(&self.state.config));
-                    ui.ctx().copy_text(url);
-                    self.notify(Notice::info("Link copied to the clipboard."));
+                    // A link to an invalid config would only be refused when opened.
+                    if let Some(err) = &self.config_error {
+                        let text = format!("No link copied: the configuration is not valid ({err}).");
+                        self.notify(Notice::error(text));
+                    } else {
+                        let url = format!("{}{}", io::page_url().unwrap_or_default(), state::config_to_hash(&self.state.config));
+                        ui.ctx().copy_text(url);
+                        self.notify(Notice::info("Link copied to the clipboard."));
+                    }
                 }
                 if ui.button("Copy config JSON").clicked() {
                     ui.ctx().copy_text(self.state.config.to_json());
