@@ -11,7 +11,7 @@ use super::config::{Config, ControllerKind};
 use super::error::{ConfigError, FieldError};
 use super::metrics::Metrics;
 use super::rng::Rng;
-use super::sim::Simulation;
+use super::sim::{RunResult, Simulation};
 
 /// Most runs one batch may have.
 pub const MAX_RUNS: usize = 100_000;
@@ -251,14 +251,23 @@ pub struct RunMetrics {
     pub metrics: [Option<Metrics>; 3],
 }
 
+impl RunMetrics {
+    /// The metrics of a finished run.
+    pub fn of(r: &RunResult) -> Self {
+        Self {
+            metrics: ControllerKind::ALL.map(|k| {
+                r.lane(k)
+                    .filter(|l| l.diverged.is_none())
+                    .map(|l| l.metrics)
+            }),
+        }
+    }
+}
+
 fn run_metrics(cfg: &Config) -> Result<RunMetrics, ConfigError> {
-    let r = Simulation::with_recording(cfg, false)?.run();
-    let metrics = ControllerKind::ALL.map(|k| {
-        r.lane(k)
-            .filter(|l| l.diverged.is_none())
-            .map(|l| l.metrics)
-    });
-    Ok(RunMetrics { metrics })
+    Ok(RunMetrics::of(
+        &Simulation::with_recording(cfg, false)?.run(),
+    ))
 }
 
 impl SweepSpec {

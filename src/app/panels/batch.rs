@@ -44,30 +44,6 @@ impl Kind {
     }
 }
 
-/// Whether `kind` is switched on in `cfg`.
-fn enabled(cfg: &Config, kind: ControllerKind) -> bool {
-    let e = &cfg.controllers.enabled;
-    match kind {
-        ControllerKind::Fmfapc => e.fmfapc,
-        ControllerKind::Mfapc => e.mfapc,
-        ControllerKind::Mfac => e.mfac,
-    }
-}
-
-/// The metrics of a finished metrics-only run, as `SweepSpec::run` gives them (`None` for a
-/// controller that diverged or was off).
-#[cfg(any(target_arch = "wasm32", test))]
-fn metrics_of(sim: Simulation) -> RunMetrics {
-    let r = sim.into_result();
-    RunMetrics {
-        metrics: ControllerKind::ALL.map(|k| {
-            r.lane(k)
-                .filter(|l| l.diverged.is_none())
-                .map(|l| l.metrics)
-        }),
-    }
-}
-
 struct Job {
     kind: Kind,
     base: Arc<Config>,
@@ -166,7 +142,7 @@ impl Job {
             }
             if sim.finished() {
                 if let Some((i, sim)) = self.current.take() {
-                    let r = metrics_of(sim);
+                    let r = RunMetrics::of(&sim.into_result());
                     if let Ok(mut v) = self.results.lock() {
                         v[i] = Some(r);
                     }
@@ -239,7 +215,7 @@ impl<S> Finished<S> {
     fn new(spec: S, base: &Config, runs: Vec<Option<RunMetrics>>) -> Self {
         Self {
             spec,
-            enabled: ControllerKind::ALL.map(|k| enabled(base, k)),
+            enabled: ControllerKind::ALL.map(|k| base.controllers.enabled.includes(k)),
             runs,
         }
     }
