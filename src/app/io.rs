@@ -47,14 +47,16 @@ impl Inbox {
 /// Largest file imported, bytes.
 const MAX_IMPORT_BYTES: usize = crate::core::config::MAX_CONFIG_BYTES;
 
-fn bytes_to_text(name: &str, bytes: Vec<u8>) -> Result<String, String> {
+fn bytes_to_text(bytes: Vec<u8>) -> Result<String, String> {
     if bytes.len() > MAX_IMPORT_BYTES {
-        return Err(format!(
-            "{name}: {} bytes is too large for a config",
-            bytes.len()
-        ));
+        return Err(too_large(bytes.len() as u64));
     }
-    String::from_utf8(bytes).map_err(|_| format!("{name} is not a text (UTF-8) file"))
+    String::from_utf8(bytes).map_err(|_| "it is not a text (UTF-8) file".to_string())
+}
+
+/// Why a file of `n` bytes is refused.
+fn too_large(n: u64) -> String {
+    format!("{n} bytes is too large for a config (at most {MAX_IMPORT_BYTES})")
 }
 
 /// Opens a file dialog for a config JSON.
@@ -68,9 +70,9 @@ pub fn import_dialog(ctx: &egui::Context, inbox: &Inbox) {
             return;
         };
         let name = file.file_name();
-        let e = match bytes_to_text(&name, file.read().await) {
+        let e = match bytes_to_text(file.read().await) {
             Ok(text) => IoEvent::Imported { name, text },
-            Err(msg) => IoEvent::Notice(Notice::error(msg)),
+            Err(msg) => IoEvent::Notice(Notice::error(format!("Could not import {name}: {msg}"))),
         };
         inbox.push(&ctx, e);
     });
@@ -110,7 +112,7 @@ pub fn handle_drops(ctx: &egui::Context, inbox: &Inbox) {
         {
             let (ctx, inbox) = (ctx.clone(), inbox.clone());
             spawn(async move {
-                let e = match f.bytes_async().await.and_then(|b| bytes_to_text(&name, b)) {
+                let e = match f.bytes_async().await.and_then(bytes_to_text) {
                     Ok(text) => IoEvent::Imported { name, text },
                     Err(msg) => {
                         IoEvent::Notice(Notice::error(format!("Could not read {name}: {msg}")))
@@ -128,11 +130,9 @@ pub fn handle_drops(ctx: &egui::Context, inbox: &Inbox) {
 fn read_dropped(f: &dyn egui::DroppedFile, name: String) -> IoEvent {
     let size = std::fs::metadata(f.path()).map(|m| m.len());
     let text = match size {
-        Ok(n) if n > MAX_IMPORT_BYTES as u64 => {
-            Err(format!("{name}: {n} bytes is too large for a config"))
-        }
+        Ok(n) if n > MAX_IMPORT_BYTES as u64 => Err(too_large(n)),
         // The size is checked again after reading: the file may have grown meanwhile.
-        _ => f.bytes().and_then(|b| bytes_to_text(&name, b)),
+        _ => f.bytes().and_then(bytes_to_text),
     };
     match text {
         Ok(text) => IoEvent::Imported { name, text },
@@ -218,8 +218,8 @@ mod tests {
         let img = egui::ColorImage::new([2, 3], vec![egui::Color32::RED; 6]);
         let png = encode_png(&img).unwrap();
         assert_eq!(&png[1..4], b"PNG");
-        assert!(bytes_to_text("x", vec![0xff, 0xfe]).is_err());
-        assert_eq!(bytes_to_text("x", b"{}".to_vec()).unwrap(), "{}");
+        assert!(bytes_to_text(vec![0xff, 0xfe]).is_err());
+        assert_eq!(bytes_to_text(b"{}".to_vec()).unwrap(), "{}");
     }
 
     /// A dropped file that records whether it was read.
