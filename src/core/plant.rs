@@ -271,7 +271,8 @@ impl Plant {
     }
 
     /// Number of RK4 substeps for a sample of `h` seconds from state `s`: enough that each
-    /// substep is at most half the fastest damping time constant M_ii / D_ii(ν_r).
+    /// substep is at most half the fastest local time constant of the damping,
+    /// M_ii / (∂(D_ii(ν_r) ν_r,i)/∂ν_r,i).
     pub fn substeps(&self, s: &PlantState, vc: &Vec2, h: f64) -> usize {
         let (sn, cs) = math::sin_cos(s.eta.z);
         self.substeps_at(s, sn, cs, vc, h)

@@ -414,18 +414,21 @@ mod tests {
             t if t <= 360.0 => 100.0 - 0.8 * (t - 310.0),
             t => 60.0 - 0.4 * (t - 360.0),
         };
-        for k in 0..=4100 {
+        // Each to its end: the comb's last waypoint is at 420 s, the hexagon's at 410 s.
+        for k in 0..=4200 {
             let t = k as f64 * 0.1;
             let r = comb.at(t);
             assert!(
                 (r.position.x - xd(t)).abs() < 1e-9 && (r.position.y - yd(t)).abs() < 1e-9,
                 "comb t={t}"
             );
-            let r = hex.at(t);
-            assert!(
-                (r.position.x - hx(t)).abs() < 1e-9 && (r.position.y - hy(t)).abs() < 1e-9,
-                "hex t={t}"
-            );
+            if t <= 410.0 {
+                let r = hex.at(t);
+                assert!(
+                    (r.position.x - hx(t)).abs() < 1e-9 && (r.position.y - hy(t)).abs() < 1e-9,
+                    "hex t={t}"
+                );
+            }
         }
     }
 

@@ -22,8 +22,8 @@
 //! MFAPC uses eq 23 by default, the law the paper's convergence proof is written for
 //! (Appendix A, eq A6); eq 22 is available. F_N enters as eq 15 prints it (each predicted
 //! sample shifted by f̂_d(k)); see [`DisturbancePrediction`] for the alternatives. With eq 12's
-//! one-sample-old disturbance estimate, eq 22 and the accumulated reading make MFAPC
-//! oscillate even without delay; try them in the dashboard.
+//! one-sample-old disturbance estimate, eq 22 makes MFAPC chatter in yaw even without delay;
+//! try it in the dashboard.
 //!
 //! # Matrix norm
 //!
