@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Serves the web app with live reload: installs what is missing (scripts/setup.sh), then runs
+# Serves the web app with live reload: installs what is missing (scripts/setup.sh --web: the
+# web build's tools only, not the test suite's browser and display packages), then runs
 # `trunk serve` (a dev build, no wasm-opt) on http://127.0.0.1:8080. Extra arguments go to
 # trunk, e.g. `scripts/serve.sh --release` or `scripts/serve.sh --port 8081`.
 set -euo pipefail
@@ -8,7 +9,7 @@ set -euo pipefail
 . "$(dirname "$0")/env.sh"
 cd "$AUVLAB_ROOT"
 
-scripts/setup.sh
+scripts/setup.sh --web
 
 cat <<'MSG'
 

@@ -8,7 +8,21 @@
 #     (cargo install; ~10 and ~7 minutes from cold on 2 cores);
 #   * npm's binaryen (wasm-opt) and playwright-core in tests/browser (npm ci).
 # Needs rustup, cargo, Node.js >= 20 and npm already installed.
+#
+# `setup.sh --web` (what scripts/serve.sh runs) installs only what building and serving the
+# web app needs: of the Debian packages just the C toolchain, so no root is needed when that
+# is there.
 set -euo pipefail
+
+web_only=false
+case "${1:-}" in
+  --web) web_only=true ;;
+  "") ;;
+  *)
+    echo "usage: scripts/setup.sh [--web]" >&2
+    exit 2
+    ;;
+esac
 
 # shellcheck source=scripts/env.sh
 . "$(dirname "$0")/env.sh"
@@ -41,16 +55,21 @@ node_major=$(node -p 'process.versions.node.split(".")[0]')
 apt_packages=(
   # Linker and C compiler for cargo (cc crate), pkg-config for -sys crates.
   build-essential pkg-config
-  # Headless browser test: Chromium draws the app with WebGL2 on SwiftShader.
-  chromium chromium-driver
-  # A virtual X display for the desktop app and the GUI tests, and the libraries winit
-  # loads at run time for X11.
-  xvfb xauth libxkbcommon-x11-0 libx11-xcb1 libxcursor1 libxrandr2 libxi6
-  # wgpu's software renderers: Vulkan (lavapipe) and GL/EGL (llvmpipe).
-  mesa-vulkan-drivers libvulkan1 libgl1-mesa-dri libegl1
-  # Icon drawing (scripts/make-icon.sh) and a font for Chromium.
-  imagemagick fonts-dejavu-core
 )
+if ! $web_only; then
+  apt_packages+=(
+    # Headless browser test: Chromium draws the app with WebGL2 on SwiftShader (driven by
+    # playwright-core, no chromedriver).
+    chromium
+    # A virtual X display for the desktop app and the GUI tests, and the libraries winit
+    # loads at run time for X11.
+    xvfb xauth libxkbcommon-x11-0 libx11-xcb1 libxcursor1 libxrandr2 libxi6
+    # wgpu's software renderers: Vulkan (lavapipe) and GL/EGL (llvmpipe).
+    mesa-vulkan-drivers libvulkan1 libgl1-mesa-dri libegl1
+    # Icon drawing (scripts/make-icon.sh) and a font for Chromium.
+    imagemagick fonts-dejavu-core
+  )
+fi
 if command -v dpkg-query >/dev/null 2>&1; then
   need=()
   for p in "${apt_packages[@]}"; do
@@ -62,6 +81,7 @@ if command -v dpkg-query >/dev/null 2>&1; then
     if [ "$(id -u)" -eq 0 ]; then
       sudo=()
     elif command -v sudo >/dev/null 2>&1; then
+      # Not -n: a person may type a password; in CI this runs as root.
       sudo=(sudo)
     else
       die "need root or sudo to install Debian packages: ${need[*]}"
@@ -104,13 +124,16 @@ fi
 
 # wasm-bindgen-cli must match the wasm-bindgen crate exactly (Trunk runs offline and checks).
 # Not --locked: the CLI's own lock file of that release does not build with current rustc.
+# Instead the resolver prefers dependency versions whose rust-version our rustc meets, so a
+# newer dependency release on crates.io cannot break a fresh install.
 wb_version=$(auvlab_wasm_bindgen_version)
 [ -n "$wb_version" ] || die "could not read the wasm-bindgen version from Cargo.lock"
 if [ "$(wasm-bindgen --version 2>/dev/null || true)" = "wasm-bindgen $wb_version" ]; then
   say "wasm-bindgen-cli $wb_version: present"
 else
   say "installing wasm-bindgen-cli $wb_version (found: $(wasm-bindgen --version 2>/dev/null || echo none); ~7 min)"
-  cargo install wasm-bindgen-cli --version "$wb_version" --force
+  CARGO_RESOLVER_INCOMPATIBLE_RUST_VERSIONS=fallback \
+    cargo install wasm-bindgen-cli --version "$wb_version" --force
 fi
 
 # ---------------------------------------------------------------------------------------------

@@ -58,6 +58,20 @@ core_guard() {
   echo "src/core/ is free of GUI/web crates, clocks and threads"
 }
 
+# limit MINUTES COMMAND...: runs the command, failing it (with a message) if it takes longer,
+# so that a hung stage reports itself instead of running into CI's 90-minute kill. The limits
+# are several times what a cold run takes on 2 cores.
+limit() {
+  local minutes=$1
+  shift
+  local rc=0
+  timeout --kill-after=30s "${minutes}m" "$@" || rc=$?
+  if [ "$rc" -eq 124 ] || [ "$rc" -eq 137 ]; then
+    echo "timed out after $minutes min (hung?): $*" >&2
+  fi
+  return "$rc"
+}
+
 # The native tests, on a virtual X display so that GUI snapshot tests (egui_kittest on wgpu,
 # software Vulkan/GL from Mesa) can open one.
 native_tests() {
@@ -65,7 +79,7 @@ native_tests() {
   # "XDG_RUNTIME_DIR is invalid or not set" (harmless, but noise).
   local runtime_dir
   runtime_dir=$(mktemp -d)
-  XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$runtime_dir}" xvfb-run -a -s '-screen 0 1280x800x24' cargo test
+  XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$runtime_dir}" limit 50 xvfb-run -a -s '-screen 0 1280x800x24' cargo test
   rm -rf "$runtime_dir"
 }
 
@@ -80,7 +94,7 @@ native_metrics() {
 }
 
 web_build() {
-  if ! trunk build --release; then
+  if ! limit 40 trunk build --release; then
     # Trunk picks the wasm by target name; a cdylib lib named like the bin gives two.
     if cargo metadata --no-deps --format-version 1 2>/dev/null |
       grep -q '"kind":\["cdylib"'; then
@@ -108,7 +122,7 @@ wasm_size() {
 }
 
 browser_test() {
-  node tests/browser/smoke.mjs --dist dist \
+  limit 10 node tests/browser/smoke.mjs --dist dist \
     --native-config "$OUT/native-comb-config.json" \
     --native-metrics "$OUT/native-comb-metrics.json"
 }
