@@ -740,8 +740,7 @@ impl AuvLabApp {
             .show(ui, |ui| match self.runner.view.clone() {
                 Some(v) => {
                     // Judged on the result shown, which may lag behind the editor.
-                    let paper = state::preset_of(&v.result.config);
-                    panels::metrics_table::metrics_ui(ui, &v, paper);
+                    panels::metrics_table::metrics_ui(ui, &v, v.paper);
                 }
                 None => {
                     ui.label("No results yet.");

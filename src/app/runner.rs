@@ -11,6 +11,7 @@ use std::sync::Arc;
 use crate::core::config::Config;
 use crate::core::error::ConfigError;
 use crate::core::sim::{RunResult, Simulation};
+use crate::core::trajectory::Preset;
 
 /// Samples simulated per frame (for all controllers together; ~3 ms in the browser).
 #[cfg(target_arch = "wasm32")]
@@ -29,6 +30,9 @@ pub struct RunView {
     pub duration: f64,
     /// Sample time in s.
     pub sample_time: f64,
+    /// The paper preset the run's config is, if any (its Table 3/4 values go beside ours);
+    /// worked out once per run rather than every frame.
+    pub paper: Option<Preset>,
 }
 
 impl RunView {
@@ -110,10 +114,13 @@ impl Runner {
         let at_end = old_duration.is_none_or(|d| self.cursor >= d - 1e-9);
         let duration = job.config().duration();
         let sample_time = job.config().simulation.sample_time;
+        let result = job.into_result();
+        let paper = crate::app::state::preset_of(&result.config);
         let previous = self.view.replace(Arc::new(RunView {
-            result: job.into_result(),
+            result,
             duration,
             sample_time,
+            paper,
         }));
         // Unless a panel still holds it, the replaced result lends its buffers to the next run.
         self.spare = previous
@@ -256,6 +263,7 @@ mod tests {
             result,
             duration: 10.0,
             sample_time: 0.1,
+            paper: None,
         };
         assert_eq!(v.index_at(5.0), 50);
         assert_eq!(v.index_at(99.0), 100);
