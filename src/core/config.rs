@@ -325,9 +325,15 @@ impl Config {
 
     /// Output scale ν_s (m/s, m/s, rad/s).
     pub fn nu_scale(&self) -> Vec3 {
-        match self.controllers.normalisation.nu_scale {
+        let n = &self.controllers.normalisation;
+        match n.nu_scale {
             Some(s) => Vec3::from(s),
-            None => self.plant.vehicle.full_effort_speeds(),
+            None => {
+                let per_sample = self.simulation.sample_time / n.nominal_pjm;
+                self.tau_scale()
+                    .component_div(&self.plant.vehicle.mass_diag())
+                    * per_sample
+            }
         }
     }
 
@@ -510,6 +516,15 @@ impl Config {
                 }
             }
         }
+        range(
+            &mut e,
+            "controllers.normalisation.nominal_pjm",
+            p.normalisation.nominal_pjm,
+            0.0,
+            10.0,
+            true,
+            false,
+        );
         if let Some(s) = p.normalisation.tau_scale {
             for (i, v) in s.iter().enumerate() {
                 range(
@@ -580,6 +595,15 @@ impl Config {
             g.max_sway_change,
             0.0,
             5.0,
+            true,
+            false,
+        );
+        range(
+            &mut e,
+            "guidance.surge_authority",
+            g.surge_authority,
+            0.0,
+            1.0,
             true,
             false,
         );
@@ -845,6 +869,10 @@ mod tests {
             ("guidance.position_gain", |c| c.guidance.position_gain = 0.0),
             ("guidance.max_sway_change", |c| {
                 c.guidance.max_sway_change = -0.01
+            }),
+            ("guidance.surge_authority", |c| c.guidance.surge_authority = 0.0),
+            ("controllers.normalisation.nominal_pjm", |c| {
+                c.controllers.normalisation.nominal_pjm = -1.0
             }),
             ("guidance.drift_time_constant_s", |c| {
                 c.guidance.drift_time_constant_s = -1.0

@@ -317,8 +317,9 @@ impl<const N: usize, const M: usize, const P: usize> TsPlant<N, M, P> {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ObserverConfig {
-    /// Relative error of the observer's nominal model: its added-mass and damping
-    /// coefficients are the vehicle's × (1 + mismatch). In (−0.9, 5]. Default 0.2.
+    /// Relative error δ of the observer's model ([`VehicleParams::mismatched`]): its mass,
+    /// I_z, added-mass and damping coefficients are the vehicle's × (1 + δ). In (−0.9, 5].
+    /// Default 0.2.
     pub model_mismatch: f64,
     /// Pole p of the estimation-error dynamics per sample, in [0, 1). Default 0.7.
     pub pole: f64,

@@ -126,6 +126,21 @@ impl VehicleParams {
         }
     }
 
+    /// The model an observer with relative model error `delta` holds of this vehicle: mass
+    /// m, inertia I_z, every added-mass and every damping coefficient × (1 + δ); thrust as
+    /// commanded. For the prediction ν̇ = M⁻¹(τ − C(ν)ν − D(ν)ν) this is an input gain
+    /// 1/(1 + δ) off on every axis (−17 % at δ = 0.2; the same as a thrust that is δ
+    /// stronger than believed), with the axes' time constants M/D exact. (Scaling the
+    /// thrust by 1 + δ as well would cancel the error altogether.)
+    pub fn mismatched(&self, delta: f64) -> Self {
+        let f = 1.0 + delta;
+        Self {
+            mass: self.mass * f,
+            inertia_z: self.inertia_z * f,
+            ..self.scaled(f, f)
+        }
+    }
+
     /// Diagonal of M = M_RB + M_A (eq 2): [m − X_u̇, m − Y_v̇, I_z − N_ṙ] in kg, kg, kg·m².
     pub fn mass_diag(&self) -> Vec3 {
         Vec3::new(
@@ -153,6 +168,12 @@ impl VehicleParams {
     /// positive root of −X_u u − X_|u|u u² = f.
     pub fn steady_surge_speed(&self, f: f64) -> f64 {
         steady_speed(-self.x_u, -self.x_uu, f)
+    }
+
+    /// Steady sway speed through the water (m/s, with the sign of `f`) that a constant sway
+    /// force `f` (N) holds: the root of −Y_v v − Y_|v|v |v| v = f.
+    pub fn steady_sway_speed(&self, f: f64) -> f64 {
+        steady_speed(-self.y_v, -self.y_vv, f.abs()).copysign(f)
     }
 
     /// ν_max: the speed each decoupled axis holds at full actuator effort in still water

@@ -137,6 +137,10 @@ pub struct Lane {
     observer: Option<AuvObserver>,
     last_measurement: PlantState,
     drift: f64,
+    /// The last commanded τ (N, N, N·m), for the guidance's sway reference.
+    last_tau: Vec3,
+    /// The last surge reference u_d (m/s), the guidance's rate-limiter state.
+    surge_ref: f64,
     refs: [Vec3; MAX_N],
     series: Series,
     metrics: MetricsAccumulator,
@@ -234,6 +238,8 @@ pub struct Simulation {
     tau_max: Vec3,
     inv_nu_scale: Vec3,
     inv_tau_max: Vec3,
+    /// The nominal vehicle, whose sway damping the guidance's sway reference uses.
+    guidance_vehicle: super::plant::VehicleParams,
     horizon: usize,
     observer_offset: usize,
     record: bool,
@@ -279,8 +285,7 @@ impl Simulation {
         let tau_max = cfg.plant.vehicle.tau_max_vec();
         let u_limit = tau_max.component_div(&tau_scale);
         let truth = cfg.plant.true_vehicle();
-        let m = 1.0 + cfg.observer.model_mismatch;
-        let nominal = cfg.plant.vehicle.scaled(m, m);
+        let nominal = cfg.plant.vehicle.mismatched(cfg.observer.model_mismatch);
         let max_delay = cfg.delay.seconds + cfg.delay.jitter_seconds + ts;
         let initial = PlantState::default();
         let mut lanes = Vec::new();
@@ -304,6 +309,8 @@ impl Simulation {
                 observer,
                 last_measurement: initial,
                 drift: 0.0,
+                last_tau: Vec3::zeros(),
+                surge_ref: 0.0,
                 refs: [Vec3::zeros(); MAX_N],
                 series: if record {
                     let mut s = spare
@@ -340,6 +347,7 @@ impl Simulation {
             tau_max,
             inv_nu_scale: cfg.nu_scale().map(|v| 1.0 / v),
             inv_tau_max: tau_max.map(|v| 1.0 / v),
+            guidance_vehicle: cfg.plant.vehicle,
             horizon,
             observer_offset: n_in,
             record,
@@ -427,29 +435,48 @@ impl Simulation {
                 LaneController::Mfapc(_) => self.horizon,
             };
             guidance.update_drift(&mut lane.drift, &vel, ts);
-            // The preview's feed-forward velocity is piecewise constant (one value per leg), so
-            // consecutive horizon steps mostly give the same reference: reuse it exactly.
+            let authority = guidance.authority(&self.guidance_vehicle, &lane.last_tau, ts);
             let first = guidance.velocity_reference(
                 &pose,
                 &vel,
                 lane.drift,
+                &authority,
+                lane.surge_ref,
+                1,
                 &now,
                 &self.preview[offset + 1],
             );
             lane.refs[0] = first.nu_d.component_mul(&self.inv_nu_scale);
+            let mut wanted = first.surge_wanted;
             for i in 2..=horizon {
                 let ahead = &self.preview[offset + i];
-                lane.refs[i - 1] = if ahead.velocity == self.preview[offset + i - 1].velocity
-                    && ahead.heading == self.preview[offset + i - 1].heading
-                {
-                    lane.refs[i - 2]
-                } else {
-                    guidance
-                        .velocity_reference(&pose, &vel, lane.drift, &now, ahead)
-                        .nu_d
-                        .component_mul(&self.inv_nu_scale)
-                };
+                let prev = &self.preview[offset + i - 1];
+                // The preview's feed-forward velocity is piecewise constant (one value per leg),
+                // so consecutive horizon steps mostly ask for the same: reuse that and only
+                // widen the surge limit, which grows with the steps ahead.
+                lane.refs[i - 1] =
+                    if ahead.velocity == prev.velocity && ahead.heading == prev.heading {
+                        let mut r = lane.refs[i - 2];
+                        r.x = authority.limit_surge(wanted, lane.surge_ref, i)
+                            * self.inv_nu_scale.x;
+                        r
+                    } else {
+                        let out = guidance
+                            .velocity_reference(
+                            &pose,
+                            &vel,
+                            lane.drift,
+                            &authority,
+                            lane.surge_ref,
+                            i,
+                            &now,
+                            ahead,
+                        );
+                        wanted = out.surge_wanted;
+                        out.nu_d.component_mul(&self.inv_nu_scale)
+                    };
             }
+            lane.surge_ref = first.nu_d.x;
             let x = vel.component_mul(&self.inv_nu_scale);
             let (u_n, phi, phi_pred, f_d, resets) = match &mut lane.controller {
                 LaneController::Mfac(c) => {
@@ -471,6 +498,7 @@ impl Simulation {
             let tau_cmd = u_n
                 .component_mul(&self.tau_scale)
                 .zip_map(&self.tau_max, |v, lim| v.clamp(-lim, lim));
+            lane.last_tau = tau_cmd;
             if let Some(obs) = lane.observer.as_mut() {
                 obs.record_command(k, &tau_cmd);
             }
@@ -784,7 +812,13 @@ mod tests {
             beta2: 10.0,
             alpha: 1e4,
         };
-        let mut est = PjmEstimator::new(1.0, 0.8, reset, Mat3::identity() * 0.5);
+        let mut est = PjmEstimator::new(
+            1.0,
+            0.8,
+            reset,
+            crate::core::control::pjm::EstimatorDisturbance::Trend,
+            Mat3::identity() * 0.5,
+        );
         let mut rng = Rng::new(5);
         let still = CurrentSample::default();
         let mut s = PlantState {

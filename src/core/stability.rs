@@ -181,9 +181,8 @@ fn max_sym_eig(m: &M6) -> f64 {
 /// Theorem 2's conditions for the observer that `cfg` builds.
 pub fn theorem2(cfg: &Config) -> Vec<Check> {
     let ts = cfg.simulation.sample_time;
-    let mm = 1.0 + cfg.observer.model_mismatch;
     let obs = AuvObserver::new(
-        &cfg.plant.vehicle.scaled(mm, mm),
+        &cfg.plant.vehicle.mismatched(cfg.observer.model_mismatch),
         &cfg.observer,
         ts,
         cfg.delay_samples(),

@@ -15,11 +15,11 @@
 //!
 //! # Readings of the printed equations
 //!
-//! * **Disturbance term.** Eq 15's F_N lists f_d(k+i−1) for row i; with f_d held at its
-//!   latest estimate (its change rate is bounded, Remark 2) every row is shifted by f̂_d(k):
-//!   the default, [`DisturbancePrediction::Held`]. Summing eq 13 instead, x̂(k+i) contains
-//!   f_d(k) + … + f_d(k+i−1), i.e. row i shifted by i·f̂_d(k), cumulated like Ξ̂₁:
-//!   [`DisturbancePrediction::Accumulated`]. Eq 22 leaves F_N out: [`DisturbancePrediction::Off`].
+//! * **Disturbance term.** Summing eq 13, x̂(k+i) contains f_d(k) + … + f_d(k+i−1); with
+//!   f_d held at its latest estimate (its change rate is bounded, Remark 2) row i is shifted
+//!   by i·f̂_d(k), cumulated like Ξ̂₁: [`DisturbancePrediction::Accumulated`], the default.
+//!   Eq 15's printed F_N = [f_d(k), …] taken literally shifts every row by f̂_d(k) once:
+//!   [`DisturbancePrediction::Held`]. Eq 22 leaves F_N out: [`DisturbancePrediction::Off`].
 //! * **Step factor.** Eq 24 has no ρ; we apply eq 34's ρ to MFAPC's first input change too,
 //!   so that one ρ means the same for every controller (one parameter set). At Table 2's
 //!   ρ = 1 this is eq 24 exactly.
@@ -106,7 +106,7 @@ impl Mfapc {
             law: p.law,
             disturbance: p.disturbance_prediction,
             u_limit,
-            estimator: PjmEstimator::new(p.mu, p.zeta, p.reset, phi1),
+            estimator: PjmEstimator::new(p.mu, p.zeta, p.reset, p.estimator_disturbance, phi1),
             ar: ArPredictor::new(p.ar_order, p.delta, &phi1),
             u: Vec3::zeros(),
             du_prev: Vec3::zeros(),

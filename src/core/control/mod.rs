@@ -6,16 +6,30 @@
 //! # Normalisation
 //!
 //! The paper's λ = 0.56, μ = 1 and ρ = 1 (Table 2) only mean something for signals of a known
-//! scale, which the paper does not state. The controllers therefore work in normalised units:
+//! scale, which the paper does not state. The controllers therefore work in normalised units
+//! whose rule is written down here and in the README (*Defaults and where they come from*):
 //!
-//! * input  ū = τ ⊘ τ_s, with τ_s = the actuator limits τ_max, so |ū_i| ≤ 1;
-//! * output x̄ = ν ⊘ ν_s, with ν_s = ν_max, the speed the *nominal* vehicle holds on each axis
-//!   at full actuator effort (the positive root of −X_u u − X_|u|u u² = F_u,max and likewise
-//!   for sway and yaw: 1.29 m/s, 0.080 m/s, 0.120 rad/s for the T-SEA I).
+//! * input  ū = τ ⊘ τ_s, with τ_s = the actuator limits τ_max, so |ū_i| ≤ 1 (full thrust = 1);
+//! * output x̄ = ν ⊘ ν_s, with ν_s,i = T_s τ_s,i / (c M_ii): the speed change that full
+//!   thrust gives the *nominal* vehicle (M = M_RB + M_A, eq 2) in T_s / c. The default
+//!   c = 0.1 = 1/N makes that the prediction horizon N·T_s = 1 s: x̄ = 1 is "one horizon of
+//!   full thrust". Then the nominal one-sample Jacobian ∂x̄(k+1)/∂ū(k) is c·I on every axis
+//!   (c = `controllers.normalisation.nominal_pjm`; it is a number of its own and does not
+//!   follow N when N is changed).
 //!
-//! So x̄ = 1 is "as fast as the thrusters can push this axis" and ū = 1 "full thrust": both
-//! scales are vehicle specifications, independent of the sample time and of the controller.
-//! Both can be set by hand (`controllers.normalisation`).
+//! c sets how hard every law pushes (eq 23's gain on the error grows with c²/(λ + ‖Ξ̂₁‖²)),
+//! so it was checked, not picked by results: (a) on each nominal decoupled axis
+//! x̄(k+1) = a x̄(k) + c ū(k), the predictive law's (eqs 13–15, 23) closed loop has real
+//! poles (no ringing) for c ≤ 0.2, complex ones from c ≈ 0.25 (at c = 1, Φ = I, the surge
+//! input rings at 1.6 s with ζ ≈ 0.12); (b) with the observer's 20 % model error over the
+//! 1.2 s delay, FMFAPC's loop limit-cycles in yaw at c ≥ 0.2 and is quiet at c ≤ 0.1
+//! (README, *Defaults and where they come from*, has the scan for all three controllers).
+//! MFAC's eq 34 on such an axis has poles of modulus √a whatever c is (its damping is the
+//! plant's). Φ̂(1) = c·I, the reset bounds (β₁ = c/10, αβ₁ = 3c, β₂ = c/2) and Table 2's
+//! λ, μ, ζ, ρ then hold for every controller. The earlier scale (ν_s = ν_max, the
+//! full-effort speeds) put the surge Jacobian at 0.0045, far below β₁, with the estimate
+//! stuck at its initial 1: the plant violated Assumption 3. Both scales can be set by hand
+//! (`controllers.normalisation`).
 //!
 //! # Law and disturbance term (defaults)
 //!
@@ -59,19 +73,31 @@ pub enum ControlLaw {
 }
 
 /// How the disturbance estimate enters the N-step prediction (F_N of eq 15).
+///
+/// Eq 13 adds f_d(k+i−1) to every step's increment, so x̂(k+i) holds f_d(k) + … + f_d(k+i−1):
+/// stacked into eq 15, F_N's row i is that sum, written in the same shorthand as Ξ̂₁, whose row
+/// i also sums i blocks. With f_d held at f̂_d(k) (its change rate is bounded, Remark 2) row i
+/// is i·f̂_d(k): [`DisturbancePrediction::Accumulated`], the default. Reading the printed
+/// F_N = [f_d(k), …, f_d(k+N−1)] literally, with f_d held, shifts every row by f̂_d(k) once:
+/// [`DisturbancePrediction::Held`]; that prediction says the vehicle's velocity trend stops
+/// after one sample, and the loop rings (README, *Defaults and where they come from*).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum DisturbancePrediction {
-    /// As eq 15 prints it: every predicted sample is shifted by f̂_d(k), F_N = [f̂_d(k), …, f̂_d(k)].
-    #[default]
+    /// Every predicted sample shifted by f̂_d(k) once, F_N = [f̂_d(k), …, f̂_d(k)] (eq 15 taken
+    /// literally).
     Held,
-    /// As summing eq 13 suggests: row i is shifted by i·f̂_d(k) (f_d persists and accumulates).
+    /// Eq 13 summed: row i is shifted by i·f̂_d(k) (f_d persists and accumulates). The default.
+    #[default]
     Accumulated,
     /// F_N = 0, as eq 22 is printed.
     Off,
 }
 
-/// Reset rule bounds of §3.2, applied to the estimated and the predicted PJM.
+/// Reset rule bounds of §3.2, applied to the estimated and the predicted PJM. Defaults from
+/// the nominal PJM c·I of the normalisation (c = 0.1): β₁ = c/10, αβ₁ = 3c, β₂ = c/2, so that
+/// the true one-sample Jacobian (≈ c on the diagonal, |φ_ij| ≲ 0.01 off it) lies inside
+/// Assumption 3's bounds with a margin for plant uncertainty.
 ///
 /// * diagonal φ_ii is reset to φ_ii(1) when |φ_ii| ≤ β₁, |φ_ii| ≥ αβ₁ or its sign differs
 ///   from that of φ_ii(1);
@@ -82,19 +108,19 @@ pub enum DisturbancePrediction {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ResetParams {
-    /// Lower bound β₁ on |φ_ii| (> 0). Default 0.1.
+    /// Lower bound β₁ on |φ_ii| (> 0). Default 0.01 (c/10).
     pub beta1: f64,
-    /// Upper bound β₂ on |φ_ij|, i ≠ j (> 0). Default 0.5.
+    /// Upper bound β₂ on |φ_ij|, i ≠ j (> 0). Default 0.05 (c/2).
     pub beta2: f64,
-    /// α ≥ 1: |φ_ii| must stay below αβ₁. Default 30 (upper bound 3).
+    /// α ≥ 1: |φ_ii| must stay below αβ₁. Default 30 (upper bound 0.3 = 3c).
     pub alpha: f64,
 }
 
 impl Default for ResetParams {
     fn default() -> Self {
         Self {
-            beta1: 0.1,
-            beta2: 0.5,
+            beta1: 0.1 * NOMINAL_PJM,
+            beta2: 0.5 * NOMINAL_PJM,
             alpha: 30.0,
         }
     }
@@ -143,15 +169,32 @@ fn element_bit(idx: usize) -> usize {
     3 * (idx % 3) + idx / 3
 }
 
+/// The default nominal PJM diagonal c of the normalisation (see the module docs).
+pub const NOMINAL_PJM: f64 = 0.1;
+
 /// Input/output scales of the normalisation (see the module docs).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Normalisation {
     /// Input scale τ_s = [F_u, F_v, M_r] in N, N, N·m (> 0); `null` = the actuator limits.
     pub tau_scale: Option<[f64; 3]>,
-    /// Output scale ν_s = [u, v, r] in m/s, m/s, rad/s (> 0); `null` = ν_max, the steady
-    /// speeds of the nominal vehicle at full actuator effort.
+    /// Output scale ν_s = [u, v, r] in m/s, m/s, rad/s (> 0); `null` = T_s τ_s,i / (c M_ii)
+    /// of the nominal vehicle, with c = `nominal_pjm` (0.0582 m/s, 0.141 m/s, 0.302 rad/s at
+    /// the defaults).
     pub nu_scale: Option<[f64; 3]>,
+    /// c in (0, 10]: the nominal one-sample Jacobian in normalised units when `nu_scale` is
+    /// `null` (the diagonal of Φ̂(1) should match it). Default 0.1 (= 1/N, see the module docs).
+    pub nominal_pjm: f64,
+}
+
+impl Default for Normalisation {
+    fn default() -> Self {
+        Self {
+            tau_scale: None,
+            nu_scale: None,
+            nominal_pjm: NOMINAL_PJM,
+        }
+    }
 }
 
 /// Which controllers run.
@@ -216,12 +259,16 @@ pub struct ControllerParams {
     pub delta: f64,
     /// Reset rule bounds (§3.2).
     pub reset: ResetParams,
-    /// Initial PJM Φ̂(1), row-major, in normalised units. Default the identity.
+    /// Initial PJM Φ̂(1), row-major, in normalised units. Default c·I = 0.1·I, the nominal
+    /// one-sample Jacobian (see the module docs).
     pub phi_init: [[f64; 3]; 3],
     /// MFAPC control law. Default eq 23.
     pub law: ControlLaw,
-    /// How f̂_d enters the MFAPC prediction (eq 15). Default `held`, as printed.
+    /// How f̂_d enters the MFAPC prediction (eqs 13, 15). Default `accumulated` (eq 13 summed).
     pub disturbance_prediction: DisturbancePrediction,
+    /// Which disturbance estimate the PJM estimator subtracts (eqs 16–17). Default `trend`
+    /// (see [`pjm::EstimatorDisturbance`]).
+    pub estimator_disturbance: pjm::EstimatorDisturbance,
     /// Signal scales.
     pub normalisation: Normalisation,
 }
@@ -239,9 +286,14 @@ impl Default for ControllerParams {
             ar_order: 3,
             delta: 1.0,
             reset: ResetParams::default(),
-            phi_init: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            phi_init: [
+                [NOMINAL_PJM, 0.0, 0.0],
+                [0.0, NOMINAL_PJM, 0.0],
+                [0.0, 0.0, NOMINAL_PJM],
+            ],
             law: ControlLaw::Eq23,
-            disturbance_prediction: DisturbancePrediction::Held,
+            disturbance_prediction: DisturbancePrediction::Accumulated,
+            estimator_disturbance: pjm::EstimatorDisturbance::Trend,
             normalisation: Normalisation::default(),
         }
     }

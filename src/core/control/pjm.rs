@@ -11,9 +11,41 @@
 //! then the reset rules of §3.2 ([`ResetParams::apply`]). Eq 17 as printed has Φ(k) inside
 //! the bracket; the minimiser of eq 16 has Φ̂(k−1) there (the printed form would make the
 //! update implicit), so we use Φ̂(k−1).
+//!
+//! # Which disturbance eq 16 subtracts (a reading, see [`EstimatorDisturbance`])
+//!
+//! Eq 16 fits Δx(k) = Φ Δu(k−1) + f_d(k−1), i.e. it needs the disturbance that acted over
+//! sample k−1. Eq 12 computes its f̂_d(k−1) from Δx(k−1), so it describes sample k−2: one
+//! sample old. For the AUV that is not a detail. Its velocity integrates the force
+//! (x(k+1) ≈ a x(k) + b u(k), a = 0.79…0.99 per 0.1 s), so f_d is mostly the velocity's own
+//! trend a Δx, and the trend at k−1 already holds Φ Δu(k−2). With eq 12's value the
+//! innovation at Φ̂ = Φ is ≈ Φ Δu(k−2), and the update settles where
+//! E[innovation · Δu(k−1)] = 0, at Φ̂ ≈ Φ / (1 − ρ), where ρ is the lag-1 autocorrelation of Δu.
+//! Smooth inputs have ρ → 1, so the estimate runs to the reset bound (measured: FMFAPC's
+//! φ̂₁₁ median 2.2 against a true 1.0 on the comb). The default therefore subtracts the
+//! disturbance *of sample k−1*: everything in Δx(k−1) carried forward (the trend,
+//! f̂_d(k−1) + Φ̂Δu(k−2) = Δx(k−1)). Its fixed point is Φ̂ = Φ up to (1 − a), and the estimate
+//! follows the plant's one-sample Jacobian (README, *Defaults and where they come from*).
+//! The printed form stays available.
+
+use serde::{Deserialize, Serialize};
 
 use super::{ResetMask, ResetParams};
 use crate::core::{Mat3, Vec3};
+
+/// Which disturbance estimate eq 16/17 subtracts (config key
+/// `controllers.estimator_disturbance`; see the module docs for the reasoning).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EstimatorDisturbance {
+    /// The disturbance of sample k−1: Δx(k−1), i.e. eq 12's f̂_d(k−1) advanced by the input
+    /// change Δu(k−2) it left out. Unbiased for a plant whose velocity integrates the force.
+    /// The default.
+    #[default]
+    Trend,
+    /// Eq 12's f̂_d(k−1) as printed (one sample old); biased towards Φ / (1 − ρ).
+    Eq12,
+}
 
 /// The estimator's state.
 #[derive(Clone, Debug)]
@@ -21,9 +53,11 @@ pub struct PjmEstimator {
     mu: f64,
     zeta: f64,
     reset: ResetParams,
+    disturbance: EstimatorDisturbance,
     phi1: Mat3,
     phi: Mat3,
     f_d: Vec3,
+    dx_prev: Vec3,
 }
 
 /// What one estimator update did (for the teaching view).
@@ -40,15 +74,24 @@ pub struct PjmUpdate {
 }
 
 impl PjmEstimator {
-    /// An estimator starting from Φ̂(1) = `phi1`, with penalty `mu` > 0 and step `zeta` ∈ (0, 2].
-    pub fn new(mu: f64, zeta: f64, reset: ResetParams, phi1: Mat3) -> Self {
+    /// An estimator starting from Φ̂(1) = `phi1`, with penalty `mu` > 0 and step `zeta` ∈ (0, 2],
+    /// subtracting the `disturbance` estimate of its choice in eq 17.
+    pub fn new(
+        mu: f64,
+        zeta: f64,
+        reset: ResetParams,
+        disturbance: EstimatorDisturbance,
+        phi1: Mat3,
+    ) -> Self {
         Self {
             mu,
             zeta,
             reset,
+            disturbance,
             phi1,
             phi: phi1,
             f_d: Vec3::zeros(),
+            dx_prev: Vec3::zeros(),
         }
     }
 
@@ -77,7 +120,12 @@ impl PjmEstimator {
         let phi_before = self.phi;
         let predicted = self.phi * du_prev;
         let f_d_new = dx - predicted; // eq 12
-        let innovation = dx - predicted - self.f_d;
+        let disturbance = match self.disturbance {
+            EstimatorDisturbance::Trend => self.dx_prev,
+            EstimatorDisturbance::Eq12 => self.f_d,
+        };
+        let innovation = dx - predicted - disturbance;
+        self.dx_prev = *dx;
         let gain = self.zeta / (self.mu + du_prev.norm_squared());
         self.phi += innovation * du_prev.transpose() * gain; // eq 17
         let phi_raw = self.phi;
@@ -107,7 +155,7 @@ mod tests {
             alpha: 60.0,
         };
         let phi1 = Mat3::new(0.5, 0.01, -0.01, 0.01, 0.5, 0.01, -0.01, 0.01, 0.5);
-        let mut est = PjmEstimator::new(1.0, 0.8, reset, phi1);
+        let mut est = PjmEstimator::new(1.0, 0.8, reset, EstimatorDisturbance::Eq12, phi1);
         let mut rng = Rng::new(42);
         let mut y = Vec3::zeros();
         let mut du_prev = Vec3::zeros();
@@ -126,7 +174,13 @@ mod tests {
 
     #[test]
     fn no_input_change_means_no_update() {
-        let mut est = PjmEstimator::new(1.0, 0.8, ResetParams::default(), Mat3::identity());
+        let mut est = PjmEstimator::new(
+            1.0,
+            0.8,
+            ResetParams::default(),
+            EstimatorDisturbance::Trend,
+            Mat3::identity(),
+        );
         let u = est.update(&Vec3::new(0.3, -0.2, 0.1), &Vec3::zeros());
         assert_eq!(*est.phi(), Mat3::identity());
         assert_eq!(u.f_d, Vec3::new(0.3, -0.2, 0.1));
