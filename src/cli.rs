@@ -8,7 +8,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 
 use crate::core::batch::{
-    Axis, MonteCarloSpec, RunMetrics, Spread, SweepMetric, SweepParam, SweepSpec,
+    Axis, MonteCarloSpec, Neighbourhood, RunMetrics, Spread, SweepMetric, SweepParam, SweepSpec,
+    MAX_RUNS,
 };
 use crate::core::config::{Config, ControllerKind};
 use crate::core::error::ConfigError;
@@ -79,6 +80,17 @@ pub enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t = TableFormat::Text)]
         format: TableFormat,
+        /// Also run a seeded neighbourhood of each scenario (λ and guidance gains ±10 %,
+        /// current direction ±15°, speed ±25 %) of this many runs, Table 2 included, and
+        /// report mean, standard deviation and 95 % confidence interval per metric.
+        #[arg(long, default_value_t = 1)]
+        runs: usize,
+        /// Seed of the neighbourhood.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
     },
     /// Run one config file (the same JSON the app imports and exports).
     Run {
@@ -207,11 +219,46 @@ fn open_app() -> Result<(), String> {
 
 fn run_command(cmd: Command) -> Result<(), String> {
     match cmd {
-        Command::Reproduce { format } => {
+        Command::Reproduce {
+            format,
+            runs,
+            seed,
+            threads,
+        } => {
+            if runs == 0 || runs > MAX_RUNS {
+                return Err(format!(
+                    "--runs must be between 1 and {MAX_RUNS}, not {runs}"
+                ));
+            }
             let tables = report::reproduce();
+            let stats = if runs > 1 {
+                let nb = Neighbourhood { runs, seed };
+                let mut all = Vec::new();
+                for preset in [Preset::Comb, Preset::Hexagon] {
+                    let base = Config::preset(preset);
+                    all.push((preset, run_parallel(runs, threads, |i| nb.run(&base, i))?));
+                }
+                Some(report::statistics(&all))
+            } else {
+                None
+            };
             let text = match format {
-                TableFormat::Text => report::tables_text(&tables),
-                TableFormat::Json => report::tables_json(&tables),
+                TableFormat::Text => {
+                    let mut t = report::tables_text(&tables);
+                    if let Some(st) = &stats {
+                        t.push('\n');
+                        t.push_str(&report::statistics_text(st));
+                    }
+                    t
+                }
+                TableFormat::Json => {
+                    let mut v: serde_json::Value =
+                        serde_json::from_str(&report::tables_json(&tables)).unwrap_or_default();
+                    if let (Some(st), Some(obj)) = (&stats, v.as_object_mut()) {
+                        obj.insert("statistics".into(), report::statistics_value(st));
+                    }
+                    serde_json::to_string_pretty(&v).unwrap_or_default()
+                }
             };
             write_out(None, &text)
         }
@@ -222,6 +269,9 @@ fn run_command(cmd: Command) -> Result<(), String> {
         } => {
             refuse_overwriting(out.as_deref(), Some(&config))?;
             let cfg = read_config(&config)?;
+            for w in cfg.warnings() {
+                eprintln!("warning: {w}");
+            }
             let result = run_config(&cfg)?;
             let text = match format {
                 RunFormat::Json => report::metrics_json(&result),

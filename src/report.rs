@@ -5,6 +5,7 @@ use std::fmt::Write as _;
 
 use serde_json::{json, Map, Value};
 
+use crate::core::batch::{Interval, Neighbourhood, RunMetrics};
 use crate::core::config::{Config, ControllerKind};
 use crate::core::metrics::Metrics;
 use crate::core::sim::{RunResult, Simulation};
@@ -95,6 +96,131 @@ pub fn reproduce() -> Reproduction {
         })
         .collect();
     Reproduction { runs }
+}
+
+/// Metrics whose spread over a [`Neighbourhood`] `reproduce --runs N` reports: (key, value).
+pub const STATISTIC_KEYS: [&str; 9] = [
+    "mad_x",
+    "mad_y",
+    "mad_yaw_deg",
+    "std_x",
+    "std_y",
+    "std_yaw_deg",
+    "saturated_u",
+    "saturated_v",
+    "saturated_r",
+];
+
+fn statistic_values(m: &Metrics) -> [f64; 9] {
+    [
+        m.x.mad,
+        m.y.mad,
+        m.yaw.mad,
+        m.x.std,
+        m.y.std,
+        m.yaw.std,
+        m.saturated_fraction[0],
+        m.saturated_fraction[1],
+        m.saturated_fraction[2],
+    ]
+}
+
+/// Per preset and controller, the [`Interval`] of each of [`STATISTIC_KEYS`] over the runs
+/// of a neighbourhood, and how many of those runs diverged.
+#[derive(Clone, Debug, Default)]
+pub struct Statistics {
+    /// (preset, [(controller, intervals in key order, diverged runs)]).
+    pub scenarios: Vec<(Preset, Vec<(ControllerKind, Vec<Option<Interval>>, usize)>)>,
+    /// Runs per scenario.
+    pub runs: usize,
+}
+
+/// The statistics of `results[preset]` = the batch metrics of each run of the neighbourhood.
+pub fn statistics(results: &[(Preset, Vec<RunMetrics>)]) -> Statistics {
+    let mut out = Statistics::default();
+    for (preset, runs) in results {
+        out.runs = runs.len();
+        let mut rows = Vec::new();
+        for (idx, kind) in ControllerKind::ALL.into_iter().enumerate() {
+            let ok: Vec<[f64; 9]> = runs
+                .iter()
+                .filter_map(|r| r.metrics[idx].as_ref().map(statistic_values))
+                .collect();
+            let diverged = runs.len() - ok.len();
+            let intervals = (0..STATISTIC_KEYS.len())
+                .map(|k| Interval::of(&ok.iter().map(|v| v[k]).collect::<Vec<_>>()))
+                .collect();
+            rows.push((kind, intervals, diverged));
+        }
+        out.scenarios.push((*preset, rows));
+    }
+    out
+}
+
+/// `{"comb": {"FMFAPC": {"mad_x": {"mean", "std", "ci95", "n"}, …, "diverged": k}, …}, …}`.
+pub fn statistics_value(st: &Statistics) -> Value {
+    let mut top = Map::new();
+    for (p, rows) in &st.scenarios {
+        let mut scen = Map::new();
+        for (kind, intervals, diverged) in rows {
+            let mut obj = Map::new();
+            for (key, iv) in STATISTIC_KEYS.iter().zip(intervals) {
+                obj.insert(
+                    (*key).to_string(),
+                    iv.map_or(
+                        Value::Null,
+                        |i| json!({"mean": i.mean, "std": i.std, "ci95": i.ci95, "n": i.n}),
+                    ),
+                );
+            }
+            obj.insert("diverged".into(), json!(diverged));
+            scen.insert(kind.name().to_string(), Value::Object(obj));
+        }
+        top.insert(preset_key(*p).to_string(), Value::Object(scen));
+    }
+    Value::Object(top)
+}
+
+/// The statistics as text: mean ± 95 % interval (and the standard deviation) per metric.
+pub fn statistics_text(st: &Statistics) -> String {
+    let mut s = format!(
+        "Over {} runs per scenario: Table 2 and a seeded neighbourhood (λ and guidance gains ±{:.0} %, current direction ±{:.0}°, speed ±{:.0} %); mean ± 95 % CI (std)\n",
+        st.runs,
+        100.0 * Neighbourhood::GAIN_BAND,
+        Neighbourhood::DIRECTION_BAND_DEG,
+        100.0 * Neighbourhood::SPEED_BAND
+    );
+    for (p, rows) in &st.scenarios {
+        let _ = writeln!(s, "\n{}", preset_key(*p));
+        let _ = writeln!(
+            s,
+            "{:<8} {:>24} {:>24} {:>24} {:>28}",
+            "", "MAD_x (m)", "MAD_y (m)", "MAD_yaw (°)", "at limit F_u/F_v/M_r (%)"
+        );
+        for (kind, iv, diverged) in rows {
+            let _ = write!(s, "{:<8}", kind.name());
+            for i in iv.iter().take(3) {
+                match i {
+                    Some(i) => {
+                        let _ = write!(s, " {:>9.3} ± {:>5.3} ({:>5.3})", i.mean, i.ci95, i.std);
+                    }
+                    None => {
+                        let _ = write!(s, " {:>24}", "–");
+                    }
+                }
+            }
+            let sat: Vec<String> = iv[6..9]
+                .iter()
+                .map(|i| i.map_or("–".into(), |i| format!("{:.1}", 100.0 * i.mean)))
+                .collect();
+            let _ = write!(s, " {:>28}", sat.join(" / "));
+            if *diverged > 0 {
+                let _ = write!(s, "  ({diverged} diverged)");
+            }
+            s.push('\n');
+        }
+    }
+    s
 }
 
 fn preset_key(p: Preset) -> &'static str {
@@ -189,21 +315,42 @@ pub fn metrics_value(r: &RunResult) -> Value {
         obj.insert("cross_track_mean".into(), json!(m.cross_track_mean));
         obj.insert("cross_track_max".into(), json!(m.cross_track_max));
         obj.insert("control_effort".into(), json!(m.control_effort));
+        obj.insert("saturated_fraction".into(), json!(m.saturated_fraction));
+        obj.insert(
+            "input_reversals_per_min".into(),
+            json!(m.input_reversals_per_min),
+        );
+        if let Some(e) = m.pjm_rel_error {
+            obj.insert("pjm_rel_error".into(), json!(e));
+        }
+        if let Some(w) = m.pjm_within_factor2 {
+            obj.insert("pjm_within_factor2".into(), json!(w));
+        }
         obj.insert("samples".into(), json!(m.samples));
         top.insert(lane.controller.name().to_string(), Value::Object(obj));
     }
     Value::Object(top)
 }
 
-/// Time series of every controller as CSV, one row per controller and sample.
+/// Time series of every controller as CSV, one row per controller and sample; with
+/// `simulation.true_pjm` the plant's one-sample Jacobian follows as `phi_true11` … `phi_true33`.
 pub fn series_csv(r: &RunResult) -> String {
+    let with_truth = r.config.simulation.true_pjm;
     let mut s = String::from(
         "controller,t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,x_ref_m,y_ref_m,psi_ref_rad,\
          u_ref_mps,v_ref_mps,r_ref_radps,F_u_N,F_v_N,M_r_Nm,\
          phi11,phi12,phi13,phi21,phi22,phi23,phi31,phi32,phi33,fd_u,fd_v,fd_r,\
          x_hat_m,y_hat_m,psi_hat_rad,u_hat_mps,v_hat_mps,r_hat_radps,\
-         err_x_m,err_y_m,err_psi_rad,resets\n",
+         err_x_m,err_y_m,err_psi_rad,resets",
     );
+    if with_truth {
+        for i in 1..=3 {
+            for j in 1..=3 {
+                let _ = write!(s, ",phi_true{i}{j}");
+            }
+        }
+    }
+    s.push('\n');
     for lane in &r.lanes {
         let se = &lane.series;
         let name = lane.controller.name();
@@ -227,7 +374,14 @@ pub fn series_csv(r: &RunResult) -> String {
             for v in &se.error[i] {
                 let _ = write!(s, ",{v}");
             }
-            let _ = writeln!(s, ",{}", se.resets[i]);
+            let _ = write!(s, ",{}", se.resets[i]);
+            if with_truth {
+                let truth = se.phi_true.get(i).copied().unwrap_or([f64::NAN; 9]);
+                for v in truth {
+                    let _ = write!(s, ",{v}");
+                }
+            }
+            s.push('\n');
         }
     }
     s

@@ -52,6 +52,66 @@ fn config_then_run_gives_metrics_for_every_controller() {
     );
 }
 
+/// Issue 11: with `simulation.true_pjm` the metrics say how saturated the inputs were and how
+/// far the estimate was from the plant's Jacobian; the CSV carries that Jacobian; and
+/// `reproduce --runs N` adds the spread over a neighbourhood.
+#[test]
+fn issue_11_run_reports_saturation_and_pjm_error_and_reproduce_its_spread() {
+    let dir = std::env::temp_dir().join(format!("auvlab-cli-pjm-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (_, cfg, _) = auvlab(&["config", "--preset", "comb"]);
+    let mut v: serde_json::Value = serde_json::from_str(&cfg).unwrap();
+    v["simulation"]["duration"] = serde_json::json!(40.0);
+    v["simulation"]["true_pjm"] = serde_json::json!(true);
+    let path = dir.join("comb.json");
+    std::fs::write(&path, v.to_string()).unwrap();
+    let (code, out, err) = auvlab(&["run", "--config", path.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let m: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for k in ["FMFAPC", "MFAPC", "MFAC"] {
+        let sat = m[k]["saturated_fraction"].as_array().unwrap();
+        assert!(
+            sat.len() == 3
+                && sat
+                    .iter()
+                    .all(|x| (0.0..=1.0).contains(&x.as_f64().unwrap()))
+        );
+        assert!(
+            m[k]["pjm_rel_error"].as_f64().unwrap() >= 0.0,
+            "{k}: {}",
+            m[k]
+        );
+        assert_eq!(m[k]["pjm_within_factor2"].as_array().unwrap().len(), 3);
+    }
+    let (code, csv, _) = auvlab(&["run", "--config", path.to_str().unwrap(), "--format", "csv"]);
+    assert_eq!(code, 0);
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert!(
+        header.ends_with(&["phi_true32", "phi_true33"]),
+        "{header:?}"
+    );
+    let row: Vec<&str> = csv.lines().nth(5).unwrap().split(',').collect();
+    assert_eq!(row.len(), header.len());
+    // Without the option the keys are absent rather than made up.
+    v["simulation"]["true_pjm"] = serde_json::json!(false);
+    std::fs::write(&path, v.to_string()).unwrap();
+    let (_, out, _) = auvlab(&["run", "--config", path.to_str().unwrap()]);
+    let m: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(m["FMFAPC"].get("pjm_rel_error").is_none());
+
+    let (code, out, err) = auvlab(&["reproduce", "--runs", "3", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let s = &r["statistics"]["hexagon"]["FMFAPC"]["mad_x"];
+    assert!(
+        s["mean"].is_number() && s["std"].is_number() && s["ci95"].is_number(),
+        "{s}"
+    );
+    assert!(r["comb"]["MFAC"]["mad_x"].is_number());
+    let (code, _, err) = auvlab(&["reproduce", "--runs", "0"]);
+    assert!(code != 0 && err.contains("--runs"), "{err}");
+}
+
 #[test]
 fn bad_input_gives_one_clear_message_and_a_failure_code() {
     let dir = std::env::temp_dir().join(format!("auvlab-cli-bad-{}", std::process::id()));

@@ -1,6 +1,7 @@
 //! The paper's claims, checked on our implementation with one shared plant, guidance law and
 //! parameter set (Table 2 plus the documented defaults).
 
+use auvlab::core::batch::{Interval, Neighbourhood, RunMetrics};
 use auvlab::core::config::{Config, ControllerKind};
 use auvlab::core::metrics::Metrics;
 use auvlab::core::sim::Simulation;
@@ -14,53 +15,53 @@ fn metrics(cfg: &Config) -> [Metrics; 3] {
     ControllerKind::ALL.map(|k| r.lane(k).unwrap().metrics)
 }
 
-/// Tables 3–4: MAD_x and MAD_y order FMFAPC < MFAPC < MFAC in both scenarios, with d = 1.2 s
-/// and the paper's 0.2 m/s current.
+/// Tables 3–4's ordering FMFAPC < MFAPC < MFAC of MAD_x, MAD_y and MAD_yaw, as a claim about
+/// a seeded neighbourhood of each scenario (λ and guidance gains ±10 %, current direction
+/// ±15°, speed ±25 %; `auvlab reproduce --runs N` reports the same), not about one chaotic
+/// operating point: the 95 % confidence intervals of the means must not overlap. Two
+/// exceptions in MAD_yaw are measured, not wished away, and there only the means are
+/// ordered: on the comb FMFAPC's and MFAPC's intervals overlap (29.4 ± 1.7° against
+/// 33.6 ± 2.8° over these 10 runs), on the hexagon MFAPC's and MFAC's (27.1 ± 2.3° against
+/// 36.9 ± 14.2°: MFAC's yaw limit cycle makes its spread large). FMFAPC against MFAC is
+/// separated everywhere. (STD is the spread of the output itself, eq 35, and orders nothing;
+/// see the README.)
 #[test]
-fn mad_ordering_fmfapc_mfapc_mfac_in_both_paper_scenarios() {
+fn mad_ordering_holds_over_a_neighbourhood_of_each_scenario() {
+    let nb = Neighbourhood { runs: 10, seed: 1 };
     for preset in [Preset::Comb, Preset::Hexagon] {
-        let [f, p, m] = metrics(&Config::preset(preset));
-        for (axis, vals) in [
-            ("x", [f.x.mad, p.x.mad, m.x.mad]),
-            ("y", [f.y.mad, p.y.mad, m.y.mad]),
-        ] {
-            assert!(
-                vals[0] < vals[1] && vals[1] < vals[2],
-                "{preset:?} MAD_{axis}: FMFAPC {:.3}, MFAPC {:.3}, MFAC {:.3}",
-                vals[0],
-                vals[1],
-                vals[2]
+        let base = Config::preset(preset);
+        let runs: Vec<RunMetrics> = (0..nb.runs).map(|i| nb.run(&base, i).unwrap()).collect();
+        let axes: [(&str, fn(&Metrics) -> f64); 3] = [
+            ("MAD_x", |m| m.x.mad),
+            ("MAD_y", |m| m.y.mad),
+            ("MAD_yaw", |m| m.yaw.mad),
+        ];
+        for (name, pick) in axes {
+            let [f, p, m] = [0, 1, 2].map(|k| {
+                let v: Vec<f64> = runs
+                    .iter()
+                    .map(|r| r.metrics[k].as_ref().map_or(f64::INFINITY, pick))
+                    .collect();
+                Interval::of(&v).unwrap()
+            });
+            let shown = format!(
+                "{preset:?} {name}: FMFAPC {:.3} ± {:.3}, MFAPC {:.3} ± {:.3}, MFAC {:.3} ± {:.3}",
+                f.mean, f.ci95, p.mean, p.ci95, m.mean, m.ci95
             );
-        }
-    }
-}
-
-/// The delayed loops of MFAC and MFAPC oscillate, so their single-run MADs move a lot with
-/// small parameter changes; the ordering also holds on average over a neighbourhood of
-/// Table 2 (λ ± 10 %, guidance gain ± 10 %), which is the robust form of the claim.
-#[test]
-fn mad_ordering_holds_on_average_around_table_2() {
-    for preset in [Preset::Comb, Preset::Hexagon] {
-        let mut sums = [[0.0; 2]; 3];
-        let mut n = 0.0;
-        for lambda in [0.5, 0.56, 0.62] {
-            for gain in [0.09, 0.1, 0.11] {
-                let mut cfg = Config::preset(preset);
-                cfg.controllers.lambda = lambda;
-                cfg.guidance.position_gain = gain;
-                for (s, m) in sums.iter_mut().zip(metrics(&cfg)) {
-                    s[0] += m.x.mad;
-                    s[1] += m.y.mad;
-                }
-                n += 1.0;
+            assert_eq!([f.n, p.n, m.n], [nb.runs; 3], "a run diverged: {shown}");
+            let separated = |a: &Interval, b: &Interval| a.mean + a.ci95 < b.mean - b.ci95;
+            let yaw = name == "MAD_yaw";
+            if yaw && preset == Preset::Comb {
+                assert!(f.mean < p.mean, "{shown}");
+            } else {
+                assert!(separated(&f, &p), "{shown}");
             }
-        }
-        for (axis, name) in ["x", "y"].iter().enumerate() {
-            let [f, p, m] = sums.map(|s| s[axis] / n);
-            assert!(
-                f < p && p < m,
-                "{preset:?} mean MAD_{name}: {f:.3} {p:.3} {m:.3}"
-            );
+            if yaw && preset == Preset::Hexagon {
+                assert!(p.mean < m.mean, "{shown}");
+            } else {
+                assert!(separated(&p, &m), "{shown}");
+            }
+            assert!(separated(&f, &m), "{shown}");
         }
     }
 }

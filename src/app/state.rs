@@ -116,7 +116,15 @@ impl Default for Persisted {
     fn default() -> Self {
         Self {
             scenario: Scenario::Comb,
-            config: Config::preset(Preset::Comb),
+            // The PJM tab shows the plant's true Jacobian beside the estimate from the start:
+            // an estimate far from the truth should be seen, not looked for.
+            config: Config {
+                simulation: crate::core::config::SimulationConfig {
+                    true_pjm: true,
+                    ..Default::default()
+                },
+                ..Config::preset(Preset::Comb)
+            },
             custom: None,
             speed: Speed::X30,
             show_vehicles: true,

@@ -403,6 +403,99 @@ impl MonteCarloSpec {
     }
 }
 
+/// A seeded neighbourhood of a config, for claims that survive small changes: run `i` has
+/// λ, the guidance's position and heading gains each × U(1 − r, 1 + r) (r = 10 %), the current
+/// direction ± U(15°) and its speed × U(0.75, 1.25), and its own seed (for whatever the config
+/// draws at random). Run 0 is the base config itself.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Neighbourhood {
+    /// Number of runs, base included.
+    pub runs: usize,
+    /// Base seed.
+    pub seed: u64,
+}
+
+impl Neighbourhood {
+    /// Relative half-width of the λ and guidance-gain ranges.
+    pub const GAIN_BAND: f64 = 0.1;
+    /// Half-width of the current-direction range, degrees.
+    pub const DIRECTION_BAND_DEG: f64 = 15.0;
+    /// Relative half-width of the current-speed range.
+    pub const SPEED_BAND: f64 = 0.25;
+
+    /// The config of run `i`.
+    pub fn config(&self, base: &Config, i: usize) -> Config {
+        let mut c = base.clone();
+        if i == 0 {
+            return c;
+        }
+        let mut rng = Rng::stream(self.seed, 2000 + i as u64);
+        let g = Self::GAIN_BAND;
+        c.controllers.lambda *= rng.uniform_in(1.0 - g, 1.0 + g);
+        c.guidance.position_gain *= rng.uniform_in(1.0 - g, 1.0 + g);
+        c.guidance.heading_gain *= rng.uniform_in(1.0 - g, 1.0 + g);
+        let d = Self::DIRECTION_BAND_DEG;
+        c.current.direction_deg += rng.uniform_in(-d, d);
+        let s = Self::SPEED_BAND;
+        c.current.speed *= rng.uniform_in(1.0 - s, 1.0 + s);
+        c.simulation.seed = self.seed.wrapping_mul(1_000_003).wrapping_add(i as u64);
+        c
+    }
+
+    /// Runs number `i`.
+    pub fn run(&self, base: &Config, i: usize) -> Result<RunMetrics, ConfigError> {
+        run_metrics(&self.config(base, i))
+    }
+}
+
+/// Mean, standard deviation (sample, n − 1) and the half-width of a 95 % confidence interval
+/// of the mean (Student's t) of a sample.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Interval {
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation.
+    pub std: f64,
+    /// Half-width of the 95 % confidence interval of the mean: t₀.₉₇₅,ₙ₋₁ · std / √n.
+    pub ci95: f64,
+    /// Number of values.
+    pub n: usize,
+}
+
+impl Interval {
+    /// The interval of the finite `values`; `None` with fewer than two.
+    pub fn of(values: &[f64]) -> Option<Self> {
+        let v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+        if v.len() < 2 {
+            return None;
+        }
+        let n = v.len() as f64;
+        let mean = v.iter().sum::<f64>() / n;
+        let std = (v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1.0)).sqrt();
+        Some(Self {
+            mean,
+            std,
+            ci95: student_t975(v.len() - 1) * std / n.sqrt(),
+            n: v.len(),
+        })
+    }
+}
+
+/// The 97.5 % quantile of Student's t with `dof` degrees of freedom (table to 30, then the
+/// normal 1.96 with the first correction term).
+fn student_t975(dof: usize) -> f64 {
+    const T: [f64; 30] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+        2.052, 2.048, 2.045, 2.042,
+    ];
+    match dof {
+        0 => f64::INFINITY,
+        1..=30 => T[dof - 1],
+        _ => 1.96 + 2.4 / dof as f64,
+    }
+}
+
 /// Five-number summary plus mean and standard deviation of a sample.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Spread {
@@ -456,6 +549,28 @@ impl Spread {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn intervals_match_a_hand_computed_case_and_neighbourhoods_stay_in_their_bands() {
+        // 1, 2, 3, 4: mean 2.5, s = √(5/3), t(3) = 3.182.
+        let i = Interval::of(&[1.0, 2.0, 3.0, 4.0, f64::NAN]).unwrap();
+        assert!((i.mean - 2.5).abs() < 1e-12 && (i.std - (5.0f64 / 3.0).sqrt()).abs() < 1e-12);
+        assert!((i.ci95 - 3.182 * i.std / 2.0).abs() < 1e-12 && i.n == 4);
+        assert!(Interval::of(&[1.0]).is_none());
+        let base = Config::default();
+        let nb = Neighbourhood { runs: 20, seed: 5 };
+        assert_eq!(nb.config(&base, 0), base);
+        for k in 1..20 {
+            let c = nb.config(&base, k);
+            let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+            assert!(rel(c.controllers.lambda, base.controllers.lambda) <= 0.1);
+            assert!(rel(c.guidance.heading_gain, base.guidance.heading_gain) <= 0.1);
+            assert!((c.current.direction_deg - base.current.direction_deg).abs() <= 15.0);
+            assert!(rel(c.current.speed, base.current.speed) <= 0.25);
+            assert!(c.validate().is_ok());
+            assert_eq!(c, nb.config(&base, k), "deterministic");
+        }
+    }
 
     fn short() -> Config {
         let mut c = Config::default();

@@ -306,6 +306,29 @@ impl Config {
             .max(0.0) as usize
     }
 
+    /// What a valid config does that its user may not expect, one sentence each (the
+    /// command line prints them; the dashboard shows them beside the setting).
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        let ts = self.simulation.sample_time;
+        let n = self.delay_samples();
+        let assumed = n as f64 * ts;
+        if (assumed - self.delay.seconds).abs() > 1e-9 {
+            w.push(format!(
+                "delay.seconds = {} s is not a whole number of {ts} s samples: the plant interpolates the measurement, the observer assumes {n} samples ({assumed:.3} s)",
+                self.delay.seconds
+            ));
+        }
+        let n_in = self.input_delay_samples() as f64 * ts;
+        if (n_in - self.delay.input_seconds).abs() > 1e-9 {
+            w.push(format!(
+                "delay.input_seconds = {} s is rounded to {n_in:.3} s (whole samples)",
+                self.delay.input_seconds
+            ));
+        }
+        w
+    }
+
     /// Input delay in whole samples: round(d_in / T_s).
     pub fn input_delay_samples(&self) -> usize {
         (self.delay.input_seconds / self.simulation.sample_time)
@@ -787,6 +810,15 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_delay_between_samples_is_warned_about_and_a_whole_one_is_not() {
+        let mut cfg = Config::default();
+        assert!(cfg.warnings().is_empty(), "{:?}", cfg.warnings());
+        cfg.delay.seconds = 1.25;
+        let w = cfg.warnings();
+        assert!(w.len() == 1 && w[0].contains("assumes 13 samples"), "{w:?}");
+    }
+
+    #[test]
     fn presets_validate_and_round_trip_through_json() {
         for p in [Preset::Comb, Preset::Hexagon] {
             let c = Config::preset(p);
@@ -870,7 +902,9 @@ mod tests {
             ("guidance.max_sway_change", |c| {
                 c.guidance.max_sway_change = -0.01
             }),
-            ("guidance.surge_authority", |c| c.guidance.surge_authority = 0.0),
+            ("guidance.surge_authority", |c| {
+                c.guidance.surge_authority = 0.0
+            }),
             ("controllers.normalisation.nominal_pjm", |c| {
                 c.controllers.normalisation.nominal_pjm = -1.0
             }),

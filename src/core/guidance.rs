@@ -180,12 +180,7 @@ impl GuidanceConfig {
 
     /// The actuator authority of `vehicle` (nominal mass and limits) after the command
     /// `last_tau` (N, N, N·m), for samples of `ts` seconds.
-    pub fn authority(
-        &self,
-        vehicle: &VehicleParams,
-        last_tau: &Vec3,
-        ts: f64,
-    ) -> Authority {
+    pub fn authority(&self, vehicle: &VehicleParams, last_tau: &Vec3, ts: f64) -> Authority {
         // Headroom of the last command, not a drag model: it holds whatever the current and
         // the turn cost, which a still-water model does not know.
         let f_max = vehicle.tau_max[0];
@@ -286,9 +281,27 @@ mod tests {
             heading: 0.0,
         };
         // Vehicle 2 m to the left (+y) of the path heading along x.
-        let out = g.velocity_reference(&Vec3::new(0.0, 2.0, 0.0), &Vec3::zeros(), 0.0, &Authority::UNLIMITED, 0.0, 1, &r, &r);
+        let out = g.velocity_reference(
+            &Vec3::new(0.0, 2.0, 0.0),
+            &Vec3::zeros(),
+            0.0,
+            &Authority::UNLIMITED,
+            0.0,
+            1,
+            &r,
+            &r,
+        );
         assert!(out.psi_d < 0.0 && out.nu_d.y < 0.0 && out.nu_d.z < 0.0);
-        let far = g.velocity_reference(&Vec3::new(0.0, 500.0, 0.0), &Vec3::zeros(), 0.0, &Authority::UNLIMITED, 0.0, 1, &r, &r);
+        let far = g.velocity_reference(
+            &Vec3::new(0.0, 500.0, 0.0),
+            &Vec3::zeros(),
+            0.0,
+            &Authority::UNLIMITED,
+            0.0,
+            1,
+            &r,
+            &r,
+        );
         assert!(far.nu_d.x <= g.max_speed && far.nu_d.x > 0.0);
         assert!((far.nu_d.y.abs() - g.max_sway_change).abs() < 1e-12);
         assert!(far.nu_d.z.abs() <= math::to_rad(g.max_yaw_rate_deg_s) + 1e-12);
@@ -309,14 +322,32 @@ mod tests {
             g.update_drift(&mut drift, &Vec3::new(0.5, 0.2, 0.0), 0.1);
         }
         assert!((drift - (0.2f64).atan2(0.5)).abs() < 1e-9);
-        let out = g.velocity_reference(&Vec3::zeros(), &Vec3::zeros(), drift, &Authority::UNLIMITED, 0.0, 1, &r, &r);
+        let out = g.velocity_reference(
+            &Vec3::zeros(),
+            &Vec3::zeros(),
+            drift,
+            &Authority::UNLIMITED,
+            0.0,
+            1,
+            &r,
+            &r,
+        );
         assert!(
             (out.psi_d + (0.2f64).atan2(0.5)).abs() < 1e-9,
             "{}",
             out.psi_d
         );
         // Pointing backwards: no negative surge reference.
-        let back = g.velocity_reference(&Vec3::new(0.0, 0.0, 3.0), &Vec3::zeros(), 0.0, &Authority::UNLIMITED, 0.0, 1, &r, &r);
+        let back = g.velocity_reference(
+            &Vec3::new(0.0, 0.0, 3.0),
+            &Vec3::zeros(),
+            0.0,
+            &Authority::UNLIMITED,
+            0.0,
+            1,
+            &r,
+            &r,
+        );
         assert!(back.nu_d.x >= 0.0);
     }
 }

@@ -12,12 +12,27 @@
 //! continuous (unwrapped) heading, its error is wrapped to ±180°. Also reported: RMSE and
 //! maximum absolute error per axis, the cross-track error (distance to the path polyline,
 //! mean and max), and the control effort Σ_k ‖Δτ̄(k)‖₂ of the normalised input τ̄ = τ ⊘ τ_max.
+//!
+//! What a reviewer of the *inputs* and the *estimator* asks, beside the tracking:
+//! * `saturated_fraction` [u, v, r]: the share of samples with the command at its limit;
+//! * `input_reversals_per_min` [u, v, r]: how often a command swings from below −5 % to above
+//!   +5 % of its limit or back (a thrust limit cycle shows as tens per minute, a braking
+//!   manoeuvre as one or two per corner);
+//! * with `simulation.true_pjm`, after the first [`PJM_SETTLE_S`] s: `pjm_rel_error`, the
+//!   median of ‖Φ̂ − Φ‖_F / ‖Φ‖_F against the plant's one-sample Jacobian Φ, and
+//!   `pjm_within_factor2` [u, v, r], the share of samples whose φ̂_ii lies within a factor 2
+//!   of φ_ii.
 
 use serde::{Deserialize, Serialize};
 
 use super::math;
 use super::trajectory::TrajectorySampler;
-use super::{Vec2, Vec3};
+use super::{Mat3, Vec2, Vec3};
+
+/// Seconds at the start of a run that the PJM metrics leave out (the estimator's start-up).
+pub const PJM_SETTLE_S: f64 = 30.0;
+/// Hysteresis of [`Metrics::input_reversals_per_min`], as a share of each actuator limit.
+pub const REVERSAL_BAND: f64 = 0.05;
 
 /// Metrics of one signal (x, y or yaw).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -47,6 +62,20 @@ pub struct Metrics {
     pub cross_track_max: f64,
     /// Σ‖Δτ̄‖₂ of the normalised input (dimensionless).
     pub control_effort: f64,
+    /// Share of samples (0–1) with [F_u, F_v, M_r] at their limits.
+    #[serde(default)]
+    pub saturated_fraction: [f64; 3],
+    /// Sign swings of [F_u, F_v, M_r] across ±5 % of their limits, per minute of run.
+    #[serde(default)]
+    pub input_reversals_per_min: [f64; 3],
+    /// Median over the samples after [`PJM_SETTLE_S`] of ‖Φ̂ − Φ‖_F / ‖Φ‖_F against the
+    /// plant's true one-sample Jacobian; `null` unless `simulation.true_pjm` is on.
+    #[serde(default)]
+    pub pjm_rel_error: Option<f64>,
+    /// Share (0–1) of the samples after [`PJM_SETTLE_S`] with φ̂_ii within a factor 2 of the
+    /// true φ_ii, for i = u, v, r; `null` unless `simulation.true_pjm` is on.
+    #[serde(default)]
+    pub pjm_within_factor2: Option<[f64; 3]>,
     /// Number of samples N.
     pub samples: usize,
 }
@@ -100,9 +129,49 @@ pub struct MetricsAccumulator {
     cross_max: f64,
     effort: f64,
     last_tau: Option<Vec3>,
+    saturated: [usize; 3],
+    /// Side of the reversal band each input was last on (−1, 0 = not yet left it, +1).
+    side: [i8; 3],
+    reversals: [usize; 3],
+    sample_time: f64,
+    pjm_errors: Vec<f64>,
+    pjm_within: [usize; 3],
+    pjm_on: bool,
 }
 
 impl MetricsAccumulator {
+    /// An accumulator for samples `sample_time` seconds apart; with `true_pjm`, room for the
+    /// PJM errors of `samples` samples is reserved now (no allocation while running).
+    pub fn new(sample_time: f64, true_pjm: bool, samples: usize) -> Self {
+        Self {
+            sample_time,
+            pjm_on: true_pjm,
+            pjm_errors: Vec::with_capacity(if true_pjm { samples } else { 0 }),
+            ..Self::default()
+        }
+    }
+
+    /// Adds the estimator's Φ̂ and the plant's true Φ (normalised units) at time `t` (s).
+    pub fn push_pjm(&mut self, t: f64, phi_hat: &Mat3, phi_true: &Mat3) {
+        self.pjm_on = true;
+        if t < PJM_SETTLE_S {
+            return;
+        }
+        let norm = phi_true.norm();
+        let err = if norm > 0.0 {
+            (phi_hat - phi_true).norm() / norm
+        } else {
+            f64::INFINITY
+        };
+        self.pjm_errors.push(err);
+        for i in 0..3 {
+            let q = phi_hat[(i, i)] / phi_true[(i, i)];
+            if (0.5..=2.0).contains(&q) {
+                self.pjm_within[i] += 1;
+            }
+        }
+    }
+
     /// Adds one sample: true pose `eta` (m, m, rad), reference position `p_d` (m) and
     /// heading `psi_d` (rad), normalised input `tau_n`, and the path for the cross-track error.
     pub fn push(
@@ -126,11 +195,52 @@ impl MetricsAccumulator {
             self.effort += (tau_n - prev).norm();
         }
         self.last_tau = Some(*tau_n);
+        for i in 0..3 {
+            let v = tau_n[i];
+            if v.abs() >= 1.0 - 1e-9 {
+                self.saturated[i] += 1;
+            }
+            let side = if v > REVERSAL_BAND {
+                1
+            } else if v < -REVERSAL_BAND {
+                -1
+            } else {
+                0
+            };
+            if side != 0 {
+                if self.side[i] == -side {
+                    self.reversals[i] += 1;
+                }
+                self.side[i] = side;
+            }
+        }
     }
 
     /// The metrics so far.
     pub fn finish(&self) -> Metrics {
         let n = self.x.n;
+        let share = |c: usize, of: usize| if of > 0 { c as f64 / of as f64 } else { 0.0 };
+        let minutes = n as f64 * self.sample_time / 60.0;
+        let per_min = |c: usize| {
+            if minutes > 0.0 {
+                c as f64 / minutes
+            } else {
+                0.0
+            }
+        };
+        let (pjm_rel_error, pjm_within_factor2) = if self.pjm_on && !self.pjm_errors.is_empty() {
+            let mut e = self.pjm_errors.clone();
+            e.sort_by(f64::total_cmp);
+            let k = e.len();
+            let median = if k % 2 == 1 {
+                e[k / 2]
+            } else {
+                0.5 * (e[k / 2 - 1] + e[k / 2])
+            };
+            (Some(median), Some(self.pjm_within.map(|c| share(c, k))))
+        } else {
+            (None, None)
+        };
         Metrics {
             x: self.x.finish(),
             y: self.y.finish(),
@@ -142,6 +252,10 @@ impl MetricsAccumulator {
             },
             cross_track_max: self.cross_max,
             control_effort: self.effort,
+            saturated_fraction: self.saturated.map(|c| share(c, n)),
+            input_reversals_per_min: self.reversals.map(per_min),
+            pjm_rel_error,
+            pjm_within_factor2,
             samples: n,
         }
     }
@@ -187,7 +301,37 @@ mod tests {
         assert!((m.cross_track_mean - 1.0).abs() < 1e-12);
         // ‖Δτ‖: 1, 1, √2.
         assert!((m.control_effort - (2.0 + 2f64.sqrt())).abs() < 1e-12);
+        // F_u at its limit in 2 of 4 samples, F_v in 1; no PJM without the truth.
+        assert_eq!(m.saturated_fraction, [0.5, 0.25, 0.0]);
+        assert_eq!(m.pjm_rel_error, None);
         assert_eq!(m.samples, 4);
+    }
+
+    #[test]
+    fn reversals_count_swings_across_the_band_and_pjm_errors_their_median() {
+        let path = Trajectory::comb().sampler();
+        let mut acc = MetricsAccumulator::new(0.5, true, 8);
+        // F_u: +, inside the band, −, +, + → 2 reversals over 6 samples = 3 s.
+        for v in [0.5, 0.01, -0.5, 0.3, 0.3, 0.02] {
+            acc.push(
+                &Vec3::zeros(),
+                &Vec2::zeros(),
+                0.0,
+                &Vec3::new(v, 0.0, 0.0),
+                &path,
+            );
+        }
+        let truth = Mat3::identity() * 0.1;
+        acc.push_pjm(1.0, &(truth * 9.0), &truth); // before the settling time: ignored
+        acc.push_pjm(40.0, &(truth * 1.5), &truth); // rel. error 0.5, within 2×
+        acc.push_pjm(41.0, &(truth * 3.0), &truth); // 2.0, outside
+        acc.push_pjm(42.0, &truth, &truth); // 0
+        let m = acc.finish();
+        assert!((m.input_reversals_per_min[0] - 2.0 / 0.05).abs() < 1e-9);
+        assert_eq!(m.input_reversals_per_min[1], 0.0);
+        assert!((m.pjm_rel_error.unwrap() - 0.5).abs() < 1e-12);
+        let w = m.pjm_within_factor2.unwrap();
+        assert!((w[0] - 2.0 / 3.0).abs() < 1e-12 && w == [w[0]; 3]);
     }
 
     #[test]

@@ -327,7 +327,7 @@ impl Simulation {
                 } else {
                     Series::default()
                 },
-                metrics: MetricsAccumulator::default(),
+                metrics: MetricsAccumulator::new(ts, cfg.simulation.true_pjm, steps + 1),
                 diverged: None,
             });
         }
@@ -454,27 +454,26 @@ impl Simulation {
                 // The preview's feed-forward velocity is piecewise constant (one value per leg),
                 // so consecutive horizon steps mostly ask for the same: reuse that and only
                 // widen the surge limit, which grows with the steps ahead.
-                lane.refs[i - 1] =
-                    if ahead.velocity == prev.velocity && ahead.heading == prev.heading {
-                        let mut r = lane.refs[i - 2];
-                        r.x = authority.limit_surge(wanted, lane.surge_ref, i)
-                            * self.inv_nu_scale.x;
-                        r
-                    } else {
-                        let out = guidance
-                            .velocity_reference(
-                            &pose,
-                            &vel,
-                            lane.drift,
-                            &authority,
-                            lane.surge_ref,
-                            i,
-                            &now,
-                            ahead,
-                        );
-                        wanted = out.surge_wanted;
-                        out.nu_d.component_mul(&self.inv_nu_scale)
-                    };
+                lane.refs[i - 1] = if ahead.velocity == prev.velocity
+                    && ahead.heading == prev.heading
+                {
+                    let mut r = lane.refs[i - 2];
+                    r.x = authority.limit_surge(wanted, lane.surge_ref, i) * self.inv_nu_scale.x;
+                    r
+                } else {
+                    let out = guidance.velocity_reference(
+                        &pose,
+                        &vel,
+                        lane.drift,
+                        &authority,
+                        lane.surge_ref,
+                        i,
+                        &now,
+                        ahead,
+                    );
+                    wanted = out.surge_wanted;
+                    out.nu_d.component_mul(&self.inv_nu_scale)
+                };
             }
             lane.surge_ref = first.nu_d.x;
             let x = vel.component_mul(&self.inv_nu_scale);
@@ -537,7 +536,7 @@ impl Simulation {
                 );
             }
 
-            if self.record && self.cfg.simulation.true_pjm {
+            if self.cfg.simulation.true_pjm {
                 let j = true_pjm(
                     &lane.plant,
                     &lane.state,
@@ -547,7 +546,10 @@ impl Simulation {
                     &self.tau_scale,
                     &self.inv_nu_scale,
                 );
-                lane.series.phi_true.push(mat_to_array(&j));
+                lane.metrics.push_pjm(t, &phi, &j);
+                if self.record {
+                    lane.series.phi_true.push(mat_to_array(&j));
+                }
             }
             if !last_step {
                 lane.state = lane.plant.step(&lane.state, &tau_applied, &current, ts);

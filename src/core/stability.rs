@@ -109,23 +109,238 @@ pub fn theorem1(cfg: &Config, lane: Option<&LaneResult>) -> Vec<Check> {
                 "The reset rules enforce these bounds on the estimate; Assumption 3 is about the true PJM, which the data model only defines implicitly.",
             ));
             if !s.phi_true.is_empty() {
-                let mut worst: f64 = 0.0;
-                for (est, tru) in s.phi.iter().zip(&s.phi_true) {
-                    for e in 0..9 {
-                        worst = worst.max((est[e] - tru[e]).abs());
-                    }
-                }
-                let sign_kept = s.phi_true.iter().all(|t| (0..3).all(|i| t[4 * i] > 0.0));
-                out.push(check(
-                    &format!("{}: true Jacobian keeps the diagonal sign", l.controller),
-                    sign_kept,
-                    format!("largest |φ̂ − φ_true| over the run: {worst:.4}"),
-                    "The true one-sample Jacobian of the plant, by finite differences.",
-                ));
+                out.push(assumption3_on_truth(cfg, l));
             }
         }
     }
     out
+}
+
+/// Assumption 3 checked on the plant's true one-sample Jacobian of a run (recorded with
+/// `simulation.true_pjm`): every sample must have β₁ ≤ |φ_ii| ≤ αβ₁, |φ_ij| ≤ β₂ and the
+/// signs of the first sample. Also says how closely the run's estimate followed the truth.
+fn assumption3_on_truth(cfg: &Config, l: &LaneResult) -> Check {
+    let r = &cfg.controllers.reset;
+    let s = &l.series;
+    let mut diag_range = [(f64::INFINITY, 0.0f64); 3];
+    let mut off_max: f64 = 0.0;
+    let mut inside = 0usize;
+    let first = s.phi_true[0];
+    let mut signs_kept = true;
+    for t in &s.phi_true {
+        let mut ok = true;
+        for i in 0..3 {
+            for j in 0..3 {
+                let v = t[3 * i + j];
+                if i == j {
+                    let a = v.abs();
+                    diag_range[i].0 = diag_range[i].0.min(a);
+                    diag_range[i].1 = diag_range[i].1.max(a);
+                    ok &= a >= r.beta1 && a <= r.alpha * r.beta1;
+                } else {
+                    off_max = off_max.max(v.abs());
+                    ok &= v.abs() <= r.beta2;
+                }
+                // Off-diagonal couplings pass through zero in turns; only the diagonal's
+                // sign is structural.
+                if i == j && v * first[3 * i + j] <= 0.0 {
+                    signs_kept = false;
+                }
+            }
+        }
+        inside += ok as usize;
+    }
+    let n = s.phi_true.len();
+    let share = 100.0 * inside as f64 / n as f64;
+    let axes = ["u", "v", "r"];
+    let ranges: Vec<String> = (0..3)
+        .map(|i| {
+            format!(
+                "|φ_{}{}| in [{:.4}, {:.4}]",
+                axes[i], axes[i], diag_range[i].0, diag_range[i].1
+            )
+        })
+        .collect();
+    let follow = match (l.metrics.pjm_rel_error, l.metrics.pjm_within_factor2) {
+        (Some(e), Some(w)) => format!(
+            "; after 30 s the estimate is off by a median {:.0} % (‖Φ̂ − Φ‖_F / ‖Φ‖_F), its diagonal within 2× of the truth in {:.0} / {:.0} / {:.0} % of the samples",
+            100.0 * e,
+            100.0 * w[0],
+            100.0 * w[1],
+            100.0 * w[2]
+        ),
+        _ => String::new(),
+    };
+    let verdict = if inside == n && signs_kept {
+        "the plant is inside Assumption 3's bounds".to_string()
+    } else {
+        format!(
+            "the plant is OUTSIDE Assumption 3's bounds in {:.1} % of the samples{}",
+            100.0 - share,
+            if signs_kept {
+                ""
+            } else {
+                " and a diagonal sign changes"
+            }
+        )
+    };
+    check(
+        &format!(
+            "{}: true Jacobian within Assumption 3 (β₁ ≤ |φ_ii| ≤ αβ₁, |φ_ij| ≤ β₂, signs)",
+            l.controller
+        ),
+        inside == n && signs_kept,
+        format!(
+            "{verdict}: {}, max |φ_ij| = {off_max:.4} (bounds [{}, {}], β₂ = {}){follow}",
+            ranges.join(", "),
+            r.beta1,
+            r.alpha * r.beta1,
+            r.beta2
+        ),
+        "The true one-sample Jacobian ∂x̄(k+1)/∂ū(k) of the plant by finite differences, in the controllers' units; the theorem needs the bounds for the data model's PJM, which this approximates.",
+    )
+}
+
+/// The dominant closed-loop pole of one law on one nominal axis.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AxisPole {
+    /// |z| of the slowest pole (< 1: stable).
+    pub modulus: f64,
+    /// Its angle in rad per sample (0: real, no ringing).
+    pub angle: f64,
+    /// Its damping ratio ζ = −ln|z| / |ln z| (1 for a real pole, small = rings).
+    pub damping: f64,
+}
+
+fn dominant(ev: &[nalgebra::Complex<f64>]) -> AxisPole {
+    let z = ev
+        .iter()
+        .copied()
+        .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+        .unwrap_or_default();
+    let modulus = z.norm();
+    let angle = z.im.atan2(z.re).abs();
+    let ln_r = modulus.max(1e-300).ln();
+    let damping = if angle == 0.0 {
+        1.0
+    } else {
+        -ln_r / (ln_r * ln_r + angle * angle).sqrt()
+    };
+    AxisPole {
+        modulus,
+        angle,
+        damping,
+    }
+}
+
+/// Where the gains come from: the closed loop of eq 34 (MFAC) and of eq 23 (MFAPC, FMFAPC
+/// without delay) on each nominal decoupled axis x̄(k+1) = a x̄(k) + b ū(k) of the vehicle,
+/// with the estimate at Φ̂(1), in the controllers' units. a = e^{−T_s d/M} with the nominal
+/// damping d linearised at 0.5 m/s surge (sway and yaw at rest), b its zero-order-hold gain.
+/// Returns [surge, sway, yaw] poles for (MFAC, eq 23).
+pub fn nominal_axis_poles(cfg: &Config) -> [(AxisPole, AxisPole); 3] {
+    let p = &cfg.controllers;
+    let v = &cfg.plant.vehicle;
+    let ts = cfg.simulation.sample_time;
+    let m = v.mass_diag();
+    let d = [-v.x_u - 2.0 * v.x_uu * 0.5, -v.y_v, -v.n_r];
+    let tau_s = cfg.tau_scale();
+    let nu_s = cfg.nu_scale();
+    let phi1 = p.phi_init_matrix();
+    let frob2 = phi1.norm_squared();
+    let n = p.horizon_n.max(1);
+    let nu = p.horizon_nu.clamp(1, n);
+    let blocks: f64 = (1..=n).map(|i| i.min(nu) as f64).sum();
+    let shift_sum = match p.disturbance_prediction {
+        super::control::DisturbancePrediction::Accumulated => (n * (n + 1) / 2) as f64,
+        super::control::DisturbancePrediction::Held => n as f64,
+        super::control::DisturbancePrediction::Off => 0.0,
+    };
+    core::array::from_fn(|i| {
+        let a = (-ts * d[i] / m[i]).exp();
+        let b = (1.0 - a) / d[i] * tau_s[i] / nu_s[i];
+        let phi = phi1[(i, i)];
+        // MFAC: u(k) = u(k−1) − g x(k); state [x, u(k−1)].
+        let g = p.rho * phi / (p.lambda + frob2);
+        let mfac = SMatrix::<f64, 2, 2>::new(a - b * g, b, -g, 1.0);
+        // Eq 23's first block: Δu = G (−N x − S f_d), f_d = Δx − φ̂ Δu(k−1);
+        // state [x(k), x(k−1), u(k−1), Δu(k−1)].
+        let gp = p.rho * phi / (p.lambda + blocks * frob2);
+        let du = [
+            -gp * (n as f64 + shift_sum),
+            gp * shift_sum,
+            0.0,
+            gp * shift_sum * phi,
+        ];
+        let u = [du[0], du[1], 1.0 + du[2], du[3]];
+        let mfapc = SMatrix::<f64, 4, 4>::from_row_slice(&[
+            a + b * u[0],
+            b * u[1],
+            b * u[2],
+            b * u[3],
+            1.0,
+            0.0,
+            0.0,
+            0.0,
+            u[0],
+            u[1],
+            u[2],
+            u[3],
+            du[0],
+            du[1],
+            du[2],
+            du[3],
+        ]);
+        (
+            dominant(mfac.complex_eigenvalues().as_slice()),
+            dominant(mfapc.complex_eigenvalues().as_slice()),
+        )
+    })
+}
+
+/// [`nominal_axis_poles`] as checks: a law passes when every axis is stable with ζ ≥ 0.4.
+pub fn loop_damping(cfg: &Config) -> Vec<Check> {
+    let poles = nominal_axis_poles(cfg);
+    let describe = |pick: fn(&(AxisPole, AxisPole)) -> AxisPole| {
+        let parts: Vec<String> = ["surge", "sway", "yaw"]
+            .iter()
+            .zip(&poles)
+            .map(|(axis, pp)| {
+                let z = pick(pp);
+                if z.angle == 0.0 {
+                    format!("{axis} |z| = {:.3} (real)", z.modulus)
+                } else {
+                    format!(
+                        "{axis} |z| = {:.3}, ζ = {:.2}, period {:.1} s",
+                        z.modulus,
+                        z.damping,
+                        std::f64::consts::TAU / z.angle * cfg.simulation.sample_time
+                    )
+                }
+            })
+            .collect();
+        let ok = poles
+            .iter()
+            .all(|pp| pick(pp).modulus < 1.0 && pick(pp).damping >= 0.4);
+        (ok, parts.join("; "))
+    };
+    let (ok_mfac, d_mfac) = describe(|p| p.0);
+    let (ok_pc, d_pc) = describe(|p| p.1);
+    let caveat = "One decoupled axis of the nominal vehicle at Φ̂ = Φ̂(1), no delay, no saturation: where the loop gains of λ, ρ, N, N_u and the normalisation put the poles. The real loop is coupled, nonlinear and adapts Φ̂.";
+    vec![
+        check(
+            "Nominal loop of eq 34 (MFAC) rings little (ζ ≥ 0.4 on every axis)",
+            ok_mfac,
+            d_mfac,
+            caveat,
+        ),
+        check(
+            "Nominal loop of eq 23 (MFAPC, FMFAPC) rings little (ζ ≥ 0.4 on every axis)",
+            ok_pc,
+            d_pc,
+            caveat,
+        ),
+    ]
 }
 
 type M6 = SMatrix<f64, 6, 6>;
@@ -348,6 +563,57 @@ mod tests {
         assert!(t1
             .iter()
             .any(|c| c.name.contains("over the run") && c.detail.contains("resets")));
-        assert!(t1.iter().any(|c| c.name.contains("true Jacobian")));
+        let truth = t1
+            .iter()
+            .find(|c| c.name.contains("true Jacobian"))
+            .unwrap();
+        assert!(truth.passed, "{truth:?}");
+    }
+
+    #[test]
+    fn nominal_loops_of_the_defaults_have_the_documented_poles() {
+        let cfg = Config::default();
+        let poles = nominal_axis_poles(&cfg);
+        for (mfac, mfapc) in poles {
+            // Eq 23 with F_N accumulated at c = 0.1: real, stable poles on every axis.
+            assert!(mfapc.modulus < 0.95 && mfapc.damping > 0.9, "{mfapc:?}");
+            // Eq 34: |z|² = a (the damping is the plant's own).
+            assert!(mfac.modulus < 1.0, "{mfac:?}");
+        }
+        // Surge: MFAC's pole is the lightly damped √a the module docs of `control` describe.
+        assert!(poles[0].0.damping < 0.1, "{:?}", poles[0].0);
+        let checks = loop_damping(&cfg);
+        assert!(!checks[0].passed && checks[1].passed, "{checks:#?}");
+        // At c = 1 (Φ = I) the predictive loop rings on the surge axis.
+        let mut c1 = cfg.clone();
+        c1.controllers.normalisation.nominal_pjm = 1.0;
+        c1.controllers.phi_init = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let p1 = nominal_axis_poles(&c1);
+        assert!(
+            p1[0].1.damping < 0.3 && p1[0].1.angle > 0.0,
+            "{:?}",
+            p1[0].1
+        );
+    }
+
+    /// Regression (issue 11): under the old scaling (ν_s = the full-effort speeds) the surge
+    /// Jacobian was 0.0045, below β₁, and the check only looked at signs.
+    #[test]
+    fn issue_11_a_plant_outside_assumption_3_is_reported_plainly() {
+        let mut cfg = Config::default();
+        cfg.simulation.duration = Some(10.0);
+        cfg.simulation.true_pjm = true;
+        cfg.controllers.normalisation.nu_scale =
+            Some(cfg.plant.vehicle.full_effort_speeds().into());
+        let r = Simulation::new(&cfg).unwrap().run();
+        let t1 = theorem1(&cfg, r.lanes.first());
+        let truth = t1
+            .iter()
+            .find(|c| c.name.contains("true Jacobian"))
+            .unwrap();
+        assert!(
+            !truth.passed && truth.detail.contains("OUTSIDE"),
+            "{truth:?}"
+        );
     }
 }

@@ -9,7 +9,7 @@ use crate::app::style;
 use crate::core::config::{Config, ControllerKind};
 use crate::core::control::mfapc::MfapcTrace;
 use crate::core::sim::Simulation;
-use crate::core::stability::{theorem1, theorem2, Check};
+use crate::core::stability::{loop_damping, theorem1, theorem2, Check};
 use crate::core::{Mat3, Vec3};
 
 /// Titled groups of checks.
@@ -132,6 +132,11 @@ impl AnalysisPanel {
                 "Theorem 1 – parameters (Assumption 3, eq A14)".to_string(),
                 theorem1(cfg, None),
             )];
+            sections.push((
+                "Where the gains come from – nominal loops (normalisation, λ, ρ, N, N_u)"
+                    .to_string(),
+                loop_damping(cfg),
+            ));
             for l in &view.result.lanes {
                 let own: Vec<Check> = theorem1(cfg, Some(l)).into_iter().skip(3).collect();
                 sections.push((format!("Theorem 1 – what {} estimated", l.controller), own));

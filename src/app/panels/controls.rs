@@ -6,8 +6,12 @@ use egui::Ui;
 use crate::app::style;
 use crate::app::widgets::{int_param, Param};
 use crate::core::config::{Config, ControllerKind};
-use crate::core::control::{ControlLaw, DisturbancePrediction, MAX_AR_ORDER, MAX_N, MAX_NU};
+use crate::core::control::pjm::EstimatorDisturbance;
+use crate::core::control::{
+    ControlLaw, DisturbancePrediction, ResetParams, MAX_AR_ORDER, MAX_N, MAX_NU,
+};
 use crate::core::current::CurrentVariation;
+use crate::core::guidance::SwayReference;
 
 /// Which controllers are enabled, as checkboxes in their colours. Returns true on change.
 pub fn controllers_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
@@ -131,6 +135,22 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                     .response
                     .labelled_by(label.id);
             });
+            ui.horizontal(|ui| {
+                let label = ui
+                    .label("f̂_d in eq 17")
+                    .on_hover_text("Which disturbance the PJM estimator subtracts. Trend: Δx̂(k−1), the disturbance of sample k−1, unbiased for a vehicle whose speed integrates the force. Eq 12: the printed f̂_d(k−1), one sample old; it drives Φ̂ towards Φ/(1 − ρ), ρ the autocorrelation of Δu.");
+                egui::ComboBox::from_id_salt("estimator_disturbance")
+                    .selected_text(match p.estimator_disturbance {
+                        EstimatorDisturbance::Trend => "trend Δx̂(k−1)",
+                        EstimatorDisturbance::Eq12 => "eq 12 as printed",
+                    })
+                    .show_ui(ui, |ui| {
+                        changed |= ui.selectable_value(&mut p.estimator_disturbance, EstimatorDisturbance::Trend, "trend Δx̂(k−1)").changed();
+                        changed |= ui.selectable_value(&mut p.estimator_disturbance, EstimatorDisturbance::Eq12, "eq 12 as printed").changed();
+                    })
+                    .response
+                    .labelled_by(label.id);
+            });
         });
 
     egui::CollapsingHeader::new("PJM reset (§3.2)").show(ui, |ui| {
@@ -171,7 +191,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             }
             c
         });
-        normalisation_ui(ui, cfg);
+        changed |= normalisation_ui(ui, cfg);
     });
 
     egui::CollapsingHeader::new("Delay (§2.3)")
@@ -203,12 +223,11 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                 c
             });
             let n = (d.seconds / ts).round();
-            let note = if (n * ts - d.seconds).abs() > 1e-9 {
-                format!("d is interpolated between samples; the observer assumes {n:.0} samples ({:.2} s).", n * ts)
+            if (n * ts - d.seconds).abs() > 1e-9 {
+                ui.label(style::warn_text(ui, format!("⚠ d is not a whole number of samples: the plant's measurement is interpolated, but the observer assumes {n:.0} samples ({:.2} s) and compensates {:+.2} s too much.", n * ts, n * ts - d.seconds)).small());
             } else {
-                format!("= {n:.0} samples of {ts} s; the observer compensates them.")
-            };
-            ui.small(note);
+                ui.small(format!("= {n:.0} samples of {ts} s; the observer compensates them."));
+            }
         });
 
     egui::CollapsingHeader::new("Ocean current").default_open(true).show(ui, |ui| {
@@ -269,7 +288,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                 .log()
                 .hard(0.1..=5.0)
                 .ui(ui, &mut cfg.plant.damping_scale);
-            c |= Param::new("observer mismatch", "The observer's nominal model uses coefficients × (1 + mismatch): it never knows the truth.", -0.5..=1.0)
+            c |= Param::new("observer mismatch", "The observer's model has mass, I_z, added mass and damping × (1 + mismatch), thrust as commanded: an input gain 1/(1 + mismatch) off on every axis. It never knows the truth.", -0.5..=1.0)
                 .hard(-0.89..=5.0)
                 .ui(ui, &mut cfg.observer.model_mismatch);
             c |= Param::new("observer pole", "Pole of the observer's estimation-error dynamics per sample (0 = deadbeat, near 1 = slow).", 0.0..=0.99)
@@ -311,8 +330,27 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                 .decimals(1)
                 .ui(ui, &mut g.max_yaw_rate_deg_s);
             c |= Param::new(
+                "κ surge",
+                "Share of the last command's thrust headroom the surge reference may ask for to speed up or brake (a rate limit that the thruster can follow).",
+                0.05..=1.0,
+            )
+            .hard(1e-6..=1.0)
+            .ui(ui, &mut g.surge_authority);
+            ui.label("sway");
+            ui.horizontal(|ui| {
+                c |= ui
+                    .radio_value(&mut g.sway_reference, SwayReference::Drift, "drift (crab by heading)")
+                    .on_hover_text("The sway the vehicle settles at with its sway thrust off: the path is held by heading. The 20 N sway thrust holds only 0.08 m/s through the water, less than the current.")
+                    .changed();
+                c |= ui
+                    .radio_value(&mut g.sway_reference, SwayReference::Track, "track (push towards the path)")
+                    .on_hover_text("Up to Δv_max more sway towards the path than the vehicle has: against a cross-current the sway thrusters sit at their limit.")
+                    .changed();
+            });
+            ui.end_row();
+            c |= Param::new(
                 "Δv_max",
-                "Largest sway-speed change the reference asks for.",
+                "With sway 'track': largest sway-speed change the reference asks for.",
                 0.005..=0.5,
             )
             .log()
@@ -391,11 +429,55 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
     changed
 }
 
-fn normalisation_ui(ui: &mut Ui, cfg: &mut Config) {
+/// The output scale's rule, its c and a button that re-derives Φ̂(1) and the reset bounds from
+/// it. Returns whether anything changed.
+fn normalisation_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
+    let mut changed = false;
+    let n = &mut cfg.controllers.normalisation;
+    if n.nu_scale.is_none() {
+        changed |= grid(ui, "normalisation", |ui| {
+            Param::new(
+                "c",
+                "Nominal one-sample Jacobian in controller units: ν_s,i = T_s τ_max,i / (c M_ii), the speed change full thrust gives in T_s / c. Default 0.1 = 1/N (README: Defaults and where they come from).",
+                0.01..=2.0,
+            )
+            .log()
+            .hard(1e-6..=10.0)
+            .decimals(3)
+            .ui(ui, &mut n.nominal_pjm)
+        });
+    }
+    let c = cfg.controllers.normalisation.nominal_pjm;
+    let p = &mut cfg.controllers;
+    let derived = ResetParams {
+        beta1: 0.1 * c,
+        beta2: 0.5 * c,
+        alpha: 30.0,
+    };
+    let phi_matches = (0..3).all(|i| p.phi_init[i][i] == c)
+        && (0..3).all(|i| (0..3).all(|j| i == j || p.phi_init[i][j] == 0.0));
+    if p.normalisation.nu_scale.is_none() && (!phi_matches || p.reset != derived) {
+        if ui
+            .button(format!("Φ̂(1) = {c}·I, β₁ = c/10, αβ₁ = 3c, β₂ = c/2"))
+            .on_hover_text("The default rule: start from the nominal Jacobian and bound the estimate around it.")
+            .clicked()
+        {
+            p.phi_init = [[c, 0.0, 0.0], [0.0, c, 0.0], [0.0, 0.0, c]];
+            p.reset = derived;
+            changed = true;
+        }
+    }
     let nu = cfg.nu_scale();
     let tau = cfg.tau_scale();
     ui.small(format!(
-        "Normalisation (controller units): τ ⊘ [{:.3} N, {:.3} N, {:.3} N·m], ν ⊘ [{:.3} m/s, {:.4} m/s, {:.4} rad/s] – the actuator limits and the speeds they hold.",
-        tau.x, tau.y, tau.z, nu.x, nu.y, nu.z
+        "Normalisation (controller units): τ ⊘ [{:.3} N, {:.3} N, {:.3} N·m] (the actuator limits), ν ⊘ [{:.4} m/s, {:.4} m/s, {:.4} rad/s] (the speed change full thrust gives the nominal vehicle in {:.2} s).",
+        tau.x,
+        tau.y,
+        tau.z,
+        nu.x,
+        nu.y,
+        nu.z,
+        cfg.simulation.sample_time / cfg.controllers.normalisation.nominal_pjm
     ));
+    changed
 }

@@ -247,7 +247,19 @@ pub fn pjm_ui(
             .on_hover_text("Finite differences of the true plant over one sample, in the same normalised units: what the estimator (eq 17) tries to learn. MFAC and MFAPC see the state 1.2 s late, so for them the data hide this relation.")
             .changed();
     });
-    ui.small("Normalised units (see the reset panel). Jumps back to Φ̂(1) are resets (§3.2).");
+    ui.small("Normalised units (see the reset panel): the nominal one-sample Jacobian is Φ̂(1). Jumps back to Φ̂(1) are resets (§3.2).");
+    for l in lanes(view) {
+        if let (Some(e), Some(w)) = (l.metrics.pjm_rel_error, l.metrics.pjm_within_factor2) {
+            ui.small(format!(
+                "{}: after 30 s Φ̂ is off the true Jacobian by a median {:.0} % (‖Φ̂ − Φ‖_F / ‖Φ‖_F); φ̂_uu, φ̂_vv, φ̂_rr within 2× of the truth in {:.0} %, {:.0} %, {:.0} % of the samples.",
+                l.controller,
+                100.0 * e,
+                100.0 * w[0],
+                100.0 * w[1],
+                100.0 * w[2]
+            ));
+        }
+    }
     ui.horizontal(|ui| {
         for l in lanes(view) {
             style::controller_label(ui, l.controller);

@@ -195,17 +195,22 @@ mod tests {
     #[test]
     fn a_constant_pjm_is_predicted_constant_and_resets_apply() {
         let phi1 = Mat3::identity() * 0.8;
+        let bounds = ResetParams {
+            beta1: 0.1,
+            beta2: 0.5,
+            alpha: 30.0,
+        };
         let ar = ArPredictor::new(3, 1.0, &phi1);
         let mut out = [Mat3::zeros(); MAX_NU];
         let mut masks = [1; 3];
-        ar.predict(&ResetParams::default(), &phi1, &mut out[..3], &mut masks);
+        ar.predict(&bounds, &phi1, &mut out[..3], &mut masks);
         assert_eq!(out[2], phi1);
         assert_eq!(masks, [0; 3]);
         // A wild coefficient makes the prediction leave the bounds: it is reset.
         let mut wild = ArPredictor::new(1, 1.0, &phi1);
         wild.theta = [[10.0; 9]; MAX_AR_ORDER];
         let mut masks = [0; 1];
-        wild.predict(&ResetParams::default(), &phi1, &mut out[..1], &mut masks);
+        wild.predict(&bounds, &phi1, &mut out[..1], &mut masks);
         assert_eq!(out[0], phi1);
         assert_eq!(masks[0] & 0b1_0001_0001, 0b1_0001_0001);
     }

@@ -316,9 +316,22 @@ mod tests {
 
     #[test]
     fn tracks_a_constant_reference_on_a_static_linear_plant() {
+        // y = Φ u has no dynamics: f_d = 0, so the printed eq 12 estimator and F_N off are
+        // the right readings, with bounds around a unit PJM.
         let phi = Mat3::new(1.0, 0.1, 0.0, 0.0, 0.8, 0.1, 0.05, 0.0, 1.2);
         for law in [ControlLaw::Eq22, ControlLaw::Eq23] {
-            let mut c = Mfapc::new(&params(4, 2, law), Vec3::repeat(10.0));
+            let p = ControllerParams {
+                phi_init: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                reset: super::super::ResetParams {
+                    beta1: 0.1,
+                    beta2: 0.5,
+                    alpha: 30.0,
+                },
+                estimator_disturbance: crate::core::control::pjm::EstimatorDisturbance::Eq12,
+                disturbance_prediction: DisturbancePrediction::Off,
+                ..params(4, 2, law)
+            };
+            let mut c = Mfapc::new(&p, Vec3::repeat(10.0));
             let target = Vec3::new(0.5, -0.3, 0.2);
             let refs = [target; 4];
             let mut y = Vec3::zeros();
@@ -328,5 +341,50 @@ mod tests {
             }
             assert!((y - target).norm() < 1e-4, "{law:?}: {y}");
         }
+    }
+
+    /// The defaults on what the AUV's axes are: x(k+1) = a x(k) + c u(k) with slow damping
+    /// (a = 0.99) and the nominal PJM c = 0.1. The estimate starts 2× too high and must
+    /// find c, and the loop settles without ringing (cf. `stability::nominal_axis_poles`).
+    #[test]
+    fn defaults_track_and_learn_on_an_integrating_plant() {
+        let (a, c_true) = (0.99, 0.1);
+        let p = ControllerParams {
+            phi_init: [[0.2, 0.0, 0.0], [0.0, 0.2, 0.0], [0.0, 0.0, 0.2]],
+            ..ControllerParams::default()
+        };
+        let mut c = Mfapc::new(&p, Vec3::repeat(1.0));
+        let mut x = Vec3::zeros();
+        let mut rng = crate::core::rng::Rng::new(7);
+        let mut target = Vec3::new(0.5, -0.3, 0.2);
+        // Largest overshoot past the last step's target, relative to the step.
+        let mut e0 = Vec3::zeros();
+        let mut overshoot: f64 = 0.0;
+        for k in 0..3000 {
+            if k % 300 == 0 && k > 0 {
+                target = Vec3::new(rng.normal(), rng.normal(), rng.normal()) * 0.5;
+                e0 = x - target;
+            }
+            let refs = [target; MAX_N];
+            let u = c.step(&x, &refs[..c.horizon()]);
+            x = x * a + u * c_true;
+            if k >= 2700 {
+                for i in 0..3 {
+                    let past = -(x[i] - target[i]) * e0[i].signum() / e0[i].abs().max(1e-9);
+                    overshoot = overshoot.max(past);
+                }
+            }
+        }
+        assert!((x - target).norm() < 1e-3, "{x} vs {target}");
+        let phi = c.estimator().phi();
+        for i in 0..3 {
+            let q = phi[(i, i)] / c_true;
+            assert!(
+                (0.8..1.25).contains(&q),
+                "φ̂_{i}{i} = {} vs {c_true}",
+                phi[(i, i)]
+            );
+        }
+        assert!(overshoot < 0.1, "overshoot {overshoot} of the step");
     }
 }

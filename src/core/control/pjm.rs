@@ -172,6 +172,51 @@ mod tests {
         assert!(err < 1e-6, "‖Φ̂ − Φ‖ = {err}\n{}", est.phi());
     }
 
+    /// Issue 11's finding, as a regression: on a plant whose output integrates its input
+    /// (x(k+1) = a x(k) + b u(k), the AUV's velocity) driven by smooth input changes
+    /// (lag-1 autocorrelation ρ = 0.8), the trend reading finds b, while eq 12's
+    /// one-sample-old disturbance drives the estimate to about b / (1 − ρ) = 5 b.
+    #[test]
+    fn issue_11_trend_reading_finds_the_one_sample_jacobian_of_an_integrating_plant() {
+        let (a, b, rho) = (0.98, 0.1, 0.8);
+        let wide = ResetParams {
+            beta1: 1e-3,
+            beta2: 10.0,
+            alpha: 1e4,
+        };
+        let run = |reading| {
+            let mut est = PjmEstimator::new(1.0, 0.8, wide, reading, Mat3::identity() * 0.2);
+            let mut rng = Rng::new(3);
+            let (mut x, mut x_prev, mut u) = (Vec3::zeros(), Vec3::zeros(), Vec3::zeros());
+            let (mut drive, mut du_prev) = (Vec3::zeros(), Vec3::zeros());
+            let mut sum = 0.0;
+            for k in 0..20_000 {
+                est.update(&(x - x_prev), &du_prev);
+                if k >= 10_000 {
+                    sum += est.phi()[(0, 0)];
+                }
+                drive = drive * rho + Vec3::new(rng.normal(), rng.normal(), rng.normal()) * 0.05;
+                // A leak keeps u bounded without changing the one-sample Jacobian.
+                let u_new = u * 0.99 + drive;
+                du_prev = u_new - u;
+                u = u_new;
+                x_prev = x;
+                x = x * a + u * b;
+            }
+            sum / 10_000.0
+        };
+        let trend = run(EstimatorDisturbance::Trend);
+        let printed = run(EstimatorDisturbance::Eq12);
+        assert!(
+            (trend / b - 1.0).abs() < 0.2,
+            "trend reading: φ̂ = {trend} vs b = {b}"
+        );
+        assert!(
+            printed / b > 2.5,
+            "eq 12 reading: φ̂ = {printed}, expected ≫ b = {b}"
+        );
+    }
+
     #[test]
     fn no_input_change_means_no_update() {
         let mut est = PjmEstimator::new(
