@@ -1,83 +1,114 @@
-//! Dev diagnostics: `cargo run --example diagnose -- CONFIG.json...` prints, per controller,
-//! MAD, actuator-limit shares, reverse-surge share and how close Φ̂ follows the true PJM.
+//! What a control reviewer looks at, for any configs: per controller MAD, the share of
+//! samples at each actuator limit, input reversals per minute, how far Φ̂ is from the plant's
+//! true Jacobian, and the nominal loops' poles (Stability tab). The README's scan of the
+//! output scale c (*Defaults and where they come from*) was made with it:
+//!
+//! ```text
+//! cargo run --release --example diagnose -- [--c 0.05,0.1,0.2,0.5,1] CONFIG.json…
+//! ```
+//!
+//! With `--c`, each config is also run with `controllers.normalisation.nominal_pjm` = c,
+//! Φ̂(1) = c·I and the reset bounds c/10, 3c, c/2 (the default rule at another c).
 use auvlab::core::config::Config;
 use auvlab::core::sim::Simulation;
+use auvlab::core::stability::{nominal_axis_poles, theorem1};
 
-fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
+fn with_scale(cfg: &Config, c: f64) -> Config {
+    let mut cfg = cfg.clone();
+    let p = &mut cfg.controllers;
+    p.normalisation.nominal_pjm = c;
+    p.phi_init = [[c, 0.0, 0.0], [0.0, c, 0.0], [0.0, 0.0, c]];
+    p.reset.beta1 = 0.1 * c;
+    p.reset.beta2 = 0.5 * c;
+    cfg
+}
+
+fn report(label: &str, cfg: &Config) {
+    let mut cfg = cfg.clone();
+    cfg.simulation.true_pjm = true;
+    let r = match Simulation::new(&cfg) {
+        Ok(s) => s.run(),
+        Err(e) => {
+            eprintln!("{label}: {e}");
+            return;
+        }
+    };
+    println!("== {label}");
+    let poles = nominal_axis_poles(&cfg);
+    let fmt = |p: &auvlab::core::stability::AxisPole| format!("{:.3}/{:.2}", p.modulus, p.damping);
+    println!(
+        "   nominal poles |z|/ζ surge, sway, yaw: eq 34 {} {} {}; eq 23 {} {} {}",
+        fmt(&poles[0].0),
+        fmt(&poles[1].0),
+        fmt(&poles[2].0),
+        fmt(&poles[0].1),
+        fmt(&poles[1].1),
+        fmt(&poles[2].1)
+    );
+    for l in &r.lanes {
+        let m = &l.metrics;
+        let pct = |v: f64| 100.0 * v;
+        let w = m.pjm_within_factor2.unwrap_or([f64::NAN; 3]);
+        println!(
+            "   {:7} MAD x/y/yaw {:7.3} {:7.3} {:6.2}  at limit % {:5.1} {:5.1} {:5.1}  reversals/min {:5.1} {:5.1} {:5.1}  Φ̂ within 2× % {:5.1} {:5.1} {:5.1}  rel. error {:.3}{}",
+            l.controller.name(),
+            m.x.mad,
+            m.y.mad,
+            m.yaw.mad,
+            pct(m.saturated_fraction[0]),
+            pct(m.saturated_fraction[1]),
+            pct(m.saturated_fraction[2]),
+            m.input_reversals_per_min[0],
+            m.input_reversals_per_min[1],
+            m.input_reversals_per_min[2],
+            pct(w[0]),
+            pct(w[1]),
+            pct(w[2]),
+            m.pjm_rel_error.unwrap_or(f64::NAN),
+            l.diverged
+                .as_ref()
+                .map(|d| format!("  DIVERGED: {d}"))
+                .unwrap_or_default()
+        );
+        for c in theorem1(&cfg, Some(l)) {
+            if c.name.contains("true Jacobian") {
+                println!("           {}", c.detail);
+            }
+        }
     }
-    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    v[v.len() / 2]
 }
 
 fn main() {
-    for path in std::env::args().skip(1) {
-        let text = std::fs::read_to_string(&path).unwrap();
-        let mut cfg = Config::from_json(&text).unwrap();
-        cfg.simulation.true_pjm = true;
-        let tau_max = cfg.plant.vehicle.tau_max;
-        let ts = cfg.simulation.sample_time;
-        let r = Simulation::new(&cfg).unwrap().run();
-        println!("== {path}");
-        for l in &r.lanes {
-            let s = &l.series;
-            let n = s.len();
-            let mut sat = [0usize; 3];
-            let mut rev = 0usize;
-            let mut fwd = 0usize;
-            let mut within = [0usize; 3];
-            let mut after = 0usize;
-            let mut rel = Vec::new();
-            let mut est_d = [vec![], vec![], vec![]];
-            let mut tru_d = [vec![], vec![], vec![]];
-            for k in 0..n {
-                for a in 0..3 {
-                    if s.tau[k][a].abs() >= tau_max[a] * 0.999 {
-                        sat[a] += 1;
-                    }
-                }
-                if s.nu_ref[k][0] > 0.05 {
-                    fwd += 1;
-                    if s.tau[k][0] < 0.0 {
-                        rev += 1;
-                    }
-                }
-                if s.t[k] >= 30.0 {
-                    after += 1;
-                    let (e, t) = (&s.phi[k], &s.phi_true[k]);
-                    let mut num = 0.0;
-                    let mut den = 0.0;
-                    for i in 0..9 {
-                        num += (e[i] - t[i]).powi(2);
-                        den += t[i].powi(2);
-                    }
-                    rel.push((num / den).sqrt());
-                    for a in 0..3 {
-                        let q = e[4 * a] / t[4 * a];
-                        if (0.5..=2.0).contains(&q) {
-                            within[a] += 1;
-                        }
-                        est_d[a].push(e[4 * a]);
-                        tru_d[a].push(t[4 * a]);
-                    }
-                }
+    let mut scales: Vec<f64> = Vec::new();
+    let mut args = std::env::args().skip(1).peekable();
+    let mut paths = Vec::new();
+    while let Some(a) = args.next() {
+        if a == "--c" {
+            let list = args.next().unwrap_or_default();
+            scales = list
+                .split(',')
+                .filter_map(|v| v.trim().parse().ok())
+                .collect();
+        } else {
+            paths.push(a);
+        }
+    }
+    for path in paths {
+        let cfg = match std::fs::read_to_string(&path)
+            .map_err(|e| e.to_string())
+            .and_then(|t| Config::from_json(&t).map_err(|e| e.to_string()))
+        {
+            Ok(c) => c,
+            Err(e) => {
+                eprintln!("{path}: {e}");
+                continue;
             }
-            let pct = |c: usize, d: usize| 100.0 * c as f64 / d.max(1) as f64;
-            let m = &l.metrics;
-            println!(
-                "{:7} MAD x/y/yaw {:7.3} {:7.3} {:7.2}  sat% {:5.1} {:5.1} {:5.1}  rev% {:5.1}  in2x% {:5.1} {:5.1} {:5.1}  relerr {:.3}  est {:.3} {:.3} {:.3} true {:.3} {:.3} {:.3} {}",
-                l.controller.name(),
-                m.x.mad, m.y.mad, m.yaw.mad,
-                pct(sat[0], n), pct(sat[1], n), pct(sat[2], n),
-                pct(rev, fwd),
-                pct(within[0], after), pct(within[1], after), pct(within[2], after),
-                median(rel),
-                median(est_d[0].clone()), median(est_d[1].clone()), median(est_d[2].clone()),
-                median(tru_d[0].clone()), median(tru_d[1].clone()), median(tru_d[2].clone()),
-                l.diverged.as_ref().map(|d| format!("DIVERGED {d:?}")).unwrap_or_default()
-            );
-            let _ = ts;
+        };
+        if scales.is_empty() {
+            report(&path, &cfg);
+        }
+        for c in &scales {
+            report(&format!("{path} at c = {c}"), &with_scale(&cfg, *c));
         }
     }
 }

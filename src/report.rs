@@ -125,12 +125,16 @@ fn statistic_values(m: &Metrics) -> [f64; 9] {
     ]
 }
 
+/// One controller's row of [`Statistics`]: the [`Interval`] of each of [`STATISTIC_KEYS`]
+/// (`None` with fewer than two finished runs) and how many runs diverged.
+pub type StatisticsRow = (ControllerKind, Vec<Option<Interval>>, usize);
+
 /// Per preset and controller, the [`Interval`] of each of [`STATISTIC_KEYS`] over the runs
 /// of a neighbourhood, and how many of those runs diverged.
 #[derive(Clone, Debug, Default)]
 pub struct Statistics {
-    /// (preset, [(controller, intervals in key order, diverged runs)]).
-    pub scenarios: Vec<(Preset, Vec<(ControllerKind, Vec<Option<Interval>>, usize)>)>,
+    /// (preset, one row per controller).
+    pub scenarios: Vec<(Preset, Vec<StatisticsRow>)>,
     /// Runs per scenario.
     pub runs: usize,
 }

@@ -146,6 +146,9 @@ fn snapshots_of_the_main_views() {
     h.state_mut().tab = Tab::Pjm;
     h.run_steps(2);
     h.snapshot("pjm_comb");
+    h.state_mut().tab = Tab::Inputs;
+    h.run_steps(2);
+    h.snapshot("inputs_comb");
     h.state_mut().select_scenario(Scenario::Hexagon);
     h.state_mut().tab = Tab::Outputs;
     h.run_steps(3);
@@ -238,7 +241,10 @@ fn editing_a_preset_offers_to_bring_back_the_replaced_custom_scenario() {
     h.run_steps(3);
     let app = h.state();
     assert_eq!(app.state.scenario, Scenario::Comb);
-    assert_eq!(app.state.config, Config::preset(Preset::Comb));
+    // The preset as the dashboard shows it: with the true Jacobian recorded (a view option).
+    let mut shown = Config::preset(Preset::Comb);
+    shown.simulation.true_pjm = true;
+    assert_eq!(app.state.config, shown);
     assert_eq!(app.state.custom, Some(my_custom()));
     assert!(app.undo_offered().is_none());
 }
@@ -254,23 +260,34 @@ fn editing_the_custom_scenario_itself_offers_no_undo() {
     assert!(h.state().undo_offered().is_none());
 }
 
+/// The true Jacobian is shown from the start (issue 11); switching it off and on again is a
+/// view option that keeps the preset and its paper values.
 #[test]
 fn the_true_jacobian_option_keeps_the_preset_and_its_paper_values() {
     let mut h = harness();
     h.state_mut().tab = Tab::Pjm;
     h.run_steps(2);
-    h.get_by_label_contains("true Jacobian").click();
-    h.run_steps(3);
     let app = h.state();
-    assert_eq!(app.state.scenario, Scenario::Comb);
-    assert!(app.state.config.simulation.true_pjm);
-    assert!(
-        app.state.custom.is_none(),
-        "a view option made a custom scenario"
-    );
-    let shown = &app.runner.view.as_ref().unwrap().result.config;
-    assert!(shown.simulation.true_pjm, "not re-run with the option");
-    assert!(h.query_all_by_label_contains("paper (Table 3)").count() >= 1);
+    assert!(app.state.config.simulation.true_pjm, "on by default");
+    let first = &app.runner.view.as_ref().unwrap().result;
+    assert!(first
+        .lanes
+        .iter()
+        .all(|l| l.metrics.pjm_rel_error.is_some()));
+    for on in [false, true] {
+        h.get_by_label_contains("true Jacobian ∂x̄(k+1)").click();
+        h.run_steps(3);
+        let app = h.state();
+        assert_eq!(app.state.scenario, Scenario::Comb);
+        assert_eq!(app.state.config.simulation.true_pjm, on);
+        assert!(
+            app.state.custom.is_none(),
+            "a view option made a custom scenario"
+        );
+        let shown = &app.runner.view.as_ref().unwrap().result.config;
+        assert_eq!(shown.simulation.true_pjm, on, "not re-run with the option");
+        assert!(h.query_all_by_label_contains("paper (Table 3)").count() >= 1);
+    }
 }
 
 #[test]

@@ -25,13 +25,16 @@ fn metrics(cfg: &Config) -> [Metrics; 3] {
 /// 36.9 ± 14.2°: MFAC's yaw limit cycle makes its spread large). FMFAPC against MFAC is
 /// separated everywhere. (STD is the spread of the output itself, eq 35, and orders nothing;
 /// see the README.)
+/// Picks one number out of a controller's metrics.
+type Pick = fn(&Metrics) -> f64;
+
 #[test]
 fn mad_ordering_holds_over_a_neighbourhood_of_each_scenario() {
     let nb = Neighbourhood { runs: 10, seed: 1 };
     for preset in [Preset::Comb, Preset::Hexagon] {
         let base = Config::preset(preset);
         let runs: Vec<RunMetrics> = (0..nb.runs).map(|i| nb.run(&base, i).unwrap()).collect();
-        let axes: [(&str, fn(&Metrics) -> f64); 3] = [
+        let axes: [(&str, Pick); 3] = [
             ("MAD_x", |m| m.x.mad),
             ("MAD_y", |m| m.y.mad),
             ("MAD_yaw", |m| m.yaw.mad),

@@ -184,6 +184,8 @@ fn assumption3_on_truth(cfg: &Config, l: &LaneResult) -> Check {
             }
         )
     };
+    // Four significant digits: β₁ = c/10 should read 0.01, not 0.010000000000000002.
+    let short = |v: f64| format!("{}", (v * 1e4).round() / 1e4);
     check(
         &format!(
             "{}: true Jacobian within Assumption 3 (β₁ ≤ |φ_ii| ≤ αβ₁, |φ_ij| ≤ β₂, signs)",
@@ -193,9 +195,9 @@ fn assumption3_on_truth(cfg: &Config, l: &LaneResult) -> Check {
         format!(
             "{verdict}: {}, max |φ_ij| = {off_max:.4} (bounds [{}, {}], β₂ = {}){follow}",
             ranges.join(", "),
-            r.beta1,
-            r.alpha * r.beta1,
-            r.beta2
+            short(r.beta1),
+            short(r.alpha * r.beta1),
+            short(r.beta2)
         ),
         "The true one-sample Jacobian ∂x̄(k+1)/∂ū(k) of the plant by finite differences, in the controllers' units; the theorem needs the bounds for the data model's PJM, which this approximates.",
     )

@@ -456,16 +456,16 @@ fn normalisation_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
     };
     let phi_matches = (0..3).all(|i| p.phi_init[i][i] == c)
         && (0..3).all(|i| (0..3).all(|j| i == j || p.phi_init[i][j] == 0.0));
-    if p.normalisation.nu_scale.is_none() && (!phi_matches || p.reset != derived) {
-        if ui
+    if p.normalisation.nu_scale.is_none()
+        && (!phi_matches || p.reset != derived)
+        && ui
             .button(format!("Φ̂(1) = {c}·I, β₁ = c/10, αβ₁ = 3c, β₂ = c/2"))
             .on_hover_text("The default rule: start from the nominal Jacobian and bound the estimate around it.")
             .clicked()
-        {
-            p.phi_init = [[c, 0.0, 0.0], [0.0, c, 0.0], [0.0, 0.0, c]];
-            p.reset = derived;
-            changed = true;
-        }
+    {
+        p.phi_init = [[c, 0.0, 0.0], [0.0, c, 0.0], [0.0, 0.0, c]];
+        p.reset = derived;
+        changed = true;
     }
     let nu = cfg.nu_scale();
     let tau = cfg.tau_scale();

@@ -22,7 +22,7 @@ pub fn metrics_ui(ui: &mut Ui, view: &RunView, paper: Option<Preset>) {
     egui::ScrollArea::horizontal().id_salt("metrics_scroll").show(ui, |ui| {
         egui::Grid::new("metrics")
             .striped(true)
-            .num_columns(12)
+            .num_columns(15)
             .spacing([14.0, 3.0])
             .show(ui, |ui| {
                 ui.strong("controller");
@@ -33,6 +33,9 @@ pub fn metrics_ui(ui: &mut Ui, view: &RunView, paper: Option<Preset>) {
                 ui.strong("max |e| x / y m");
                 ui.strong("cross-track mean / max m");
                 ui.strong("effort").on_hover_text("Σ‖Δτ̄‖ of the normalised input: how busy the thrusters are.");
+                ui.strong("at limit F_u / F_v / M_r %").on_hover_text("Share of the samples with each command at its actuator limit.");
+                ui.strong("reversals /min").on_hover_text("How often each command swings across ±5 % of its limit, per minute: tens mean a limit cycle, a few are braking and turning.");
+                ui.strong("Φ̂ error").on_hover_text("Median ‖Φ̂ − Φ‖_F / ‖Φ‖_F against the plant's true one-sample Jacobian after 30 s (needs the true Jacobian, PJM tab).");
                 ui.strong("status");
                 ui.end_row();
                 for lane in &view.result.lanes {
@@ -45,6 +48,14 @@ pub fn metrics_ui(ui: &mut Ui, view: &RunView, paper: Option<Preset>) {
                     ui.monospace(format!("{:.3} / {:.3}", m.x.max_abs, m.y.max_abs));
                     ui.monospace(format!("{:.3} / {:.3}", m.cross_track_mean, m.cross_track_max));
                     ui.monospace(format!("{:.1}", m.control_effort));
+                    let sat = m.saturated_fraction.map(|v| 100.0 * v);
+                    let sat_text = ui.monospace(format!("{:.0} / {:.0} / {:.0}", sat[0], sat[1], sat[2]));
+                    if sat.iter().any(|v| *v > 10.0) {
+                        sat_text.on_hover_text("More than 10 % of the samples at a limit: look at the Inputs tab.");
+                    }
+                    let rev = m.input_reversals_per_min;
+                    ui.monospace(format!("{:.0} / {:.0} / {:.0}", rev[0], rev[1], rev[2]));
+                    ui.monospace(m.pjm_rel_error.map_or("–".to_string(), |e| format!("{:.0} %", 100.0 * e)));
                     match &lane.diverged {
                         Some(d) => ui.label(style::error_text(ui, d.to_string())),
                         None => ui.label("ok"),

@@ -18,12 +18,14 @@
 //!   follow N when N is changed).
 //!
 //! c sets how hard every law pushes (eq 23's gain on the error grows with c²/(λ + ‖Ξ̂₁‖²)),
-//! so it was checked, not picked by results: (a) on each nominal decoupled axis
-//! x̄(k+1) = a x̄(k) + c ū(k), the predictive law's (eqs 13–15, 23) closed loop has real
-//! poles (no ringing) for c ≤ 0.2, complex ones from c ≈ 0.25 (at c = 1, Φ = I, the surge
-//! input rings at 1.6 s with ζ ≈ 0.12); (b) with the observer's 20 % model error over the
-//! 1.2 s delay, FMFAPC's loop limit-cycles in yaw at c ≥ 0.2 and is quiet at c ≤ 0.1
-//! (README, *Defaults and where they come from*, has the scan for all three controllers).
+//! so the rule's value was checked, not picked by results: (a) on each nominal decoupled
+//! axis x̄(k+1) = a x̄(k) + c ū(k), the predictive law's (eqs 13–15, 23) closed loop has real
+//! poles (no ringing) at c = 0.1 and 0.2, complex ones at 0.05 (ζ ≈ 0.6–0.75) and from
+//! c ≈ 0.25 on (ζ ≈ 0.12–0.16 at 0.5 and at 1, Φ = I, where the surge input rings at 1.6 s;
+//! [`crate::core::stability::nominal_axis_poles`]); (b) with the observer's 20 % model
+//! error over the 1.2 s delay, FMFAPC's loop limit-cycles at c ≥ 0.2 and is quiet at
+//! c ≤ 0.1 (README, *Defaults and where they come from*, has the scan for all three
+//! controllers: MFAPC and MFAC saturate under the delay at every c).
 //! MFAC's eq 34 on such an axis has poles of modulus √a whatever c is (its damping is the
 //! plant's). Φ̂(1) = c·I, the reset bounds (β₁ = c/10, αβ₁ = 3c, β₂ = c/2) and Table 2's
 //! λ, μ, ζ, ρ then hold for every controller. The earlier scale (ν_s = ν_max, the
