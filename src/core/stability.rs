@@ -36,6 +36,11 @@ pub struct Check {
     pub caveat: String,
 }
 
+/// A bound as people write it: β₁ = c/10 reads 0.01, not 0.010000000000000002.
+fn short(v: f64) -> String {
+    format!("{}", (v * 1e6).round() / 1e6)
+}
+
 fn check(name: &str, passed: bool, detail: String, caveat: &str) -> Check {
     Check {
         name: name.to_string(),
@@ -102,9 +107,9 @@ pub fn theorem1(cfg: &Config, lane: Option<&LaneResult>) -> Vec<Check> {
                 diag_min >= r.beta1 && diag_max <= r.alpha * r.beta1 && off_max <= r.beta2,
                 format!(
                     "|φ̂_ii| in [{diag_min:.4}, {diag_max:.4}] (bounds [{}, {}]), max |φ̂_ij| = {off_max:.4} (β₂ = {}); {resets} element resets",
-                    r.beta1,
-                    r.alpha * r.beta1,
-                    r.beta2
+                    short(r.beta1),
+                    short(r.alpha * r.beta1),
+                    short(r.beta2)
                 ),
                 "The reset rules enforce these bounds on the estimate; Assumption 3 is about the true PJM, which the data model only defines implicitly.",
             ));
@@ -184,8 +189,6 @@ fn assumption3_on_truth(cfg: &Config, l: &LaneResult) -> Check {
             }
         )
     };
-    // Four significant digits: β₁ = c/10 should read 0.01, not 0.010000000000000002.
-    let short = |v: f64| format!("{}", (v * 1e4).round() / 1e4);
     check(
         &format!(
             "{}: true Jacobian within Assumption 3 (β₁ ≤ |φ_ii| ≤ αβ₁, |φ_ij| ≤ β₂, signs)",

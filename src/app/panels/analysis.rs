@@ -228,7 +228,7 @@ impl AnalysisPanel {
             }
         };
         egui::ScrollArea::vertical().id_salt("teaching").show(ui, |ui| {
-            ui.label(format!("All in normalised units (ū = τ ⊘ τ_max, x̄ = ν ⊘ ν_max). t = {:.1} s.", step.t));
+            ui.label(format!("All in normalised units (ū = τ ⊘ τ_s, x̄ = ν ⊘ ν_s; see the PJM reset panel). t = {:.1} s.", step.t));
             ui.label(format!("x̄(k), the state the controller believes: {}", vec_text(&step.x)));
             ui.label(format!("x̄_d(k+1), from the shared guidance law: {}", vec_text(&step.x_d)));
             if let Some(tr) = &step.trace {

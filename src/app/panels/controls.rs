@@ -121,12 +121,12 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                     .on_hover_text("How the disturbance estimate f̂_d (eq 12) enters the N-step prediction (eq 15).");
                 egui::ComboBox::from_id_salt("fn_mode")
                     .selected_text(match p.disturbance_prediction {
-                        DisturbancePrediction::Held => "held (eq 15)",
+                        DisturbancePrediction::Held => "held (eq 15 literally)",
                         DisturbancePrediction::Accumulated => "accumulated (Σ eq 13)",
                         DisturbancePrediction::Off => "off (eq 22 as printed)",
                     })
                     .show_ui(ui, |ui| {
-                        changed |= ui.selectable_value(&mut p.disturbance_prediction, DisturbancePrediction::Held, "held (eq 15)").changed();
+                        changed |= ui.selectable_value(&mut p.disturbance_prediction, DisturbancePrediction::Held, "held (eq 15 literally)").changed();
                         changed |= ui
                             .selectable_value(&mut p.disturbance_prediction, DisturbancePrediction::Accumulated, "accumulated (Σ eq 13)")
                             .changed();

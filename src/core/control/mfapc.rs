@@ -274,7 +274,7 @@ mod tests {
             .collect();
         c.step(&x, &x_d);
         let t = *c.trace();
-        // First step: f̂_d = 0, PJMs are Φ̂(1) = I (the AR model predicts it unchanged).
+        // First step: f̂_d = 0, PJMs are Φ̂(1) (the AR model predicts it unchanged).
         let r: Vec<Vec3> = x_d.iter().map(|xd| xd - x).collect();
         let dense = dense_solution(&t.phis[..nu], n, nu, 0.56, &r);
         for k in 0..3 * nu {

@@ -36,10 +36,9 @@
 //! # Law and disturbance term (defaults)
 //!
 //! MFAPC uses eq 23 by default, the law the paper's convergence proof is written for
-//! (Appendix A, eq A6); eq 22 is available. F_N enters as eq 15 prints it (each predicted
-//! sample shifted by f̂_d(k)); see [`DisturbancePrediction`] for the alternatives. With eq 12's
-//! one-sample-old disturbance estimate, eq 22 makes MFAPC chatter in yaw even without delay;
-//! try it in the dashboard.
+//! (Appendix A, eq A6); eq 22 is available. F_N enters as eq 13 sums it (row i shifted by
+//! i·f̂_d(k)); see [`DisturbancePrediction`] for the alternatives. The PJM estimator
+//! subtracts the trend of sample k−1 in eq 17 ([`pjm::EstimatorDisturbance`]).
 //!
 //! # Matrix norm
 //!
