@@ -143,6 +143,21 @@ impl Authority {
     };
 }
 
+/// What a controller believes about its vehicle, as the guidance reads it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Belief {
+    /// Believed pose [x, y, ψ] (m, m, rad; inertial).
+    pub pose: Vec3,
+    /// Believed velocity [u, v, r] (m/s, m/s, rad/s; body frame).
+    pub nu: Vec3,
+    /// Filtered drift angle in rad ([`GuidanceConfig::update_drift`]).
+    pub drift: f64,
+    /// The last surge reference u_d in m/s (the surge rate limiter's state; 0 at the start).
+    pub surge_ref: f64,
+    /// What the actuators can give ([`GuidanceConfig::authority`]).
+    pub authority: Authority,
+}
+
 /// The guidance's output for one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct GuidanceOutput {
@@ -193,23 +208,17 @@ impl GuidanceConfig {
         }
     }
 
-    /// Velocity reference `steps_ahead` ≥ 1 samples ahead for a vehicle believed at `pose` =
-    /// [x, y, ψ] moving at `nu` = [u, v, r], with filtered drift angle `drift` (rad, from
-    /// [`GuidanceConfig::update_drift`]), actuator authority `authority` and last surge
-    /// reference `surge_ref` (m/s, the rate limiter's state); `now` is the reference at the
-    /// current time and `ahead` the reference whose velocity is fed forward.
-    #[allow(clippy::too_many_arguments)]
+    /// Velocity reference `steps_ahead` ≥ 1 samples ahead for a vehicle believed as `b`;
+    /// `now` is the reference at the current time and `ahead` the reference whose velocity is
+    /// fed forward.
     pub fn velocity_reference(
         &self,
-        pose: &Vec3,
-        nu: &Vec3,
-        drift: f64,
-        authority: &Authority,
-        surge_ref: f64,
+        b: &Belief,
         steps_ahead: usize,
         now: &Reference,
         ahead: &Reference,
     ) -> GuidanceOutput {
+        let (pose, nu) = (&b.pose, &b.nu);
         let p = Vec2::new(pose.x, pose.y);
         let psi = pose.z;
         let mut w = ahead.velocity + (now.position - p) * self.position_gain;
@@ -222,14 +231,14 @@ impl GuidanceConfig {
         } else {
             ahead.heading
         };
-        let psi_d = psi + math::wrap_pi(course - drift - psi);
+        let psi_d = psi + math::wrap_pi(course - b.drift - psi);
         let (s, c) = math::sin_cos(psi);
         let r_max = math::to_rad(self.max_yaw_rate_deg_s);
         let r_d = (self.heading_gain * (psi_d - psi)).clamp(-r_max, r_max);
         let u_w = (c * w.x + s * w.y).max(0.0);
-        let u_d = authority.limit_surge(u_w, surge_ref, steps_ahead);
+        let u_d = b.authority.limit_surge(u_w, b.surge_ref, steps_ahead);
         let v_d = match self.sway_reference {
-            SwayReference::Drift => nu.y - authority.thrust_sway,
+            SwayReference::Drift => nu.y - b.authority.thrust_sway,
             SwayReference::Track => {
                 let v_w = -s * w.x + c * w.y;
                 nu.y + (v_w - nu.y).clamp(-self.max_sway_change, self.max_sway_change)
@@ -247,6 +256,16 @@ impl GuidanceConfig {
 mod tests {
     use super::*;
 
+    /// A vehicle at rest believed at `pose` with drift angle `drift`, no actuator limits.
+    fn belief(pose: Vec3, drift: f64) -> Belief {
+        Belief {
+            pose,
+            drift,
+            authority: Authority::UNLIMITED,
+            ..Belief::default()
+        }
+    }
+
     #[test]
     fn on_the_path_the_reference_is_the_feed_forward_velocity() {
         let g = GuidanceConfig::default();
@@ -256,11 +275,7 @@ mod tests {
             heading: core::f64::consts::FRAC_PI_4,
         };
         let out = g.velocity_reference(
-            &Vec3::new(1.0, 1.0, core::f64::consts::FRAC_PI_4),
-            &Vec3::zeros(),
-            0.0,
-            &Authority::UNLIMITED,
-            0.0,
+            &belief(Vec3::new(1.0, 1.0, core::f64::consts::FRAC_PI_4), 0.0),
             1,
             &r,
             &r,
@@ -281,27 +296,9 @@ mod tests {
             heading: 0.0,
         };
         // Vehicle 2 m to the left (+y) of the path heading along x.
-        let out = g.velocity_reference(
-            &Vec3::new(0.0, 2.0, 0.0),
-            &Vec3::zeros(),
-            0.0,
-            &Authority::UNLIMITED,
-            0.0,
-            1,
-            &r,
-            &r,
-        );
+        let out = g.velocity_reference(&belief(Vec3::new(0.0, 2.0, 0.0), 0.0), 1, &r, &r);
         assert!(out.psi_d < 0.0 && out.nu_d.y < 0.0 && out.nu_d.z < 0.0);
-        let far = g.velocity_reference(
-            &Vec3::new(0.0, 500.0, 0.0),
-            &Vec3::zeros(),
-            0.0,
-            &Authority::UNLIMITED,
-            0.0,
-            1,
-            &r,
-            &r,
-        );
+        let far = g.velocity_reference(&belief(Vec3::new(0.0, 500.0, 0.0), 0.0), 1, &r, &r);
         assert!(far.nu_d.x <= g.max_speed && far.nu_d.x > 0.0);
         assert!((far.nu_d.y.abs() - g.max_sway_change).abs() < 1e-12);
         assert!(far.nu_d.z.abs() <= math::to_rad(g.max_yaw_rate_deg_s) + 1e-12);
@@ -322,32 +319,14 @@ mod tests {
             g.update_drift(&mut drift, &Vec3::new(0.5, 0.2, 0.0), 0.1);
         }
         assert!((drift - (0.2f64).atan2(0.5)).abs() < 1e-9);
-        let out = g.velocity_reference(
-            &Vec3::zeros(),
-            &Vec3::zeros(),
-            drift,
-            &Authority::UNLIMITED,
-            0.0,
-            1,
-            &r,
-            &r,
-        );
+        let out = g.velocity_reference(&belief(Vec3::zeros(), drift), 1, &r, &r);
         assert!(
             (out.psi_d + (0.2f64).atan2(0.5)).abs() < 1e-9,
             "{}",
             out.psi_d
         );
         // Pointing backwards: no negative surge reference.
-        let back = g.velocity_reference(
-            &Vec3::new(0.0, 0.0, 3.0),
-            &Vec3::zeros(),
-            0.0,
-            &Authority::UNLIMITED,
-            0.0,
-            1,
-            &r,
-            &r,
-        );
+        let back = g.velocity_reference(&belief(Vec3::new(0.0, 0.0, 3.0), 0.0), 1, &r, &r);
         assert!(back.nu_d.x >= 0.0);
     }
 }

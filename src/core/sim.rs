@@ -25,6 +25,7 @@ use super::control::{mat_to_array, MAX_N};
 use super::current::CurrentProcess;
 use super::delay::{DelayProcess, InputDelay, StateHistory};
 use super::error::{ConfigError, Divergence};
+use super::guidance::Belief;
 use super::math;
 use super::metrics::{Metrics, MetricsAccumulator};
 use super::observer::{AuvEstimate, AuvObserver, AUV_RULES};
@@ -435,17 +436,14 @@ impl Simulation {
                 LaneController::Mfapc(_) => self.horizon,
             };
             guidance.update_drift(&mut lane.drift, &vel, ts);
-            let authority = guidance.authority(&self.guidance_vehicle, &lane.last_tau, ts);
-            let first = guidance.velocity_reference(
-                &pose,
-                &vel,
-                lane.drift,
-                &authority,
-                lane.surge_ref,
-                1,
-                &now,
-                &self.preview[offset + 1],
-            );
+            let belief = Belief {
+                pose,
+                nu: vel,
+                drift: lane.drift,
+                surge_ref: lane.surge_ref,
+                authority: guidance.authority(&self.guidance_vehicle, &lane.last_tau, ts),
+            };
+            let first = guidance.velocity_reference(&belief, 1, &now, &self.preview[offset + 1]);
             lane.refs[0] = first.nu_d.component_mul(&self.inv_nu_scale);
             let mut wanted = first.surge_wanted;
             for i in 2..=horizon {
@@ -454,26 +452,17 @@ impl Simulation {
                 // The preview's feed-forward velocity is piecewise constant (one value per leg),
                 // so consecutive horizon steps mostly ask for the same: reuse that and only
                 // widen the surge limit, which grows with the steps ahead.
-                lane.refs[i - 1] = if ahead.velocity == prev.velocity
-                    && ahead.heading == prev.heading
-                {
-                    let mut r = lane.refs[i - 2];
-                    r.x = authority.limit_surge(wanted, lane.surge_ref, i) * self.inv_nu_scale.x;
-                    r
-                } else {
-                    let out = guidance.velocity_reference(
-                        &pose,
-                        &vel,
-                        lane.drift,
-                        &authority,
-                        lane.surge_ref,
-                        i,
-                        &now,
-                        ahead,
-                    );
-                    wanted = out.surge_wanted;
-                    out.nu_d.component_mul(&self.inv_nu_scale)
-                };
+                lane.refs[i - 1] =
+                    if ahead.velocity == prev.velocity && ahead.heading == prev.heading {
+                        let mut r = lane.refs[i - 2];
+                        r.x = belief.authority.limit_surge(wanted, belief.surge_ref, i)
+                            * self.inv_nu_scale.x;
+                        r
+                    } else {
+                        let out = guidance.velocity_reference(&belief, i, &now, ahead);
+                        wanted = out.surge_wanted;
+                        out.nu_d.component_mul(&self.inv_nu_scale)
+                    };
             }
             lane.surge_ref = first.nu_d.x;
             let x = vel.component_mul(&self.inv_nu_scale);
