@@ -241,9 +241,9 @@ pub fn pjm_ui(
     let last = view.index_at(cursor);
     let mut rerun = false;
     ui.horizontal(|ui| {
-        ui.checkbox(show_predicted, "AR prediction Φ̂(k+1) (eqs 18–20), dashed");
+        ui.checkbox(show_predicted, "AR prediction Φ̂(k+1) (eqs 18–20), dashed, paler");
         rerun = ui
-            .checkbox(true_pjm, "true Jacobian ∂x̄(k+1)/∂ū(k) of the plant, dotted")
+            .checkbox(true_pjm, "true Jacobian ∂x̄(k+1)/∂ū(k) of the plant, dashed")
             .on_hover_text("Finite differences of the true plant over one sample, in the same normalised units: what the estimator (eq 17) tries to learn. MFAC and MFAPC see the state 1.2 s late, so for them the data hide this relation.")
             .changed();
     });
@@ -280,9 +280,11 @@ pub fn pjm_ui(
                         dashed: false,
                     });
                     if !l.series.phi_true.is_empty() {
+                        // Full colour, dashed: the truth must stand out against the solid
+                        // estimate, so that an estimate far from it is seen at a glance.
                         curves.push(Curve {
                             name: format!("{} true", l.controller.name()),
-                            color: color.gamma_multiply(0.5),
+                            color,
                             points: decimated(
                                 &l.series.t,
                                 last.min(l.series.phi_true.len().saturating_sub(1)),
