@@ -319,6 +319,15 @@ impl Config {
                 self.delay.seconds
             ));
         }
+        if let Some(d) = self.observer.assumed_delay_s {
+            if self.observer_delay_samples() != n {
+                w.push(format!(
+                    "observer.assumed_delay_s = {d} s: the observer compensates {} samples, the measurement is {} s late",
+                    self.observer_delay_samples(),
+                    self.delay.seconds
+                ));
+            }
+        }
         let n_in = self.input_delay_samples() as f64 * ts;
         if (n_in - self.delay.input_seconds).abs() > 1e-9 {
             w.push(format!(
@@ -327,6 +336,15 @@ impl Config {
             ));
         }
         w
+    }
+
+    /// The measurement delay the observer compensates, in whole samples: round(d̂ / T_s),
+    /// d̂ = `observer.assumed_delay_s` or, by default, the true delay.
+    pub fn observer_delay_samples(&self) -> usize {
+        match self.observer.assumed_delay_s {
+            Some(d) => (d / self.simulation.sample_time).round().max(0.0) as usize,
+            None => self.delay_samples(),
+        }
     }
 
     /// Input delay in whole samples: round(d_in / T_s).
@@ -651,6 +669,17 @@ impl Config {
             false,
         );
         range(&mut e, "observer.pole", o.pole, 0.0, 1.0, false, true);
+        if let Some(d) = o.assumed_delay_s {
+            range(
+                &mut e,
+                "observer.assumed_delay_s",
+                d,
+                0.0,
+                10.0,
+                false,
+                false,
+            );
+        }
         for (i, v) in o.premise_max.iter().enumerate() {
             range(
                 &mut e,
@@ -912,6 +941,9 @@ mod tests {
                 c.guidance.drift_time_constant_s = -1.0
             }),
             ("observer.pole", |c| c.observer.pole = 1.0),
+            ("observer.assumed_delay_s", |c| {
+                c.observer.assumed_delay_s = Some(-0.5)
+            }),
             ("observer.model_mismatch", |c| {
                 c.observer.model_mismatch = -1.0
             }),

@@ -326,6 +326,27 @@ pub struct ObserverConfig {
     /// Premise box: largest surge speed (m/s), |sway speed| (m/s) and |yaw rate| (rad/s)
     /// at which the local models are built (> 0). Default [1.2, 0.3, 0.3].
     pub premise_max: [f64; 3],
+    /// Carry the lumped disturbance b as three extra states (see the module docs). `false`
+    /// is the paper's eq 25 form (an ablation): velocity states only, their poles at `pole`.
+    /// Default on.
+    pub disturbance_states: bool,
+    /// The model the observer blends. Default `fuzzy` (8 rules, eq 7).
+    pub model: ObserverModel,
+    /// The measurement delay the observer compensates, in s in [0, 10]; `null` = the true
+    /// `delay.seconds` (an ablation: what a wrong delay estimate costs). Rounded to samples.
+    pub assumed_delay_s: Option<f64>,
+}
+
+/// Which model the AUV observer predicts with (config key `observer.model`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObserverModel {
+    /// The Takagi–Sugeno blend of 8 local models at the premise box's corners (eq 7).
+    #[default]
+    Fuzzy,
+    /// One linear model, linearised at the centre of the premise box (an ablation: what the
+    /// fuzzy blend adds).
+    Single,
 }
 
 impl Default for ObserverConfig {
@@ -334,6 +355,9 @@ impl Default for ObserverConfig {
             model_mismatch: 0.2,
             pole: 0.7,
             premise_max: [1.2, 0.3, 0.3],
+            disturbance_states: true,
+            model: ObserverModel::Fuzzy,
+            assumed_delay_s: None,
         }
     }
 }
@@ -428,18 +452,26 @@ impl AuvObserver {
         }; AUV_RULES];
         for (i, rule) in rules.iter_mut().enumerate() {
             let sets = [i & 1, (i >> 1) & 1, (i >> 2) & 1];
-            let z = Vec3::new(
-                sets[0] as f64 * cfg.premise_max[0],
-                sets[1] as f64 * cfg.premise_max[1],
-                sets[2] as f64 * cfg.premise_max[2],
-            );
+            // A single model: every rule is the one at the box centre, so any blend is it.
+            let corner = |j: usize| match cfg.model {
+                ObserverModel::Fuzzy => sets[j] as f64 * cfg.premise_max[j],
+                ObserverModel::Single => 0.5 * cfg.premise_max[j],
+            };
+            let z = Vec3::new(corner(0), corner(1), corner(2));
             let a = Self::local_matrix(nominal, &m, &z);
             let (phi, gamma) = discretize(&a, ts);
             // Both are invertible for a damped vehicle and a positive sample time.
             let phi_inv = phi.try_inverse().unwrap_or_else(Mat3::identity);
             let gamma_inv = gamma.try_inverse().unwrap_or_else(|| Mat3::identity() / ts);
-            let l_nu = Mat3::identity() - phi_inv * (p * p);
-            let l_b = gamma_inv * ((1.0 - p) * (1.0 - p));
+            let (l_nu, l_b) = if cfg.disturbance_states {
+                (
+                    Mat3::identity() - phi_inv * (p * p),
+                    gamma_inv * ((1.0 - p) * (1.0 - p)),
+                )
+            } else {
+                // Velocity states only: Φ_i(I − L_ν) = p·I, and b stays 0.
+                (Mat3::identity() - phi_inv * p, Mat3::zeros())
+            };
             let mut packed = [0.0; 36];
             for (chunk, m) in packed.chunks_exact_mut(9).zip([&phi, &gamma, &l_nu, &l_b]) {
                 chunk.copy_from_slice(m.as_slice());

@@ -279,7 +279,6 @@ impl Simulation {
             .unwrap_or_default();
         let ts = cfg.simulation.sample_time;
         let steps = cfg.steps();
-        let n_meas = cfg.delay_samples();
         let n_in = cfg.input_delay_samples();
         let p = &cfg.controllers;
         let tau_scale = cfg.tau_scale();
@@ -298,8 +297,15 @@ impl Simulation {
                 ControllerKind::Mfac => LaneController::Mfac(Mfac::new(p, u_limit)),
                 _ => LaneController::Mfapc(Mfapc::new(p, u_limit)),
             };
-            let observer = (kind == ControllerKind::Fmfapc)
-                .then(|| AuvObserver::new(&nominal, &cfg.observer, ts, n_meas, n_in));
+            let observer = (kind == ControllerKind::Fmfapc).then(|| {
+                AuvObserver::new(
+                    &nominal,
+                    &cfg.observer,
+                    ts,
+                    cfg.observer_delay_samples(),
+                    n_in,
+                )
+            });
             lanes.push(Lane {
                 kind,
                 plant: Plant::new(truth),
@@ -802,6 +808,7 @@ mod tests {
             beta1: 1e-3,
             beta2: 10.0,
             alpha: 1e4,
+            enabled: true,
         };
         let mut est = PjmEstimator::new(
             1.0,

@@ -405,7 +405,7 @@ pub fn theorem2(cfg: &Config) -> Vec<Check> {
         &cfg.plant.vehicle.mismatched(cfg.observer.model_mismatch),
         &cfg.observer,
         ts,
-        cfg.delay_samples(),
+        cfg.observer_delay_samples(),
         cfg.input_delay_samples(),
     );
     let models = obs.local_models();

@@ -12,6 +12,7 @@ use crate::core::control::{
 };
 use crate::core::current::CurrentVariation;
 use crate::core::guidance::SwayReference;
+use crate::core::observer::ObserverModel;
 
 /// Which controllers are enabled, as checkboxes in their colours. Returns true on change.
 pub fn controllers_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
@@ -110,6 +111,10 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                     .ui(ui, &mut p.delta);
                 c
             });
+            changed |= ui
+                .checkbox(&mut p.ar_prediction, "AR prediction of Φ̂(k+1) … (eqs 18–20)")
+                .on_hover_text("Ablation: off holds Φ̂(k) over the control horizon.")
+                .changed();
             ui.horizontal(|ui| {
                 ui.label("Law").on_hover_text("Eq 22 solves the regularised least squares exactly; eq 23 is the paper's simplification, used in its proof (Appendix A).");
                 changed |= ui.radio_value(&mut p.law, ControlLaw::Eq22, "eq 22").changed();
@@ -155,6 +160,10 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
 
     egui::CollapsingHeader::new("PJM reset (§3.2)").show(ui, |ui| {
         let p = &mut cfg.controllers;
+        changed |= ui
+            .checkbox(&mut p.reset.enabled, "reset rules on")
+            .on_hover_text("Ablation: off keeps every estimate and prediction as computed (a non-finite one is still put back).")
+            .changed();
         changed |= grid(ui, "reset", |ui| {
             let mut c = false;
             c |= Param::new(
@@ -295,6 +304,39 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                 .hard(0.0..=0.999)
                 .ui(ui, &mut cfg.observer.pole);
             c
+        });
+        let o = &mut cfg.observer;
+        ui.label("Observer ablations");
+        changed |= ui
+            .checkbox(&mut o.disturbance_states, "disturbance states b̂ (off = eq 25's form)")
+            .on_hover_text("The lumped current and model-error acceleration as three extra observer states; off, only the velocities are observed.")
+            .changed();
+        ui.horizontal(|ui| {
+            changed |= ui
+                .radio_value(&mut o.model, ObserverModel::Fuzzy, "fuzzy, 8 rules (eq 7)")
+                .changed();
+            changed |= ui
+                .radio_value(&mut o.model, ObserverModel::Single, "one linear model")
+                .on_hover_text("Linearised at the centre of the premise box: what the fuzzy blend adds.")
+                .changed();
+        });
+        let mut own = o.assumed_delay_s.is_some();
+        ui.horizontal(|ui| {
+            if ui
+                .checkbox(&mut own, "assumed delay")
+                .on_hover_text("Ablation: the delay the observer compensates, independent of the true one.")
+                .changed()
+            {
+                o.assumed_delay_s = own.then_some(cfg.delay.seconds);
+                changed = true;
+            }
+            if let Some(d) = &mut o.assumed_delay_s {
+                changed |= ui
+                    .add(egui::Slider::new(d, 0.0..=5.0).suffix(" s").step_by(0.1))
+                    .changed();
+            } else {
+                ui.weak("= the true delay");
+            }
         });
     });
 
@@ -453,6 +495,7 @@ fn normalisation_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
         beta1: 0.1 * c,
         beta2: 0.5 * c,
         alpha: 30.0,
+        enabled: p.reset.enabled,
     };
     let phi_matches = (0..3).all(|i| p.phi_init[i][i] == c)
         && (0..3).all(|i| (0..3).all(|j| i == j || p.phi_init[i][j] == 0.0));

@@ -158,6 +158,7 @@ mod tests {
             beta1: 1e-9,
             beta2: 1e9,
             alpha: 1e18,
+            enabled: true,
         }
     }
 
@@ -199,6 +200,7 @@ mod tests {
             beta1: 0.1,
             beta2: 0.5,
             alpha: 30.0,
+            enabled: true,
         };
         let ar = ArPredictor::new(3, 1.0, &phi1);
         let mut out = [Mat3::zeros(); MAX_NU];

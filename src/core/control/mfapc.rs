@@ -84,6 +84,7 @@ pub struct Mfapc {
     nu: usize,
     law: ControlLaw,
     disturbance: DisturbancePrediction,
+    ar_prediction: bool,
     u_limit: Vec3,
     estimator: PjmEstimator,
     ar: ArPredictor,
@@ -105,6 +106,7 @@ impl Mfapc {
             nu,
             law: p.law,
             disturbance: p.disturbance_prediction,
+            ar_prediction: p.ar_prediction,
             u_limit,
             estimator: PjmEstimator::new(p.mu, p.zeta, p.reset, p.estimator_disturbance, phi1),
             ar: ArPredictor::new(p.ar_order, p.delta, &phi1),
@@ -153,12 +155,17 @@ impl Mfapc {
 
         // Φ̂(k), Φ̂(k+1), …, Φ̂(k+N_u−1).
         tr.phis[0] = phi_k;
-        self.ar.predict(
-            self.estimator.reset_params(),
-            self.estimator.phi_init(),
-            &mut tr.phis[1..nu],
-            &mut tr.predicted_resets[1..nu],
-        );
+        if self.ar_prediction {
+            self.ar.predict(
+                self.estimator.reset_params(),
+                self.estimator.phi_init(),
+                &mut tr.phis[1..nu],
+                &mut tr.predicted_resets[1..nu],
+            );
+        } else {
+            tr.phis[1..nu].fill(phi_k);
+            tr.predicted_resets[1..nu].fill(0);
+        }
         let phis = &tr.phis;
 
         // Residuals r_i = x_d(k+i) − x̂(k) − F_N,i (see `DisturbancePrediction`), i = 1..=N, and for each column block j
@@ -326,6 +333,7 @@ mod tests {
                     beta1: 0.1,
                     beta2: 0.5,
                     alpha: 30.0,
+                    enabled: true,
                 },
                 estimator_disturbance: crate::core::control::pjm::EstimatorDisturbance::Eq12,
                 disturbance_prediction: DisturbancePrediction::Off,

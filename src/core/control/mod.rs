@@ -115,6 +115,9 @@ pub struct ResetParams {
     pub beta2: f64,
     /// α ≥ 1: |φ_ii| must stay below αβ₁. Default 30 (upper bound 0.3 = 3c).
     pub alpha: f64,
+    /// Whether the rules apply at all (an ablation: `false` keeps every estimate and
+    /// prediction as computed, except a non-finite one, which is still put back). Default on.
+    pub enabled: bool,
 }
 
 impl Default for ResetParams {
@@ -123,6 +126,7 @@ impl Default for ResetParams {
             beta1: 0.1 * NOMINAL_PJM,
             beta2: 0.5 * NOMINAL_PJM,
             alpha: 30.0,
+            enabled: true,
         }
     }
 }
@@ -159,7 +163,7 @@ impl ResetParams {
             a >= self.beta2
         };
         // NaN fails every comparison, so test finiteness explicitly.
-        let reset = !a.is_finite() | out_of_bounds | sign_flipped;
+        let reset = !a.is_finite() | (self.enabled & (out_of_bounds | sign_flipped));
         (if reset { x1 } else { x }, reset)
     }
 }
@@ -258,6 +262,9 @@ pub struct ControllerParams {
     pub ar_order: usize,
     /// δ ∈ (0, 1], penalty of the AR coefficient update (eqs 19–20). Default 1.
     pub delta: f64,
+    /// Predict Φ̂(k+1) … Φ̂(k+N_u−1) with the AR model (eqs 18–20); `false` holds Φ̂(k) over
+    /// the control horizon (an ablation). Default on.
+    pub ar_prediction: bool,
     /// Reset rule bounds (§3.2).
     pub reset: ResetParams,
     /// Initial PJM Φ̂(1), row-major, in normalised units. Default c·I = 0.1·I, the nominal
@@ -286,6 +293,7 @@ impl Default for ControllerParams {
             horizon_nu: 3,
             ar_order: 3,
             delta: 1.0,
+            ar_prediction: true,
             reset: ResetParams::default(),
             phi_init: [
                 [NOMINAL_PJM, 0.0, 0.0],
@@ -335,6 +343,7 @@ mod tests {
             beta1: 0.1,
             beta2: 0.5,
             alpha: 20.0,
+            enabled: true,
         };
         let phi1 = Mat3::new(1.0, 0.0, 0.2, 0.0, 1.0, 0.0, -0.1, 0.0, 1.0);
         // Nothing out of bounds: no reset.

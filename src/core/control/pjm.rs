@@ -153,6 +153,7 @@ mod tests {
             beta1: 0.05,
             beta2: 0.5,
             alpha: 60.0,
+            enabled: true,
         };
         let phi1 = Mat3::new(0.5, 0.01, -0.01, 0.01, 0.5, 0.01, -0.01, 0.01, 0.5);
         let mut est = PjmEstimator::new(1.0, 0.8, reset, EstimatorDisturbance::Eq12, phi1);
@@ -183,6 +184,7 @@ mod tests {
             beta1: 1e-3,
             beta2: 10.0,
             alpha: 1e4,
+            enabled: true,
         };
         let run = |reading| {
             let mut est = PjmEstimator::new(1.0, 0.8, wide, reading, Mat3::identity() * 0.2);
