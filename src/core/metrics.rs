@@ -136,7 +136,6 @@ pub struct MetricsAccumulator {
     sample_time: f64,
     pjm_errors: Vec<f64>,
     pjm_within: [usize; 3],
-    pjm_on: bool,
 }
 
 impl MetricsAccumulator {
@@ -145,7 +144,6 @@ impl MetricsAccumulator {
     pub fn new(sample_time: f64, true_pjm: bool, samples: usize) -> Self {
         Self {
             sample_time,
-            pjm_on: true_pjm,
             pjm_errors: Vec::with_capacity(if true_pjm { samples } else { 0 }),
             ..Self::default()
         }
@@ -153,7 +151,6 @@ impl MetricsAccumulator {
 
     /// Adds the estimator's Φ̂ and the plant's true Φ (normalised units) at time `t` (s).
     pub fn push_pjm(&mut self, t: f64, phi_hat: &Mat3, phi_true: &Mat3) {
-        self.pjm_on = true;
         if t < PJM_SETTLE_S {
             return;
         }
@@ -228,7 +225,7 @@ impl MetricsAccumulator {
                 0.0
             }
         };
-        let (pjm_rel_error, pjm_within_factor2) = if self.pjm_on && !self.pjm_errors.is_empty() {
+        let (pjm_rel_error, pjm_within_factor2) = if !self.pjm_errors.is_empty() {
             let mut e = self.pjm_errors.clone();
             e.sort_by(f64::total_cmp);
             let k = e.len();
