@@ -6,7 +6,8 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use auvlab::core::batch::{Axis, SweepParam, SweepSpec};
-use auvlab::core::config::Config;
+use auvlab::core::config::{Config, ControllerKind};
+use auvlab::core::control::Enabled;
 use auvlab::core::sim::Simulation;
 use auvlab::core::trajectory::Preset;
 
@@ -104,14 +105,9 @@ fn main() {
         );
     }
     let mut one = Config::preset(Preset::Comb);
-    for (name, f, p, m) in [
-        ("FMFAPC", true, false, false),
-        ("MFAPC", false, true, false),
-        ("MFAC", false, false, true),
-    ] {
-        one.controllers.enabled.fmfapc = f;
-        one.controllers.enabled.mfapc = p;
-        one.controllers.enabled.mfac = m;
+    for kind in ControllerKind::ALL {
+        let name = kind.name();
+        one.controllers.enabled = Enabled::only(&[kind]);
         time_runs(&format!("Comb: {name} alone, metrics only"), reps, || {
             black_box(
                 Simulation::with_recording(black_box(&one), false)

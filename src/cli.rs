@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+use crate::core::ablation;
 use crate::core::batch::{
     Axis, MonteCarloSpec, Neighbourhood, RunMetrics, Spread, SweepMetric, SweepParam, SweepSpec,
     MAX_RUNS,
@@ -42,6 +43,15 @@ pub enum TableFormat {
     /// Tables 3 and 4 as text, ours beside the paper's.
     Text,
     /// `{"comb": {"FMFAPC": {...}, ...}, "hexagon": {...}}`.
+    Json,
+}
+
+/// Output format of `ablation`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum AblationFormat {
+    /// A Markdown table (as in the README).
+    Md,
+    /// `{"runs": n, "variants": [{"name", "description", "comb": {"mad_x": {...}, ...}, "hexagon": {...}}, ...]}`.
     Json,
 }
 
@@ -88,6 +98,27 @@ pub enum Command {
         /// Seed of the neighbourhood.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Where FMFAPC's gain comes from: the full method, each ablation, MFAPC, MFAC, PI and
+    /// Smith-PI, each alone on both paper scenarios over a seeded neighbourhood; mean and 95 %
+    /// CI of MAD_x, MAD_y, MAD_yaw and control effort.
+    Ablation {
+        /// Runs per variant and scenario: Table 2 plus a seeded neighbourhood (λ and guidance
+        /// gains ±10 %, current direction ±15°, speed ±25 %).
+        #[arg(long, default_value_t = 20)]
+        runs: usize,
+        /// Seed of the neighbourhood.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = AblationFormat::Md)]
+        format: AblationFormat,
+        /// Write here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
@@ -231,16 +262,17 @@ fn run_command(cmd: Command) -> Result<(), String> {
                 ));
             }
             let tables = report::reproduce();
-            let stats = if runs > 1 {
+            let stats = {
                 let nb = Neighbourhood { runs, seed };
                 let mut all = Vec::new();
                 for preset in [Preset::Comb, Preset::Hexagon] {
                     let base = Config::preset(preset);
                     all.push((preset, run_parallel(runs, threads, |i| nb.run(&base, i))?));
                 }
-                Some(report::statistics(&all))
-            } else {
-                None
+                // The presets run the paper's three controllers.
+                let kinds: Vec<ControllerKind> =
+                    Config::preset(Preset::Comb).controllers.enabled.kinds().collect();
+                Some(report::statistics(&all, &kinds))
             };
             let text = match format {
                 TableFormat::Text => {
@@ -261,6 +293,32 @@ fn run_command(cmd: Command) -> Result<(), String> {
                 }
             };
             write_out(None, &text)
+        }
+        Command::Ablation {
+            runs,
+            seed,
+            format,
+            out,
+            threads,
+        } => {
+            if runs == 0 || runs > MAX_RUNS {
+                return Err(format!(
+                    "--runs must be between 1 and {MAX_RUNS}, not {runs}"
+                ));
+            }
+            let nb = Neighbourhood { runs, seed };
+            let results = run_parallel(ablation::job_count(runs), threads, |i| {
+                let (v, s, r) = ablation::job(i, runs);
+                ablation::run_one(&ablation::VARIANTS[v], ablation::SCENARIOS[s], &nb, r)
+            })?;
+            let study = ablation::collect(&results, runs);
+            let text = match format {
+                AblationFormat::Md => ablation::to_markdown(&study),
+                AblationFormat::Json => {
+                    serde_json::to_string_pretty(&ablation::to_json(&study)).unwrap_or_default()
+                }
+            };
+            write_out(out.as_deref(), &text)
         }
         Command::Run {
             config,
@@ -624,6 +682,6 @@ fn write_out(path: Option<&Path>, text: &str) -> Result<(), String> {
 }
 
 /// The controllers in table order, for reports.
-pub fn table_order() -> [ControllerKind; 3] {
+pub fn table_order() -> [ControllerKind; crate::core::control::CONTROLLER_COUNT] {
     ControllerKind::ALL
 }

@@ -10,8 +10,9 @@
 //!   [`outputs_svg`] (1b–d/3b–d), [`inputs_svg`] (1e–g/3e–g), [`pjm_svg`] (2a/4a) and
 //!   [`errors_svg`] (2b–d/4b–d); [`figure_set`] returns all five with file names.
 //!
-//! Colours are fixed per controller ([`controller_colour`]): FMFAPC green, MFAPC blue, MFAC
-//! red; the reference is black and dashed. A controller that diverged simply has a shorter
+//! Colours are fixed per controller ([`controller_colour`], from its
+//! [`crate::core::control::registry::ControllerSpec`]): FMFAPC green, MFAPC blue, MFAC red,
+//! PI purple, Smith-PI orange; the reference is black and dashed. A controller that diverged simply has a shorter
 //! series: what there is is drawn, its legend entry says when it diverged, the time plots mark
 //! that instant with a dotted vertical rule, and the notes under the title give the reason.
 //!
@@ -30,12 +31,6 @@ use std::fmt::{self, Write as _};
 use crate::core::config::{Config, ControllerKind};
 use crate::core::sim::{LaneResult, RunResult};
 
-/// Line colour of FMFAPC (green).
-pub const FMFAPC_COLOUR: &str = "#2ca02c";
-/// Line colour of MFAPC (blue).
-pub const MFAPC_COLOUR: &str = "#1f77b4";
-/// Line colour of MFAC (red).
-pub const MFAC_COLOUR: &str = "#d62728";
 /// Line colour of the reference (black; drawn dashed).
 pub const REFERENCE_COLOUR: &str = "#000000";
 
@@ -49,12 +44,9 @@ const MAX_PLOTTABLE: f64 = 1e150;
 const FONT: &str = "DejaVu Sans, Helvetica, Arial, sans-serif";
 
 /// The fixed colour of a controller's lines.
-pub fn controller_colour(kind: ControllerKind) -> &'static str {
-    match kind {
-        ControllerKind::Fmfapc => FMFAPC_COLOUR,
-        ControllerKind::Mfapc => MFAPC_COLOUR,
-        ControllerKind::Mfac => MFAC_COLOUR,
-    }
+pub fn controller_colour(kind: ControllerKind) -> String {
+    let [r, g, b] = kind.spec().colour;
+    format!("#{r:02x}{g:02x}{b:02x}")
 }
 
 /// Escapes `&`, `<`, `>`, `"` and `'` for use in XML text and attribute values.
@@ -1140,13 +1132,10 @@ fn time_line<T>(l: &LaneResult, values: &[T], f: impl Fn(&T) -> f64) -> Line {
 /// stay visible).
 const REFERENCE_LAYER: i32 = 3;
 
-/// A lane's line: its colour and legend text, on its layer (FMFAPC above MFAPC above MFAC).
+/// A lane's line: its colour and legend text, on its layer (earlier in the table order is
+/// drawn on top: FMFAPC above MFAPC above MFAC above the references).
 fn lane_line(l: &LaneResult, points: Vec<[f64; 2]>) -> Line {
-    let layer = match l.controller {
-        ControllerKind::Fmfapc => 2,
-        ControllerKind::Mfapc => 1,
-        ControllerKind::Mfac => 0,
-    };
+    let layer = 2 - l.controller.index() as i32;
     Line::new(lane_label(l), controller_colour(l.controller), points).on_layer(layer)
 }
 

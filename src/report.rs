@@ -126,7 +126,7 @@ fn statistic_values(m: &Metrics) -> [f64; 9] {
 }
 
 /// One controller's row of [`Statistics`]: the [`Interval`] of each of [`STATISTIC_KEYS`]
-/// (`None` with fewer than two finished runs) and how many runs diverged.
+/// (`None` when no run finished) and how many runs diverged.
 pub type StatisticsRow = (ControllerKind, Vec<Option<Interval>>, usize);
 
 /// Per preset and controller, the [`Interval`] of each of [`STATISTIC_KEYS`] over the runs
@@ -140,12 +140,14 @@ pub struct Statistics {
 }
 
 /// The statistics of `results[preset]` = the batch metrics of each run of the neighbourhood.
-pub fn statistics(results: &[(Preset, Vec<RunMetrics>)]) -> Statistics {
+/// Only the controllers in `kinds` get a row (the others were switched off).
+pub fn statistics(results: &[(Preset, Vec<RunMetrics>)], kinds: &[ControllerKind]) -> Statistics {
     let mut out = Statistics::default();
     for (preset, runs) in results {
         out.runs = runs.len();
         let mut rows = Vec::new();
-        for (idx, kind) in ControllerKind::ALL.into_iter().enumerate() {
+        for &kind in kinds {
+            let idx = kind.index();
             let ok: Vec<[f64; 9]> = runs
                 .iter()
                 .filter_map(|r| r.metrics[idx].as_ref().map(statistic_values))
@@ -206,7 +208,11 @@ pub fn statistics_text(st: &Statistics) -> String {
             for i in iv.iter().take(3) {
                 match i {
                     Some(i) => {
-                        let _ = write!(s, " {:>9.3} ± {:>5.3} ({:>5.3})", i.mean, i.ci95, i.std);
+                        if i.ci95.is_finite() {
+                            let _ = write!(s, " {:>9.3} ± {:>5.3} ({:>5.3})", i.mean, i.ci95, i.std);
+                        } else {
+                            let _ = write!(s, " {:>9.3}   (one run)  ", i.mean);
+                        }
                     }
                     None => {
                         let _ = write!(s, " {:>24}", "–");
@@ -338,6 +344,8 @@ pub fn metrics_value(r: &RunResult) -> Value {
 
 /// Time series of every controller as CSV, one row per controller and sample; with
 /// `simulation.true_pjm` the plant's one-sample Jacobian follows as `phi_true11` … `phi_true33`.
+/// A controller without a PJM estimate (the PI references) leaves the `phi`, `fd` and
+/// `resets` cells empty.
 pub fn series_csv(r: &RunResult) -> String {
     let with_truth = r.config.simulation.true_pjm;
     let mut s = String::from(
@@ -360,25 +368,35 @@ pub fn series_csv(r: &RunResult) -> String {
         let name = lane.controller.name();
         for i in 0..se.len() {
             let _ = write!(s, "{name},{}", se.t[i]);
-            let groups: [&[f64]; 8] = [
+            let groups: [&[f64]; 5] = [
                 &se.eta[i],
                 &se.nu[i],
                 &se.reference[i],
                 &se.nu_ref[i],
                 &se.tau[i],
-                &se.phi[i],
-                &se.f_d[i],
-                &se.believed[i],
             ];
             for g in groups {
                 for v in g {
                     let _ = write!(s, ",{v}");
                 }
             }
-            for v in &se.error[i] {
+            match (se.phi.get(i), se.f_d.get(i)) {
+                (Some(phi), Some(f_d)) => {
+                    for v in phi.iter().chain(f_d) {
+                        let _ = write!(s, ",{v}");
+                    }
+                }
+                _ => s.push_str(",,,,,,,,,,,,"),
+            }
+            for v in se.believed[i].iter().chain(&se.error[i]) {
                 let _ = write!(s, ",{v}");
             }
-            let _ = write!(s, ",{}", se.resets[i]);
+            match se.resets.get(i) {
+                Some(m) => {
+                    let _ = write!(s, ",{m}");
+                }
+                None => s.push(','),
+            }
             if with_truth {
                 let truth = se.phi_true.get(i).copied().unwrap_or([f64::NAN; 9]);
                 for v in truth {

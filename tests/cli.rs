@@ -110,6 +110,52 @@ fn issue_11_run_reports_saturation_and_pjm_error_and_reproduce_its_spread() {
     assert!(r["comb"]["MFAC"]["mad_x"].is_number());
     let (code, _, err) = auvlab(&["reproduce", "--runs", "0"]);
     assert!(code != 0 && err.contains("--runs"), "{err}");
+
+    // The statistics of one run are that run, with no interval.
+    let (code, out, err) = auvlab(&["reproduce", "--runs", "1", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for scenario in ["comb", "hexagon"] {
+        for kind in ["FMFAPC", "MFAPC", "MFAC"] {
+            let s = &r["statistics"][scenario][kind];
+            assert_eq!(s["mad_x"]["mean"], r[scenario][kind]["mad_x"], "{scenario} {kind}");
+            assert_eq!(s["mad_yaw_deg"]["mean"], r[scenario][kind]["mad_yaw_deg"]);
+            assert!(s["mad_x"]["ci95"].is_null() && s["mad_x"]["n"] == 1, "{s}");
+        }
+        // Switched-off references get no row.
+        assert!(r["statistics"][scenario].get("PI").is_none());
+    }
+}
+
+/// Issue 12: `auvlab ablation` has every variant, both scenarios and the documented keys.
+#[test]
+fn ablation_lists_every_variant_with_intervals() {
+    let (code, out, err) = auvlab(&["ablation", "--runs", "2", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let variants = r["variants"].as_array().unwrap();
+    let names: Vec<&str> = variants.iter().map(|v| v["name"].as_str().unwrap()).collect();
+    for want in ["FMFAPC", "MFAPC", "MFAC", "PI", "Smith-PI", "FMFAPC, F_N off"] {
+        assert!(names.contains(&want), "{want} missing from {names:?}");
+    }
+    for v in variants {
+        assert!(v["description"].is_string());
+        for scenario in ["comb", "hexagon"] {
+            for key in ["mad_x", "mad_y", "mad_yaw_deg", "control_effort"] {
+                let iv = &v[scenario][key];
+                assert!(
+                    iv["mean"].is_number() && iv["ci95"].is_number(),
+                    "{} {scenario} {key}: {iv}",
+                    v["name"]
+                );
+            }
+        }
+    }
+    let (code, out, err) = auvlab(&["ablation", "--runs", "1", "--format", "md"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("| Smith-PI |"), "{out}");
+    let (code, _, err) = auvlab(&["ablation", "--runs", "0"]);
+    assert!(code != 0 && err.contains("--runs"), "{err}");
 }
 
 #[test]

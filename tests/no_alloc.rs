@@ -62,6 +62,9 @@ fn stepping_allocates_nothing() {
         cfg.delay.jitter_seconds = 0.3;
         cfg.sensors.noise_std = [0.1; 6];
         cfg.controllers.law = auvlab::core::control::ControlLaw::Eq22;
+        // Every controller of the list, the classical references included.
+        cfg.controllers.enabled =
+            auvlab::core::control::Enabled::only(&auvlab::core::config::ControllerKind::ALL);
         assert_eq!(
             allocations_while_stepping(&cfg, true),
             0,

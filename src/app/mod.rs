@@ -696,15 +696,7 @@ impl AuvLabApp {
 
     /// The enabled controllers.
     pub fn enabled(&self) -> Vec<ControllerKind> {
-        let e = &self.state.config.controllers.enabled;
-        ControllerKind::ALL
-            .into_iter()
-            .filter(|k| match k {
-                ControllerKind::Fmfapc => e.fmfapc,
-                ControllerKind::Mfapc => e.mfapc,
-                ControllerKind::Mfac => e.mfac,
-            })
-            .collect()
+        self.state.config.controllers.enabled.kinds().collect()
     }
 
     /// One frame of the whole UI (also used by the GUI tests).

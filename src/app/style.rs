@@ -34,11 +34,8 @@ pub fn install_fonts(ctx: &egui::Context) {
 
 /// The fixed colour of a controller, used in every plot, table and export.
 pub fn controller_color(kind: ControllerKind) -> Color32 {
-    match kind {
-        ControllerKind::Fmfapc => Color32::from_rgb(44, 160, 44),
-        ControllerKind::Mfapc => Color32::from_rgb(31, 119, 180),
-        ControllerKind::Mfac => Color32::from_rgb(214, 39, 40),
-    }
+    let [r, g, b] = kind.spec().colour;
+    Color32::from_rgb(r, g, b)
 }
 
 /// Colour of reference curves: the theme's strong text colour.

@@ -8,6 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::config::{Config, ControllerKind};
+use super::control::CONTROLLER_COUNT;
 use super::error::{ConfigError, FieldError};
 use super::metrics::Metrics;
 use super::rng::Rng;
@@ -247,8 +248,8 @@ pub struct SweepSpec {
 /// off; the config's `controllers.enabled` tells which).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunMetrics {
-    /// In the order FMFAPC, MFAPC, MFAC.
-    pub metrics: [Option<Metrics>; 3],
+    /// In table order ([`ControllerKind::ALL`]).
+    pub metrics: [Option<Metrics>; CONTROLLER_COUNT],
 }
 
 impl RunMetrics {
@@ -456,18 +457,29 @@ pub struct Interval {
     pub mean: f64,
     /// Sample standard deviation.
     pub std: f64,
-    /// Half-width of the 95 % confidence interval of the mean: t₀.₉₇₅,ₙ₋₁ · std / √n.
+    /// Half-width of the 95 % confidence interval of the mean: t₀.₉₇₅,ₙ₋₁ · std / √n; ∞
+    /// for a single value (no interval; `null` in JSON).
     pub ci95: f64,
     /// Number of values.
     pub n: usize,
 }
 
 impl Interval {
-    /// The interval of the finite `values`; `None` with fewer than two.
+    /// The interval of the finite `values`; `None` without any. One value is its own mean,
+    /// with std 0 and no interval (ci95 = ∞).
     pub fn of(values: &[f64]) -> Option<Self> {
         let v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
-        if v.len() < 2 {
-            return None;
+        match v.len() {
+            0 => return None,
+            1 => {
+                return Some(Self {
+                    mean: v[0],
+                    std: 0.0,
+                    ci95: f64::INFINITY,
+                    n: 1,
+                })
+            }
+            _ => {}
         }
         let n = v.len() as f64;
         let mean = v.iter().sum::<f64>() / n;
@@ -556,7 +568,10 @@ mod tests {
         let i = Interval::of(&[1.0, 2.0, 3.0, 4.0, f64::NAN]).unwrap();
         assert!((i.mean - 2.5).abs() < 1e-12 && (i.std - (5.0f64 / 3.0).sqrt()).abs() < 1e-12);
         assert!((i.ci95 - 3.182 * i.std / 2.0).abs() < 1e-12 && i.n == 4);
-        assert!(Interval::of(&[1.0]).is_none());
+        let one = Interval::of(&[1.5, f64::NAN]).unwrap();
+        assert_eq!((one.mean, one.std, one.n), (1.5, 0.0, 1));
+        assert!(one.ci95.is_infinite());
+        assert!(Interval::of(&[f64::NAN]).is_none());
         let base = Config::default();
         let nb = Neighbourhood { runs: 20, seed: 5 };
         assert_eq!(nb.config(&base, 0), base);
@@ -601,7 +616,10 @@ mod tests {
         assert_eq!((c.controllers.lambda, c.controllers.horizon_n), (1.0, 12));
         assert_eq!(spec.cell(4), (1, 1));
         let r = spec.run(&base, 0).unwrap();
-        assert!(r.metrics.iter().all(|m| m.is_some()));
+        for k in ControllerKind::ALL {
+            let on = base.controllers.enabled.includes(k);
+            assert_eq!(r.metrics[k.index()].is_some(), on, "{k}");
+        }
         let mut same = spec.clone();
         same.y.param = SweepParam::Lambda;
         assert!(same.validate(&base).is_err());

@@ -25,43 +25,7 @@ pub const MAX_SAMPLES: usize = 200_000;
 /// Largest config text accepted, in bytes.
 pub const MAX_CONFIG_BYTES: usize = 1 << 20;
 
-/// The three controllers of the paper.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-pub enum ControllerKind {
-    /// MFAPC fed by the fuzzy state observer (the paper's proposal).
-    #[serde(rename = "FMFAPC")]
-    Fmfapc,
-    /// MFAPC on the delayed measurement.
-    #[serde(rename = "MFAPC")]
-    Mfapc,
-    /// MFAC (eq 34) on the delayed measurement.
-    #[serde(rename = "MFAC")]
-    Mfac,
-}
-
-impl ControllerKind {
-    /// All three, in the paper's table order.
-    pub const ALL: [ControllerKind; 3] = [
-        ControllerKind::Fmfapc,
-        ControllerKind::Mfapc,
-        ControllerKind::Mfac,
-    ];
-
-    /// Name as in the paper.
-    pub fn name(self) -> &'static str {
-        match self {
-            ControllerKind::Fmfapc => "FMFAPC",
-            ControllerKind::Mfapc => "MFAPC",
-            ControllerKind::Mfac => "MFAC",
-        }
-    }
-}
-
-impl std::fmt::Display for ControllerKind {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
+pub use super::control::ControllerKind;
 
 /// The true plant (config key `plant`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -481,6 +445,15 @@ impl Config {
         range(&mut e, "controllers.zeta", p.zeta, 0.0, 2.0, true, false);
         range(&mut e, "controllers.rho", p.rho, 0.0, 1.0, true, false);
         range(&mut e, "controllers.delta", p.delta, 0.0, 1.0, true, false);
+        range(
+            &mut e,
+            "controllers.pi.tau_c_factor",
+            p.pi.tau_c_factor,
+            0.0,
+            100.0,
+            true,
+            false,
+        );
         if !(1..=MAX_NU).contains(&p.horizon_nu) {
             e.push(FieldError::new(
                 "controllers.horizon_nu",

@@ -13,6 +13,7 @@
 //! * body frame: surge `u` forward, sway `v` to starboard, yaw rate `r` (ν = [u, v, r]ᵀ);
 //! * inputs τ = [F_u, F_v, M_r]ᵀ in N, N, N·m (eq 2).
 
+pub mod ablation;
 pub mod batch;
 pub mod config;
 pub mod control;

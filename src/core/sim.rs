@@ -1,4 +1,5 @@
-//! The simulation runner: any subset of {MFAC, MFAPC, FMFAPC} in lockstep.
+//! The simulation runner: any subset of the controllers (the paper's MFAC, MFAPC, FMFAPC and
+//! the PI references, [`crate::core::control::registry`]) in lockstep.
 //!
 //! Each controller gets its own copy of the true plant, started in the same state and driven
 //! by the *same* disturbance realisation (current, delay jitter, sensor faults are drawn once
@@ -19,13 +20,13 @@
 use serde::{Deserialize, Serialize};
 
 use super::config::{Config, ControllerKind};
-use super::control::mfac::Mfac;
 use super::control::mfapc::{Mfapc, MfapcTrace};
+use super::control::registry::{BuildContext, Controller, PjmView};
 use super::control::{mat_to_array, MAX_N};
 use super::current::CurrentProcess;
 use super::delay::{DelayProcess, InputDelay, StateHistory};
 use super::error::{ConfigError, Divergence};
-use super::guidance::Belief;
+use super::guidance::{Belief, SwayReference};
 use super::math;
 use super::metrics::{Metrics, MetricsAccumulator};
 use super::observer::{AuvEstimate, AuvObserver, AUV_RULES};
@@ -56,7 +57,8 @@ pub struct Series {
     pub nu_ref: Vec<[f64; 3]>,
     /// Commanded input τ = [F_u, F_v, M_r] (N, N, N·m).
     pub tau: Vec<[f64; 3]>,
-    /// Estimated PJM Φ̂(k), row-major, normalised units.
+    /// Estimated PJM Φ̂(k), row-major, normalised units. This and `phi_pred`, `f_d` and
+    /// `resets` are empty for a controller without a PJM estimate (the PI references).
     pub phi: Vec<[f64; 9]>,
     /// Predicted PJM Φ̂(k+1) (MFAPC and FMFAPC; equal to Φ̂(k) for MFAC).
     pub phi_pred: Vec<[f64; 9]>,
@@ -81,7 +83,7 @@ pub struct Series {
 impl Series {
     /// Empties the series for a run of `n` samples, keeping (and where needed growing) the
     /// buffers it has: a re-run then writes into memory that is already mapped.
-    fn prepare(&mut self, n: usize, with_weights: bool, with_true_pjm: bool) {
+    fn prepare(&mut self, n: usize, with_weights: bool, with_pjm: bool, with_true_pjm: bool) {
         fn reuse<T>(v: &mut Vec<T>, n: usize) {
             v.clear();
             v.reserve_exact(n);
@@ -92,13 +94,13 @@ impl Series {
         reuse(&mut self.reference, n);
         reuse(&mut self.nu_ref, n);
         reuse(&mut self.tau, n);
-        reuse(&mut self.phi, n);
-        reuse(&mut self.phi_pred, n);
-        reuse(&mut self.f_d, n);
+        reuse(&mut self.phi, if with_pjm { n } else { 0 });
+        reuse(&mut self.phi_pred, if with_pjm { n } else { 0 });
+        reuse(&mut self.f_d, if with_pjm { n } else { 0 });
         reuse(&mut self.believed, n);
         reuse(&mut self.measured, n);
         reuse(&mut self.error, n);
-        reuse(&mut self.resets, n);
+        reuse(&mut self.resets, if with_pjm { n } else { 0 });
         reuse(&mut self.weights, if with_weights { n } else { 0 });
         reuse(&mut self.phi_true, if with_true_pjm { n } else { 0 });
     }
@@ -114,18 +116,6 @@ impl Series {
     }
 }
 
-/// The controller of one lane.
-// One per lane, three per simulation: the size difference of the variants costs nothing, and
-// keeping them inline avoids a pointer chase every step.
-#[allow(clippy::large_enum_variant)]
-#[derive(Clone, Debug)]
-pub enum LaneController {
-    /// MFAC (eq 34).
-    Mfac(Mfac),
-    /// MFAPC (eqs 11–24), with or without the observer.
-    Mfapc(Mfapc),
-}
-
 /// One controller with its own plant copy.
 #[derive(Clone, Debug)]
 pub struct Lane {
@@ -134,7 +124,7 @@ pub struct Lane {
     state: PlantState,
     history: StateHistory,
     input_delay: InputDelay,
-    controller: LaneController,
+    controller: Box<dyn Controller>,
     observer: Option<AuvObserver>,
     last_measurement: PlantState,
     drift: f64,
@@ -174,9 +164,9 @@ impl Lane {
         &self.state
     }
 
-    /// The controller.
-    pub fn controller(&self) -> &LaneController {
-        &self.controller
+    /// The controller (downcast with [`Controller::as_any`] to see its internals).
+    pub fn controller(&self) -> &dyn Controller {
+        self.controller.as_ref()
     }
 
     /// The observer (FMFAPC only).
@@ -186,10 +176,10 @@ impl Lane {
 
     /// The last MFAPC step's numbers (MFAPC and FMFAPC).
     pub fn mfapc_trace(&self) -> Option<&MfapcTrace> {
-        match &self.controller {
-            LaneController::Mfapc(c) => Some(c.trace()),
-            LaneController::Mfac(_) => None,
-        }
+        self.controller
+            .as_any()
+            .downcast_ref::<Mfapc>()
+            .map(|c| c.trace())
     }
 }
 
@@ -211,7 +201,7 @@ pub struct LaneResult {
 pub struct RunResult {
     /// The configuration that produced it.
     pub config: Config,
-    /// One entry per enabled controller, in the order FMFAPC, MFAPC, MFAC.
+    /// One entry per enabled controller, in table order ([`ControllerKind::ALL`]).
     pub lanes: Vec<LaneResult>,
 }
 
@@ -288,16 +278,25 @@ impl Simulation {
         let nominal = cfg.plant.vehicle.mismatched(cfg.observer.model_mismatch);
         let max_delay = cfg.delay.seconds + cfg.delay.jitter_seconds + ts;
         let initial = PlantState::default();
+        let nu_scale = cfg.nu_scale();
+        let context = BuildContext {
+            params: p,
+            u_limit,
+            sample_time: ts,
+            nu_scale,
+            tau_scale,
+            nominal: &nominal,
+            assumed_measurement_delay: cfg.observer_delay_samples(),
+            input_delay: n_in,
+            operating_speed: cfg.trajectory.mean_speed(),
+            sway_error_from_command: cfg.guidance.sway_reference == SwayReference::Drift,
+        };
         let mut lanes = Vec::new();
-        for kind in ControllerKind::ALL {
-            if !p.enabled.includes(kind) {
-                continue;
-            }
-            let controller = match kind {
-                ControllerKind::Mfac => LaneController::Mfac(Mfac::new(p, u_limit)),
-                _ => LaneController::Mfapc(Mfapc::new(p, u_limit)),
-            };
-            let observer = (kind == ControllerKind::Fmfapc).then(|| {
+        for kind in p.enabled.kinds() {
+            let spec = kind.spec();
+            let controller = (spec.build)(&context);
+            let with_pjm = controller.pjm().is_some();
+            let observer = spec.uses_observer.then(|| {
                 AuvObserver::new(
                     &nominal,
                     &cfg.observer,
@@ -327,7 +326,8 @@ impl Simulation {
                         .unwrap_or_default();
                     s.prepare(
                         steps + 1,
-                        kind == ControllerKind::Fmfapc,
+                        spec.uses_observer,
+                        with_pjm,
                         cfg.simulation.true_pjm,
                     );
                     s
@@ -352,7 +352,7 @@ impl Simulation {
             preview: vec![Reference::default(); horizon + n_in + 1],
             tau_scale,
             tau_max,
-            inv_nu_scale: cfg.nu_scale().map(|v| 1.0 / v),
+            inv_nu_scale: nu_scale.map(|v| 1.0 / v),
             inv_tau_max: tau_max.map(|v| 1.0 / v),
             guidance_vehicle: cfg.plant.vehicle,
             horizon,
@@ -437,10 +437,7 @@ impl Simulation {
                 None => (meas.eta, meas.nu, 0, None),
             };
             let now = self.preview[offset];
-            let horizon = match lane.controller {
-                LaneController::Mfac(_) => 1,
-                LaneController::Mfapc(_) => self.horizon,
-            };
+            let horizon = lane.controller.horizon().clamp(1, self.horizon.max(1));
             guidance.update_drift(&mut lane.drift, &vel, ts);
             let belief = Belief {
                 pose,
@@ -472,26 +469,13 @@ impl Simulation {
             }
             lane.surge_ref = first.nu_d.x;
             let x = vel.component_mul(&self.inv_nu_scale);
-            let (u_n, phi, phi_pred, f_d, resets) = match &mut lane.controller {
-                LaneController::Mfac(c) => {
-                    let u = c.step(&x, &lane.refs[0]);
-                    let phi = *c.estimator().phi();
-                    (u, phi, phi, *c.estimator().f_d(), c.last_update().reset)
-                }
-                LaneController::Mfapc(c) => {
-                    let u = c.step(&x, &lane.refs[..horizon]);
-                    let tr = c.trace();
-                    let pred = if tr.horizons.1 > 1 {
-                        tr.phis[1]
-                    } else {
-                        tr.phis[0]
-                    };
-                    (u, tr.phis[0], pred, *c.estimator().f_d(), tr.update.reset)
-                }
-            };
+            let u_n = lane.controller.step(&x, &lane.refs[..horizon]);
+            let pjm = lane.controller.pjm();
             let tau_cmd = u_n
                 .component_mul(&self.tau_scale)
                 .zip_map(&self.tau_max, |v, lim| v.clamp(-lim, lim));
+            lane.controller
+                .commanded(&tau_cmd.component_div(&self.tau_scale));
             lane.last_tau = tau_cmd;
             if let Some(obs) = lane.observer.as_mut() {
                 obs.record_command(k, &tau_cmd);
@@ -519,14 +503,11 @@ impl Simulation {
                     &reference,
                     &first.nu_d,
                     &tau_cmd,
-                    &phi,
-                    &phi_pred,
-                    &f_d,
+                    pjm.as_ref(),
                     &pose,
                     &vel,
                     &meas,
                     err,
-                    resets,
                     estimate,
                 );
             }
@@ -541,7 +522,9 @@ impl Simulation {
                     &self.tau_scale,
                     &self.inv_nu_scale,
                 );
-                lane.metrics.push_pjm(t, &phi, &j);
+                if let Some(v) = &pjm {
+                    lane.metrics.push_pjm(t, &v.phi, &j);
+                }
                 if self.record {
                     lane.series.phi_true.push(mat_to_array(&j));
                 }
@@ -549,6 +532,7 @@ impl Simulation {
             if !last_step {
                 lane.state = lane.plant.step(&lane.state, &tau_applied, &current, ts);
                 // preview[1] is the reference at t + T_s (the preview has at least 2 entries).
+                let phi = pjm.map_or(Mat3::zeros(), |v| v.phi);
                 lane.diverged =
                     check_divergence(&lane.state, &tau_cmd, &phi, t + ts, &self.preview[1]);
             }
@@ -675,14 +659,11 @@ fn record(
     reference: &Reference,
     nu_ref: &Vec3,
     tau: &Vec3,
-    phi: &Mat3,
-    phi_pred: &Mat3,
-    f_d: &Vec3,
+    pjm: Option<&PjmView>,
     pose: &Vec3,
     vel: &Vec3,
     meas: &PlantState,
     err: [f64; 3],
-    resets: u16,
     estimate: Option<AuvEstimate>,
 ) {
     let s = &mut lane.series;
@@ -697,16 +678,18 @@ fn record(
     ]);
     s.nu_ref.push((*nu_ref).into());
     s.tau.push((*tau).into());
-    s.phi.push(mat_to_array(phi));
-    s.phi_pred.push(mat_to_array(phi_pred));
-    s.f_d.push((*f_d).into());
+    if let Some(v) = pjm {
+        s.phi.push(mat_to_array(&v.phi));
+        s.phi_pred.push(mat_to_array(&v.phi_pred));
+        s.f_d.push(v.f_d.into());
+        s.resets.push(v.resets);
+    }
     s.believed
         .push([pose.x, pose.y, pose.z, vel.x, vel.y, vel.z]);
     s.measured.push([
         meas.eta.x, meas.eta.y, meas.eta.z, meas.nu.x, meas.nu.y, meas.nu.z,
     ]);
     s.error.push(err);
-    s.resets.push(resets);
     if let Some(e) = estimate {
         s.weights.push(e.weights);
     }
@@ -859,7 +842,7 @@ mod tests {
     fn a_run_recording_into_recycled_buffers_equals_a_fresh_one() {
         let comb = Config::preset(Preset::Comb);
         let mut hexagon = Config::preset(Preset::Hexagon);
-        hexagon.controllers.enabled.mfapc = false;
+        hexagon.controllers.enabled.set(ControllerKind::Mfapc, false);
         hexagon.simulation.true_pjm = true;
         hexagon.simulation.duration = Some(60.0);
         let first = Simulation::new(&comb).unwrap().run();
@@ -877,7 +860,7 @@ mod tests {
     fn disabled_controllers_do_not_run() {
         let mut cfg = Config::preset(Preset::Comb);
         cfg.simulation.duration = Some(5.0);
-        cfg.controllers.enabled.mfac = false;
+        cfg.controllers.enabled.set(ControllerKind::Mfac, false);
         let r = Simulation::new(&cfg).unwrap().run();
         assert!(r.lane(ControllerKind::Mfac).is_none());
         assert!(r.lane(ControllerKind::Fmfapc).is_some());

@@ -177,6 +177,18 @@ impl Trajectory {
         self.waypoints.last().map_or(0.0, |w| w.t)
     }
 
+    /// Mean speed along the path in m/s: its length over the time from the first to the last
+    /// waypoint (0 for a trajectory that does not move).
+    pub fn mean_speed(&self) -> f64 {
+        let w = &self.waypoints;
+        let length: f64 = w.windows(2).map(|p| (p[1].pos() - p[0].pos()).norm()).sum();
+        let span = match (w.first(), w.last()) {
+            (Some(a), Some(b)) if b.t > a.t => b.t - a.t,
+            _ => return 0.0,
+        };
+        length / span
+    }
+
     /// A sampler of this trajectory; call only on a validated trajectory.
     pub fn sampler(&self) -> TrajectorySampler {
         TrajectorySampler::new(self)

@@ -141,7 +141,7 @@ impl AnalysisPanel {
                 let own: Vec<Check> = theorem1(cfg, Some(l)).into_iter().skip(3).collect();
                 sections.push((format!("Theorem 1 – what {} estimated", l.controller), own));
             }
-            if cfg.controllers.enabled.fmfapc {
+            if cfg.controllers.enabled.includes(ControllerKind::Fmfapc) {
                 sections.push((
                     "Theorem 2 – the fuzzy state observer (eqs 28–33)".to_string(),
                     theorem2(cfg),
@@ -334,8 +334,12 @@ fn step_of(cfg: &Config, sim: &Simulation, kind: ControllerKind) -> Result<Step,
     let x = Vec3::new(b[3], b[4], b[5]).component_mul(&inv_nu);
     let x_d = Vec3::from(s.nu_ref[i]).component_mul(&inv_nu);
     let trace = lane.mfapc_trace().copied();
-    let mfac = match lane.controller() {
-        crate::core::sim::LaneController::Mfac(c) => {
+    let mfac = match lane
+        .controller()
+        .as_any()
+        .downcast_ref::<crate::core::control::mfac::Mfac>()
+    {
+        Some(c) => {
             let u = c.last_update();
             let tau = Vec3::from(s.tau[i]).component_div(&cfg.tau_scale());
             // Δu(k−1) is what the estimator used: the change applied at the previous sample.
@@ -360,7 +364,7 @@ fn step_of(cfg: &Config, sim: &Simulation, kind: ControllerKind) -> Result<Step,
                 tau,
             ))
         }
-        _ => None,
+        None => None,
     };
     Ok(Step {
         t: s.t[i],

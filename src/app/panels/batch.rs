@@ -14,6 +14,7 @@ use crate::core::batch::{
     Axis, MonteCarloSpec, RunMetrics, Spread, SweepMetric, SweepParam, SweepSpec,
 };
 use crate::core::config::{Config, ControllerKind};
+use crate::core::control::CONTROLLER_COUNT;
 #[cfg(any(target_arch = "wasm32", test))]
 use crate::core::sim::Simulation;
 
@@ -205,9 +206,9 @@ pub struct BatchPanel {
 /// The outcome of a batch job.
 struct Finished<S> {
     spec: S,
-    /// Which controllers ran (FMFAPC, MFAPC, MFAC): the others have no metrics because they
-    /// were switched off, not because they diverged.
-    enabled: [bool; 3],
+    /// Which controllers ran (in table order): the others have no metrics because they were
+    /// switched off, not because they diverged.
+    enabled: [bool; CONTROLLER_COUNT],
     runs: Vec<Option<RunMetrics>>,
 }
 
@@ -417,11 +418,11 @@ impl BatchPanel {
             return;
         };
         let metric = self.metric;
-        let values: Vec<[Option<f64>; 3]> = results
+        let values: Vec<[Option<f64>; CONTROLLER_COUNT]> = results
             .iter()
             .map(|r| match r {
                 Some(r) => r.metrics.map(|m| m.map(|m| metric.of(&m))),
-                None => [None; 3],
+                None => [None; CONTROLLER_COUNT],
             })
             .collect();
         let finite = values
@@ -664,7 +665,7 @@ mod tests {
     fn stepped_jobs_do_bounded_work_per_frame_and_match_whole_runs() {
         let mut base = Config::default();
         base.simulation.duration = Some(15.0);
-        base.controllers.enabled.mfapc = false;
+        base.controllers.enabled.set(ControllerKind::Mfapc, false);
         let spec = MonteCarloSpec {
             runs: 3,
             ..Default::default()

@@ -18,20 +18,20 @@ use crate::core::observer::ObserverModel;
 pub fn controllers_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
     let e = &mut cfg.controllers.enabled;
     let mut changed = false;
-    for (kind, on, help) in [
-        (
-            ControllerKind::Fmfapc,
-            &mut e.fmfapc,
-            "MFAPC fed by the T-S fuzzy state observer, which predicts the present state over the delay (§3.4).",
-        ),
-        (ControllerKind::Mfapc, &mut e.mfapc, "MFAPC (eqs 11–24) on the delayed measurement."),
-        (ControllerKind::Mfac, &mut e.mfac, "MFAC (eq 34) on the delayed measurement."),
-    ] {
+    let mut references_heading = true;
+    for kind in ControllerKind::ALL {
+        let spec = kind.spec();
+        if !spec.from_paper && std::mem::take(&mut references_heading) {
+            ui.label(egui::RichText::new("Classical references (not in the paper)").small());
+        }
+        let mut on = e.includes(kind);
         ui.horizontal(|ui| {
             let (rect, _) = ui.allocate_exact_size(egui::vec2(12.0, 12.0), egui::Sense::hover());
             ui.painter().rect_filled(rect, 2.0, style::controller_color(kind));
-            changed |= ui.checkbox(on, kind.name()).on_hover_text(help).changed();
+            let help = format!("{}.", spec.description);
+            changed |= ui.checkbox(&mut on, kind.name()).on_hover_text(help).changed();
         });
+        e.set(kind, on);
     }
     changed
 }

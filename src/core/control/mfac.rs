@@ -10,8 +10,21 @@
 //! clamped to ±`u_limit` and the *applied* change enters the estimator, so there is no wind-up.
 
 use super::pjm::{PjmEstimator, PjmUpdate};
+use super::registry::{BuildContext, Controller, ControllerSpec, PjmView};
 use super::ControllerParams;
 use crate::core::Vec3;
+
+/// MFAC in the controller list.
+pub const SPEC: ControllerSpec = ControllerSpec {
+    name: "MFAC",
+    key: "mfac",
+    description: "MFAC (eq 34) on the delayed measurement",
+    colour: [214, 39, 40],
+    uses_observer: false,
+    enabled_by_default: true,
+    from_paper: true,
+    build: |ctx: &BuildContext| Box::new(Mfac::new(ctx.params, ctx.u_limit)),
+};
 
 /// MFAC state.
 #[derive(Clone, Debug)]
@@ -75,6 +88,34 @@ impl Mfac {
         self.du_prev = u_new - self.u;
         self.u = u_new;
         u_new
+    }
+}
+
+impl Controller for Mfac {
+    fn horizon(&self) -> usize {
+        1
+    }
+
+    fn step(&mut self, x: &Vec3, refs: &[Vec3]) -> Vec3 {
+        Mfac::step(self, x, &refs[0])
+    }
+
+    fn pjm(&self) -> Option<PjmView> {
+        let phi = *self.estimator.phi();
+        Some(PjmView {
+            phi,
+            phi_pred: phi,
+            f_d: *self.estimator.f_d(),
+            resets: self.last.reset,
+        })
+    }
+
+    fn clone_box(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 }
 

@@ -33,7 +33,36 @@ use nalgebra::{SMatrix, SVector};
 use super::ar::ArPredictor;
 use super::pjm::{PjmEstimator, PjmUpdate};
 use super::{ControlLaw, ControllerParams, DisturbancePrediction, ResetMask, MAX_N, MAX_NU};
+use super::registry::{BuildContext, Controller, ControllerSpec, PjmView};
 use crate::core::{Mat3, Vec3};
+
+fn build(ctx: &BuildContext) -> Box<dyn Controller> {
+    Box::new(Mfapc::new(ctx.params, ctx.u_limit))
+}
+
+/// MFAPC in the controller list.
+pub const SPEC: ControllerSpec = ControllerSpec {
+    name: "MFAPC",
+    key: "mfapc",
+    description: "MFAPC (eqs 11–24) on the delayed measurement",
+    colour: [31, 119, 180],
+    uses_observer: false,
+    enabled_by_default: true,
+    from_paper: true,
+    build,
+};
+
+/// FMFAPC in the controller list: the same MFAPC, fed by the fuzzy state observer.
+pub const FMFAPC_SPEC: ControllerSpec = ControllerSpec {
+    name: "FMFAPC",
+    key: "fmfapc",
+    description: "MFAPC on the fuzzy state observer's estimate over the delay (§2.3, §3.4)",
+    colour: [44, 160, 44],
+    uses_observer: true,
+    enabled_by_default: true,
+    from_paper: true,
+    build,
+};
 
 const DIM: usize = 3 * MAX_NU;
 type MatU = SMatrix<f64, DIM, DIM>;
@@ -233,6 +262,39 @@ impl Mfapc {
         tr.delta_u.copy_from_slice(delta.as_slice());
         tr.u = u_new;
         u_new
+    }
+}
+
+impl Controller for Mfapc {
+    fn horizon(&self) -> usize {
+        self.n
+    }
+
+    fn step(&mut self, x: &Vec3, refs: &[Vec3]) -> Vec3 {
+        Mfapc::step(self, x, refs)
+    }
+
+    fn pjm(&self) -> Option<PjmView> {
+        let tr = &self.trace;
+        let pred = if tr.horizons.1 > 1 {
+            tr.phis[1]
+        } else {
+            tr.phis[0]
+        };
+        Some(PjmView {
+            phi: tr.phis[0],
+            phi_pred: pred,
+            f_d: *self.estimator.f_d(),
+            resets: tr.update.reset,
+        })
+    }
+
+    fn clone_box(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 }
 

@@ -48,7 +48,12 @@
 pub mod ar;
 pub mod mfac;
 pub mod mfapc;
+pub mod pi;
 pub mod pjm;
+pub mod registry;
+pub mod smith;
+
+pub use registry::{ControllerKind, Enabled, CONTROLLER_COUNT};
 
 use serde::{Deserialize, Serialize};
 
@@ -202,40 +207,6 @@ impl Default for Normalisation {
     }
 }
 
-/// Which controllers run.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct Enabled {
-    /// MFAC (eq 34). Default on.
-    pub mfac: bool,
-    /// MFAPC (eqs 11–24) on the delayed measurement. Default on.
-    pub mfapc: bool,
-    /// FMFAPC: MFAPC on the fuzzy state observer's estimate. Default on.
-    pub fmfapc: bool,
-}
-
-impl Enabled {
-    /// Whether controller `kind` runs.
-    pub fn includes(&self, kind: crate::core::config::ControllerKind) -> bool {
-        use crate::core::config::ControllerKind;
-        match kind {
-            ControllerKind::Fmfapc => self.fmfapc,
-            ControllerKind::Mfapc => self.mfapc,
-            ControllerKind::Mfac => self.mfac,
-        }
-    }
-}
-
-impl Default for Enabled {
-    fn default() -> Self {
-        Self {
-            mfac: true,
-            mfapc: true,
-            fmfapc: true,
-        }
-    }
-}
-
 /// Parameters shared by all controllers (config key `controllers`). Defaults are Table 2
 /// where the paper gives a value, documented choices otherwise.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -279,6 +250,8 @@ pub struct ControllerParams {
     pub estimator_disturbance: pjm::EstimatorDisturbance,
     /// Signal scales.
     pub normalisation: Normalisation,
+    /// Tuning rule of the PI references (PI and Smith-PI; not used by the paper's three).
+    pub pi: pi::PiParams,
 }
 
 impl Default for ControllerParams {
@@ -304,6 +277,7 @@ impl Default for ControllerParams {
             disturbance_prediction: DisturbancePrediction::Accumulated,
             estimator_disturbance: pjm::EstimatorDisturbance::Trend,
             normalisation: Normalisation::default(),
+            pi: pi::PiParams::default(),
         }
     }
 }

@@ -1,0 +1,262 @@
+//! The extension point for controllers: the [`Controller`] trait and the list of controllers
+//! ([`controllers!`] below) that the runner, the metrics table, the plots, the CLI and the
+//! config all read.
+//!
+//! # Adding a controller
+//!
+//! 1. Write one file in `src/core/control/` with a type that implements [`Controller`] and a
+//!    `pub const SPEC: ControllerSpec` that says its name, colour, what it is and how to build
+//!    it from a [`BuildContext`] (see `pi.rs`, the PI controller, as the example).
+//! 2. Add `pub mod your_file;` to `control/mod.rs` and one line to the `controllers!` list
+//!    at the end of this file:
+//!    `/// One-line doc. YourVariant = "YOURNAME" => your_file::SPEC,`
+//!
+//! Everything else (the config key `controllers.enabled.<key>`, the lane in the runner, the
+//! row in every table, the colour in every plot, the CSV rows, `auvlab run`'s output and the
+//! dashboard's on/off switch) follows from the spec.
+//!
+//! A controller works in the normalised units of [`super`]: it receives x̄(k) (what the lane
+//! believes the velocity is, ν ⊘ ν_s) and the velocity references x̄_d(k+1), …, x̄_d(k+H) of
+//! the shared guidance, and returns ū(k) = τ ⊘ τ_s within ±`u_limit`.
+
+use serde::{Deserialize, Serialize};
+
+use super::{ControllerParams, ResetMask};
+use crate::core::plant::VehicleParams;
+use crate::core::{Mat3, Vec3};
+
+/// A data-driven controller's view of its pseudo-Jacobian estimate at one sample (normalised
+/// units), recorded and plotted beside the plant's true Jacobian.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PjmView {
+    /// Φ̂(k).
+    pub phi: Mat3,
+    /// Φ̂(k+1) as predicted (Φ̂(k) where nothing is predicted).
+    pub phi_pred: Mat3,
+    /// Disturbance estimate f̂_d(k) (eq 12).
+    pub f_d: Vec3,
+    /// Which elements of Φ̂(k) the reset rules put back (bit 3i + j).
+    pub resets: ResetMask,
+}
+
+/// One controller of the lab. Implementations must be deterministic, allocate nothing in
+/// [`Controller::step`] and never read a clock.
+pub trait Controller: std::fmt::Debug + Send + Sync {
+    /// How many velocity references [`Controller::step`] reads: 1 for x̄_d(k+1) alone, N for
+    /// a predictive law. At most [`super::MAX_N`].
+    fn horizon(&self) -> usize;
+
+    /// One sample: normalised velocity `x` = x̄(k) and references `refs[i−1]` = x̄_d(k+i),
+    /// i = 1..=[`Controller::horizon`], give the normalised input ū(k), within ±`u_limit`.
+    fn step(&mut self, x: &Vec3, refs: &[Vec3]) -> Vec3;
+
+    /// The PJM estimate after the last step, for controllers that have one.
+    fn pjm(&self) -> Option<PjmView> {
+        None
+    }
+
+    /// Told, after [`Controller::step`], the input ū(k) the lane commands (normalised, after
+    /// the actuator clamp): for controllers that keep a model of the plant.
+    fn commanded(&mut self, _u: &Vec3) {}
+
+    /// A boxed copy (a simulation can be cloned, e.g. by the step-by-step view).
+    fn clone_box(&self) -> Box<dyn Controller>;
+
+    /// The concrete type, for views that show a controller's internals.
+    fn as_any(&self) -> &dyn std::any::Any;
+}
+
+impl Clone for Box<dyn Controller> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
+/// What a controller is built from: the shared parameters and what the lane knows about the
+/// plant and the loop.
+#[derive(Clone, Copy, Debug)]
+pub struct BuildContext<'a> {
+    /// The shared controller parameters (config key `controllers`).
+    pub params: &'a ControllerParams,
+    /// Normalised input limit τ_max ⊘ τ_s (1 on every axis by default).
+    pub u_limit: Vec3,
+    /// Sample time T_s in s.
+    pub sample_time: f64,
+    /// Output scale ν_s (m/s, m/s, rad/s): x̄ = ν ⊘ ν_s.
+    pub nu_scale: Vec3,
+    /// Input scale τ_s (N, N, N·m): ū = τ ⊘ τ_s.
+    pub tau_scale: Vec3,
+    /// The nominal vehicle the observer holds (the true design model with the observer's
+    /// model mismatch δ): what a model-based design may know of the plant.
+    pub nominal: &'a VehicleParams,
+    /// The measurement delay the observer assumes, in samples.
+    pub assumed_measurement_delay: usize,
+    /// The input (actuation) delay, in samples.
+    pub input_delay: usize,
+    /// The surge speed the design linearises about (m/s): the reference path's mean speed.
+    pub operating_speed: f64,
+    /// Whether the guidance's sway reference makes the sway error a function of the last
+    /// command alone (`guidance.sway_reference = drift`: v_d − v̂ = −v_τ(F_v(k−1))), so that
+    /// a model-based design sees no vehicle dynamics and no delay on that axis.
+    pub sway_error_from_command: bool,
+}
+
+/// Everything the lab needs to know about one controller.
+#[derive(Clone, Copy, Debug)]
+pub struct ControllerSpec {
+    /// The short name in tables, legends and JSON (e.g. "FMFAPC").
+    pub name: &'static str,
+    /// Key in `controllers.enabled` (lower case, e.g. "fmfapc").
+    pub key: &'static str,
+    /// One line: what it is, with equation numbers.
+    pub description: &'static str,
+    /// Line colour in the dashboard and the figures (sRGB).
+    pub colour: [u8; 3],
+    /// Whether the lane feeds it the fuzzy state observer's estimate (FMFAPC) instead of the
+    /// delayed measurement.
+    pub uses_observer: bool,
+    /// Whether it runs when a config does not say (the paper's three do; the references are
+    /// switched on by hand).
+    pub enabled_by_default: bool,
+    /// Whether it is one of the paper's controllers (with a row in its Tables 3 and 4).
+    pub from_paper: bool,
+    /// Builds it for one lane.
+    pub build: fn(&BuildContext) -> Box<dyn Controller>,
+}
+
+/// Generates [`ControllerKind`], its list `ALL` and the spec lookup from one line per
+/// controller.
+macro_rules! controllers {
+    ($( $(#[$doc:meta])* $variant:ident = $name:literal => $spec:path ),+ $(,)?) => {
+        /// Which controller: one variant per entry of the controller list in
+        /// `core/control/registry.rs`; serialised by its name.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+        pub enum ControllerKind {
+            $( $(#[$doc])* #[serde(rename = $name)] $variant, )+
+        }
+
+        /// How many controllers the lab has.
+        pub const CONTROLLER_COUNT: usize = [$($name),+].len();
+
+        impl ControllerKind {
+            /// Every controller, in table order (the paper's three first).
+            pub const ALL: [ControllerKind; CONTROLLER_COUNT] = [$(ControllerKind::$variant),+];
+
+            /// What the lab knows about it.
+            pub fn spec(self) -> &'static ControllerSpec {
+                match self {
+                    $( ControllerKind::$variant => &$spec, )+
+                }
+            }
+        }
+    };
+}
+
+impl ControllerKind {
+    /// Name as in the tables (the paper's, for its three).
+    pub fn name(self) -> &'static str {
+        self.spec().name
+    }
+
+    /// Position in [`ControllerKind::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The controller whose `controllers.enabled` key or name (any case) is `s`.
+    pub fn from_key(s: &str) -> Option<Self> {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.spec().key.eq_ignore_ascii_case(s) || k.name().eq_ignore_ascii_case(s))
+    }
+}
+
+impl std::fmt::Display for ControllerKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Which controllers run (config key `controllers.enabled`): an object with one boolean per
+/// controller key (`{"fmfapc": true, "mfapc": true, "mfac": true, "pi": false,
+/// "smith_pi": false}`); a key left out takes the controller's default
+/// ([`ControllerSpec::enabled_by_default`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Enabled([bool; CONTROLLER_COUNT]);
+
+impl Enabled {
+    /// Whether controller `kind` runs.
+    pub fn includes(&self, kind: ControllerKind) -> bool {
+        self.0[kind.index()]
+    }
+
+    /// Switches controller `kind` on or off.
+    pub fn set(&mut self, kind: ControllerKind, on: bool) {
+        self.0[kind.index()] = on;
+    }
+
+    /// Only `kinds` run.
+    pub fn only(kinds: &[ControllerKind]) -> Self {
+        let mut e = Self([false; CONTROLLER_COUNT]);
+        for &k in kinds {
+            e.set(k, true);
+        }
+        e
+    }
+
+    /// The controllers that run, in table order.
+    pub fn kinds(&self) -> impl Iterator<Item = ControllerKind> + '_ {
+        ControllerKind::ALL.into_iter().filter(|k| self.includes(*k))
+    }
+}
+
+impl Default for Enabled {
+    fn default() -> Self {
+        Self(ControllerKind::ALL.map(|k| k.spec().enabled_by_default))
+    }
+}
+
+impl Serialize for Enabled {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(CONTROLLER_COUNT))?;
+        for k in ControllerKind::ALL {
+            m.serialize_entry(k.spec().key, &self.includes(k))?;
+        }
+        m.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Enabled {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let map = std::collections::BTreeMap::<String, bool>::deserialize(d)?;
+        let mut e = Self::default();
+        for (key, on) in map {
+            let kind = ControllerKind::ALL
+                .into_iter()
+                .find(|k| k.spec().key == key)
+                .ok_or_else(|| {
+                    let keys: Vec<&str> = ControllerKind::ALL.map(|k| k.spec().key).to_vec();
+                    serde::de::Error::custom(format!(
+                        "unknown controller `{key}`, expected one of {}",
+                        keys.join(", ")
+                    ))
+                })?;
+            e.set(kind, on);
+        }
+        Ok(e)
+    }
+}
+
+controllers! {
+    /// MFAPC fed by the fuzzy state observer (the paper's proposal).
+    Fmfapc = "FMFAPC" => super::mfapc::FMFAPC_SPEC,
+    /// MFAPC (eqs 11–24) on the delayed measurement.
+    Mfapc = "MFAPC" => super::mfapc::SPEC,
+    /// MFAC (eq 34) on the delayed measurement.
+    Mfac = "MFAC" => super::mfac::SPEC,
+    /// PI on each velocity axis, SIMC-tuned from the nominal model (a classical reference).
+    Pi = "PI" => super::pi::SPEC,
+    /// The same PI with a Smith predictor on the observer's nominal model.
+    SmithPi = "Smith-PI" => super::smith::SPEC,
+}
