@@ -270,8 +270,11 @@ fn run_command(cmd: Command) -> Result<(), String> {
                     all.push((preset, run_parallel(runs, threads, |i| nb.run(&base, i))?));
                 }
                 // The presets run the paper's three controllers.
-                let kinds: Vec<ControllerKind> =
-                    Config::preset(Preset::Comb).controllers.enabled.kinds().collect();
+                let kinds: Vec<ControllerKind> = Config::preset(Preset::Comb)
+                    .controllers
+                    .enabled
+                    .kinds()
+                    .collect();
                 Some(report::statistics(&all, &kinds))
             };
             let text = match format {

@@ -1222,7 +1222,7 @@ fn divergence_rules(r: &RunResult) -> Vec<Rule> {
         .filter_map(|l| {
             l.diverged.as_ref().map(|d| Rule {
                 x: d.time,
-                colour: controller_colour(l.controller).into(),
+                colour: controller_colour(l.controller),
                 label: format!("{} diverged", l.controller.name()),
             })
         })
@@ -1295,7 +1295,7 @@ pub fn paths_svg(r: &RunResult) -> String {
             p.markers.push(Marker {
                 at: [e[0], e[1]],
                 shape: MarkerShape::Heading(e[2]),
-                colour: controller_colour(l.controller).into(),
+                colour: controller_colour(l.controller),
                 filled: true,
                 legend: Some("final pose (points along ψ)".into()),
             });
@@ -1360,7 +1360,7 @@ pub fn pjm_svg(r: &RunResult) -> String {
             let mut p = Panel::new(title, "t (s)", "normalised (–)");
             p.x_range = x_range;
             p.rules = divergence_rules(r);
-            for l in &r.lanes {
+            for l in r.lanes.iter().filter(|l| !l.series.phi.is_empty()) {
                 p.lines.push(time_line(l, &l.series.phi, |v| v[3 * i + j]));
             }
             f.panels.push(p);

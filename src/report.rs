@@ -50,17 +50,14 @@ pub const PAPER_TABLE_4: [(ControllerKind, [f64; 6]); 3] = [
     ),
 ];
 
-/// The paper's values for a preset and controller.
-pub fn paper_row(preset: Preset, kind: ControllerKind) -> [f64; 6] {
+/// The paper's values for a preset and controller (`None` for a controller the paper does
+/// not have).
+pub fn paper_row(preset: Preset, kind: ControllerKind) -> Option<[f64; 6]> {
     let table = match preset {
         Preset::Comb => &PAPER_TABLE_3,
         Preset::Hexagon => &PAPER_TABLE_4,
     };
-    table
-        .iter()
-        .find(|(k, _)| *k == kind)
-        .map(|(_, v)| *v)
-        .unwrap_or([f64::NAN; 6])
+    table.iter().find(|(k, _)| *k == kind).map(|(_, v)| *v)
 }
 
 /// Column keys of the metrics JSON, in table order.
@@ -209,7 +206,8 @@ pub fn statistics_text(st: &Statistics) -> String {
                 match i {
                     Some(i) => {
                         if i.ci95.is_finite() {
-                            let _ = write!(s, " {:>9.3} ± {:>5.3} ({:>5.3})", i.mean, i.ci95, i.std);
+                            let _ =
+                                write!(s, " {:>9.3} ± {:>5.3} ({:>5.3})", i.mean, i.ci95, i.std);
                         } else {
                             let _ = write!(s, " {:>9.3}   (one run)  ", i.mean);
                         }
@@ -280,10 +278,18 @@ pub fn tables_text(r: &Reproduction) -> String {
         );
         for lane in &run.lanes {
             let ours = table_values(&lane.metrics);
-            let paper = paper_row(*p, lane.controller);
             let _ = write!(s, "{:<8}", lane.controller.name());
-            for (o, q) in ours.iter().zip(paper) {
-                let _ = write!(s, " {:>8.3} / {:>6.3}", o, q);
+            match paper_row(*p, lane.controller) {
+                Some(paper) => {
+                    for (o, q) in ours.iter().zip(paper) {
+                        let _ = write!(s, " {:>8.3} / {:>6.3}", o, q);
+                    }
+                }
+                None => {
+                    for o in ours {
+                        let _ = write!(s, " {:>8.3} /      –", o);
+                    }
+                }
             }
             if let Some(d) = &lane.diverged {
                 let _ = write!(s, "  ({d})");

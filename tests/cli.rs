@@ -118,7 +118,10 @@ fn issue_11_run_reports_saturation_and_pjm_error_and_reproduce_its_spread() {
     for scenario in ["comb", "hexagon"] {
         for kind in ["FMFAPC", "MFAPC", "MFAC"] {
             let s = &r["statistics"][scenario][kind];
-            assert_eq!(s["mad_x"]["mean"], r[scenario][kind]["mad_x"], "{scenario} {kind}");
+            assert_eq!(
+                s["mad_x"]["mean"], r[scenario][kind]["mad_x"],
+                "{scenario} {kind}"
+            );
             assert_eq!(s["mad_yaw_deg"]["mean"], r[scenario][kind]["mad_yaw_deg"]);
             assert!(s["mad_x"]["ci95"].is_null() && s["mad_x"]["n"] == 1, "{s}");
         }
@@ -134,8 +137,18 @@ fn ablation_lists_every_variant_with_intervals() {
     assert_eq!(code, 0, "{err}");
     let r: serde_json::Value = serde_json::from_str(&out).unwrap();
     let variants = r["variants"].as_array().unwrap();
-    let names: Vec<&str> = variants.iter().map(|v| v["name"].as_str().unwrap()).collect();
-    for want in ["FMFAPC", "MFAPC", "MFAC", "PI", "Smith-PI", "FMFAPC, F_N off"] {
+    let names: Vec<&str> = variants
+        .iter()
+        .map(|v| v["name"].as_str().unwrap())
+        .collect();
+    for want in [
+        "FMFAPC",
+        "MFAPC",
+        "MFAC",
+        "PI",
+        "Smith-PI",
+        "FMFAPC, F_N off",
+    ] {
         assert!(names.contains(&want), "{want} missing from {names:?}");
     }
     for v in variants {

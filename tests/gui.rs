@@ -84,7 +84,12 @@ fn switching_a_controller_off_removes_it_from_plots_and_table() {
         .click();
     h.run_steps(3);
     let app = h.state();
-    assert!(!app.state.config.controllers.enabled.includes(ControllerKind::Mfac));
+    assert!(!app
+        .state
+        .config
+        .controllers
+        .enabled
+        .includes(ControllerKind::Mfac));
     assert!(app
         .runner
         .view
@@ -359,7 +364,12 @@ fn the_trajectory_section_stays_open_when_a_waypoint_is_added() {
 fn a_study_runs_on_while_another_tab_is_open_and_skips_switched_off_controllers() {
     let mut h = harness();
     h.state_mut().state.config.simulation.duration = Some(20.0);
-    h.state_mut().state.config.controllers.enabled.set(ControllerKind::Mfac, false);
+    h.state_mut()
+        .state
+        .config
+        .controllers
+        .enabled
+        .set(ControllerKind::Mfac, false);
     h.state_mut().tab = Tab::MonteCarlo;
     h.run_steps(2);
     h.get_by_value("60").set_value_accesskit(3.0);

@@ -13,7 +13,10 @@ use auvlab::core::trajectory::{Preset, Trajectory, Waypoint};
 fn straight_leg() -> Config {
     let mut c = Config::preset(Preset::Comb);
     c.trajectory = Trajectory {
-        waypoints: vec![Waypoint::new(0.0, 0.0, 0.0), Waypoint::new(300.0, 120.0, 90.0)],
+        waypoints: vec![
+            Waypoint::new(0.0, 0.0, 0.0),
+            Waypoint::new(300.0, 120.0, 90.0),
+        ],
     };
     c.delay.seconds = 0.0;
     c.current.speed = 0.0;
@@ -56,7 +59,10 @@ fn a_controller_without_a_pjm_records_none() {
     cfg.controllers.enabled = Enabled::only(&[ControllerKind::SmithPi]);
     let r = Simulation::new(&cfg).unwrap().run();
     let s = &r.lanes[0].series;
-    assert!(s.phi.is_empty() && s.f_d.is_empty(), "a PI has no PJM to record");
+    assert!(
+        s.phi.is_empty() && s.f_d.is_empty(),
+        "a PI has no PJM to record"
+    );
     assert_eq!(s.tau.len(), s.t.len());
 }
 
@@ -66,14 +72,20 @@ fn reference_controllers_are_off_by_default_and_switch_on_by_key() {
     let on: Vec<_> = c.controllers.enabled.kinds().collect();
     assert_eq!(
         on,
-        [ControllerKind::Fmfapc, ControllerKind::Mfapc, ControllerKind::Mfac]
+        [
+            ControllerKind::Fmfapc,
+            ControllerKind::Mfapc,
+            ControllerKind::Mfac
+        ]
     );
     let mut json: serde_json::Value = serde_json::from_str(&c.to_json()).unwrap();
     json["controllers"]["enabled"] = serde_json::json!({"pi": true, "smith_pi": true});
     let c = Config::from_json(&json.to_string()).unwrap();
     assert_eq!(c.controllers.enabled.kinds().count(), 5);
     json["controllers"]["enabled"] = serde_json::json!({"pid2": true});
-    let err = Config::from_json(&json.to_string()).unwrap_err().to_string();
+    let err = Config::from_json(&json.to_string())
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("unknown controller `pid2`"), "{err}");
     assert!(err.contains("smith_pi"), "{err}");
 }
@@ -130,7 +142,11 @@ fn with_the_disturbance_states_off_the_observer_has_no_bias_estimate() {
             let obs = sim.lanes()[0].observer().unwrap();
             largest = largest.max(obs.last().disturbance.abs().max());
         }
-        assert_eq!(largest > 0.0, on, "disturbance_states = {on}: |b̂| up to {largest}");
+        assert_eq!(
+            largest > 0.0,
+            on,
+            "disturbance_states = {on}: |b̂| up to {largest}"
+        );
     }
 }
 
@@ -156,7 +172,9 @@ fn an_ablation_changes_only_its_own_key() {
         } else {
             // Another controller: only which one runs differs.
             assert!(
-                changed.iter().all(|p| p.starts_with(".controllers.enabled")),
+                changed
+                    .iter()
+                    .all(|p| p.starts_with(".controllers.enabled")),
                 "{}: {changed:?}",
                 v.name
             );

@@ -12,8 +12,12 @@ fn metrics(cfg: &Config) -> [Metrics; 3] {
     for l in &r.lanes {
         assert!(l.diverged.is_none(), "{}: {:?}", l.controller, l.diverged);
     }
-    [ControllerKind::Fmfapc, ControllerKind::Mfapc, ControllerKind::Mfac]
-        .map(|k| r.lane(k).unwrap().metrics)
+    [
+        ControllerKind::Fmfapc,
+        ControllerKind::Mfapc,
+        ControllerKind::Mfac,
+    ]
+    .map(|k| r.lane(k).unwrap().metrics)
 }
 
 /// Tables 3–4's ordering FMFAPC < MFAPC < MFAC of MAD_x, MAD_y and MAD_yaw, as a claim about

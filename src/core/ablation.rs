@@ -212,9 +212,10 @@ pub fn to_json(st: &Study) -> Value {
                 for (key, iv) in KEYS.iter().zip(&cell.intervals) {
                     m.insert(
                         (*key).into(),
-                        iv.map_or(Value::Null, |i| {
-                            json!({"mean": i.mean, "std": i.std, "ci95": i.ci95, "n": i.n})
-                        }),
+                        iv.map_or(
+                            Value::Null,
+                            |i| json!({"mean": i.mean, "std": i.std, "ci95": i.ci95, "n": i.n}),
+                        ),
                     );
                 }
                 m.insert("diverged".into(), json!(cell.diverged));

@@ -842,7 +842,10 @@ mod tests {
     fn a_run_recording_into_recycled_buffers_equals_a_fresh_one() {
         let comb = Config::preset(Preset::Comb);
         let mut hexagon = Config::preset(Preset::Hexagon);
-        hexagon.controllers.enabled.set(ControllerKind::Mfapc, false);
+        hexagon
+            .controllers
+            .enabled
+            .set(ControllerKind::Mfapc, false);
         hexagon.simulation.true_pjm = true;
         hexagon.simulation.duration = Some(60.0);
         let first = Simulation::new(&comb).unwrap().run();

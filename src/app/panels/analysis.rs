@@ -8,6 +8,8 @@ use crate::app::runner::{RunView, SAMPLES_PER_FRAME};
 use crate::app::style;
 use crate::core::config::{Config, ControllerKind};
 use crate::core::control::mfapc::MfapcTrace;
+use crate::core::control::pi::{Pi, SimcTuning};
+use crate::core::control::smith::SmithPi;
 use crate::core::sim::Simulation;
 use crate::core::stability::{loop_damping, theorem1, theorem2, Check};
 use crate::core::{Mat3, Vec3};
@@ -66,8 +68,17 @@ struct Step {
     t: f64,
     trace: Option<MfapcTrace>,
     mfac: Option<(Vec3, Vec3, Mat3, Mat3, u16, Vec3)>,
+    pi: Option<PiStep>,
     x: Vec3,
     x_d: Vec3,
+}
+
+/// A PI reference's numbers: its tuning, its integral and (Smith-PI) the prediction.
+#[derive(Clone, Debug, PartialEq)]
+struct PiStep {
+    tuning: SimcTuning,
+    integral: Vec3,
+    correction: Option<Vec3>,
 }
 
 fn checks_ui(ui: &mut Ui, checks: &[Check]) {
@@ -291,6 +302,9 @@ impl AnalysisPanel {
                 ));
                 ui.label(format!("u(k) = {}", vec_text(u)));
             }
+            if let Some(p) = &step.pi {
+                pi_step_ui(ui, p, &step);
+            }
         });
     }
 }
@@ -319,6 +333,40 @@ impl AnalysisPanel {
             .as_mut()
             .is_some_and(|r| r.advance_to(k, budget)))
     }
+}
+
+fn pi_step_ui(ui: &mut Ui, p: &PiStep, step: &Step) {
+    ui.heading("1. SIMC tuning on the nominal model (see the README, classical references)");
+    egui::Grid::new("pi_tuning").striped(true).show(ui, |ui| {
+        for h in ["axis", "K", "T s", "θ s", "τ_c s", "K_c", "K_I"] {
+            ui.strong(h);
+        }
+        ui.end_row();
+        for (name, a) in ["surge", "sway", "yaw"].iter().zip(&p.tuning.axes) {
+            ui.label(*name);
+            for v in [a.gain, a.time_constant, a.dead_time, a.tau_c, a.kc, a.ki] {
+                ui.monospace(format!("{v:.4}"));
+            }
+            ui.end_row();
+        }
+    });
+    if let Some(c) = &p.correction {
+        ui.heading("2. Smith predictor: x̄ + ν̄_m − ν̄_m(D samples earlier), as it stands for the next sample");
+        ui.label(format!(
+            "correction = {}    fed to the PI: {}",
+            vec_text(c),
+            vec_text(&(step.x + c))
+        ));
+    }
+    ui.heading(if p.correction.is_some() {
+        "3. PI law"
+    } else {
+        "2. PI law"
+    });
+    ui.label(format!(
+        "τ = K_c e + K_I ∫e dt, e = ν_d − ν̂, with ∫e dt = {} (m, m, rad; held while the output is at a limit and the error pushes further)",
+        vec_text(&p.integral)
+    ));
 }
 
 /// The numbers of sample `k` for `kind`, from `sim` just after it processed that sample.
@@ -366,10 +414,25 @@ fn step_of(cfg: &Config, sim: &Simulation, kind: ControllerKind) -> Result<Step,
         }
         None => None,
     };
+    let any = lane.controller().as_any();
+    let pi = match (any.downcast_ref::<Pi>(), any.downcast_ref::<SmithPi>()) {
+        (Some(p), _) => Some(PiStep {
+            tuning: *p.tuning(),
+            integral: *p.integral(),
+            correction: None,
+        }),
+        (None, Some(s)) => Some(PiStep {
+            tuning: *s.pi().tuning(),
+            integral: *s.pi().integral(),
+            correction: Some(s.correction()),
+        }),
+        _ => None,
+    };
     Ok(Step {
         t: s.t[i],
         trace,
         mfac,
+        pi,
         x,
         x_d,
     })

@@ -11,7 +11,7 @@ use egui_plot::{BoxElem, BoxPlot, BoxSpread, Legend, Plot, Polygon};
 
 use crate::app::style;
 use crate::core::batch::{
-    Axis, MonteCarloSpec, RunMetrics, Spread, SweepMetric, SweepParam, SweepSpec,
+    Axis, Interval, MonteCarloSpec, RunMetrics, Spread, SweepMetric, SweepParam, SweepSpec,
 };
 use crate::core::config::{Config, ControllerKind};
 use crate::core::control::CONTROLLER_COUNT;
@@ -449,8 +449,15 @@ impl BatchPanel {
             ));
         });
         let h = (ui.available_height() - 10.0).max(150.0);
-        ui.columns(3, |cols| {
-            for (k, (col, kind)) in cols.iter_mut().zip(ControllerKind::ALL).enumerate() {
+        // The paper's three always have a column (saying when they were off); the classical
+        // references only when they ran.
+        let shown: Vec<ControllerKind> = ControllerKind::ALL
+            .into_iter()
+            .filter(|k| enabled[k.index()] || k.spec().from_paper)
+            .collect();
+        ui.columns(shown.len(), |cols| {
+            for (col, &kind) in cols.iter_mut().zip(&shown) {
+                let k = kind.index();
                 col.horizontal(|ui| style::controller_label(ui, kind));
                 if !enabled[k] {
                     col.label("switched off: not run");
@@ -578,6 +585,7 @@ impl BatchPanel {
                 "runs",
                 "diverged",
                 "mean",
+                "95 % CI of the mean",
                 "std",
                 "median",
                 "q1 – q3",
@@ -588,13 +596,16 @@ impl BatchPanel {
             ui.end_row();
             for (k, kind) in ControllerKind::ALL.into_iter().enumerate() {
                 if !enabled[k] {
-                    ui.horizontal(|ui| style::controller_label(ui, kind));
-                    ui.label("–");
-                    ui.label("not run (switched off)");
-                    for _ in 0..5 {
+                    // The classical references are off unless asked for: no row for them.
+                    if kind.spec().from_paper {
+                        ui.horizontal(|ui| style::controller_label(ui, kind));
                         ui.label("–");
+                        ui.label("not run (switched off)");
+                        for _ in 0..6 {
+                            ui.label("–");
+                        }
+                        ui.end_row();
                     }
-                    ui.end_row();
                     continue;
                 }
                 let vals: Vec<f64> = results
@@ -613,6 +624,15 @@ impl BatchPanel {
                 match Spread::of(&vals) {
                     Some(s) => {
                         ui.monospace(format!("{:.3}", s.mean));
+                        match Interval::of(&vals).filter(|i| i.ci95.is_finite()) {
+                            Some(i) => ui.monospace(format!(
+                                "{:.3} – {:.3}",
+                                i.mean - i.ci95,
+                                i.mean + i.ci95
+                            )),
+                            None => ui.label("– (one run)"),
+                        }
+                        .on_hover_text("Student's t interval of the mean over the finished runs, as `auvlab reproduce --runs N` reports it.");
                         ui.monospace(format!("{:.3}", s.std));
                         ui.monospace(format!("{:.3}", s.median));
                         ui.monospace(format!("{:.3} – {:.3}", s.q1, s.q3));
@@ -633,7 +653,7 @@ impl BatchPanel {
                         );
                     }
                     None => {
-                        for _ in 0..5 {
+                        for _ in 0..6 {
                             ui.label("–");
                         }
                     }

@@ -27,9 +27,13 @@ pub fn controllers_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
         let mut on = e.includes(kind);
         ui.horizontal(|ui| {
             let (rect, _) = ui.allocate_exact_size(egui::vec2(12.0, 12.0), egui::Sense::hover());
-            ui.painter().rect_filled(rect, 2.0, style::controller_color(kind));
+            ui.painter()
+                .rect_filled(rect, 2.0, style::controller_color(kind));
             let help = format!("{}.", spec.description);
-            changed |= ui.checkbox(&mut on, kind.name()).on_hover_text(help).changed();
+            changed |= ui
+                .checkbox(&mut on, kind.name())
+                .on_hover_text(help)
+                .changed();
         });
         e.set(kind, on);
     }
@@ -409,6 +413,21 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             .decimals(1)
             .ui(ui, &mut g.drift_time_constant_s);
             c
+        });
+    });
+
+    egui::CollapsingHeader::new("Classical references (PI, Smith-PI)").show(ui, |ui| {
+        ui.small("Not in the paper. Gains from Skogestad's SIMC rule on the nominal model (the observer's), linearised at the path's mean speed; no tuning against the others. Switch them on under Controllers.");
+        changed |= grid(ui, "pi", |ui| {
+            Param::new(
+                "τ_c/θ",
+                "SIMC's closed-loop time constant as a multiple of the loop's dead time θ (1 = Skogestad's 'tight control'). Larger is slower and more robust.",
+                0.25..=10.0,
+            )
+            .log()
+            .hard(1e-3..=100.0)
+            .decimals(2)
+            .ui(ui, &mut cfg.controllers.pi.tau_c_factor)
         });
     });
 

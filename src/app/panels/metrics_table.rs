@@ -61,9 +61,9 @@ pub fn metrics_ui(ui: &mut Ui, view: &RunView, paper: Option<Preset>) {
                         None => ui.label("ok"),
                     };
                     ui.end_row();
-                    if let Some(p) = paper {
+                    if let Some((p, row)) = paper.and_then(|p| Some((p, paper_row(p, lane.controller)?))) {
                         ui.label(RichText::new(format!("  paper (Table {})", if p == Preset::Comb { 3 } else { 4 })).weak());
-                        for v in paper_row(p, lane.controller) {
+                        for v in row {
                             ui.label(RichText::new(format!("{v:.3}")).weak().monospace());
                         }
                         ui.end_row();

@@ -261,7 +261,7 @@ pub fn pjm_ui(
         }
     }
     ui.horizontal(|ui| {
-        for l in lanes(view) {
+        for l in lanes(view).filter(|l| !l.series.phi.is_empty()) {
             style::controller_label(ui, l.controller);
         }
     });
@@ -271,7 +271,8 @@ pub fn pjm_ui(
             for r in 0..3 {
                 let e = 3 * r + c;
                 let mut curves = Vec::new();
-                for l in lanes(view) {
+                // Controllers without a PJM estimate (the PI references) have nothing here.
+                for l in lanes(view).filter(|l| !l.series.phi.is_empty()) {
                     let color = style::controller_color(l.controller);
                     curves.push(Curve {
                         name: l.controller.name().into(),
@@ -315,6 +316,7 @@ pub fn pjm_ui(
         }
     });
     let curves: Vec<Curve> = lanes(view)
+        .filter(|l| !l.series.f_d.is_empty())
         .flat_map(|l| {
             (0..3).map(move |a| Curve {
                 name: format!("{} f̂_d,{}", l.controller.name(), ["u", "v", "r"][a]),

@@ -32,8 +32,8 @@ use nalgebra::{SMatrix, SVector};
 
 use super::ar::ArPredictor;
 use super::pjm::{PjmEstimator, PjmUpdate};
-use super::{ControlLaw, ControllerParams, DisturbancePrediction, ResetMask, MAX_N, MAX_NU};
 use super::registry::{BuildContext, Controller, ControllerSpec, PjmView};
+use super::{ControlLaw, ControllerParams, DisturbancePrediction, ResetMask, MAX_N, MAX_NU};
 use crate::core::{Mat3, Vec3};
 
 fn build(ctx: &BuildContext) -> Box<dyn Controller> {

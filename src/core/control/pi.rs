@@ -25,7 +25,7 @@
 //!
 //! with Skogestad's "tight control" choice f = 1 (config `controllers.pi.tau_c_factor`). No
 //! gain was tried against the other controllers. The T-SEA I with the 1.2 s delay gets
-//! K_c ≈ [27 N/(m/s), 57 N/(m/s), 18 N·m/(rad/s)].
+//! K_c ≈ 27 N/(m/s) in surge and 18 N·m/(rad/s) in yaw (57 N/(m/s) in sway under `track`).
 //!
 //! The rule is applied to the loop each axis really closes, and with the shared guidance's
 //! default sway reference (`guidance.sway_reference = drift`) the sway loop is not the
@@ -163,11 +163,7 @@ fn loop_delay(ctx: &BuildContext) -> f64 {
 
 /// Diagonal of M and the tangent damping at ν₀ = [u₀, 0, 0].
 fn linearised_axes(v: &VehicleParams, u0: f64) -> (Vec3, Vec3) {
-    let d = Vec3::new(
-        -v.x_u - 2.0 * v.x_uu * u0.abs(),
-        -v.y_v,
-        -v.n_r,
-    );
+    let d = Vec3::new(-v.x_u - 2.0 * v.x_uu * u0.abs(), -v.y_v, -v.n_r);
     // A vehicle without linear damping has no tangent at 0: keep the lag finite.
     (v.mass_diag(), d.map(|x| x.max(1e-3)))
 }

@@ -206,7 +206,9 @@ impl Enabled {
 
     /// The controllers that run, in table order.
     pub fn kinds(&self) -> impl Iterator<Item = ControllerKind> + '_ {
-        ControllerKind::ALL.into_iter().filter(|k| self.includes(*k))
+        ControllerKind::ALL
+            .into_iter()
+            .filter(|k| self.includes(*k))
     }
 }
 

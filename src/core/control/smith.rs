@@ -141,14 +141,19 @@ mod tests {
         let mut c = SmithPi::new(&ctx);
         let plant = Plant::new(v);
         let mut s = PlantState::default();
-        let mut past = vec![s.nu; 6];
+        let mut past = [s.nu; 6];
         for k in 0..300 {
             let measured = past[k % 6];
             let u = c.step(&measured, &[Vec3::new(0.4, 0.0, 0.02)]);
             // The prediction equals the plant's velocity now (no model error, no current).
             assert!((measured + c.correction() - s.nu).norm() < 1e-9, "k = {k}");
             c.commanded(&u);
-            s = plant.step(&s, &u.component_mul(&v.tau_max_vec()), &CurrentSample::default(), 0.1);
+            s = plant.step(
+                &s,
+                &u.component_mul(&v.tau_max_vec()),
+                &CurrentSample::default(),
+                0.1,
+            );
             past[k % 6] = s.nu;
         }
     }
