@@ -410,3 +410,63 @@ fn switching_scenario_forgets_the_selected_waypoint() {
     h.run_steps(2);
     assert_eq!(h.state().editor.selected, None);
 }
+
+/// Issue 12: the classical references switch on like the paper's controllers, get a table
+/// row in their colour, and every tab draws with them (the PJM views skip them: they have no
+/// estimate); the step view shows their SIMC gains.
+#[test]
+fn the_classical_references_switch_on_and_every_tab_draws_them() {
+    let mut h = harness();
+    assert!(h
+        .state()
+        .runner
+        .view
+        .as_ref()
+        .unwrap()
+        .result
+        .lane(ControllerKind::Pi)
+        .is_none());
+    for name in ["PI", "Smith-PI"] {
+        h.query_all_by_role_and_label(Role::CheckBox, name)
+            .next()
+            .unwrap_or_else(|| panic!("no {name} switch"))
+            .click();
+        h.run_steps(2);
+    }
+    h.run_steps(3);
+    let v = h.state().runner.view.as_ref().unwrap();
+    assert_eq!(v.result.lanes.len(), 5);
+    let pi = v.result.lane(ControllerKind::SmithPi).unwrap();
+    assert!(pi.diverged.is_none() && pi.metrics.x.mad.is_finite());
+    for tab in [
+        Tab::Paths,
+        Tab::Outputs,
+        Tab::Velocities,
+        Tab::Inputs,
+        Tab::Errors,
+        Tab::Pjm,
+        Tab::Observer,
+        Tab::Stability,
+        Tab::Step,
+        Tab::Sweep,
+        Tab::MonteCarlo,
+    ] {
+        h.state_mut().tab = tab;
+        h.run_steps(2);
+    }
+    h.state_mut().tab = Tab::Step;
+    h.state_mut().runner.cursor = 10.0;
+    h.run_steps(2);
+    // The step view's controller selector (a checkbox and a table row have the same name).
+    h.get_by_role_and_label(Role::Button, "Smith-PI").click();
+    h.run_steps(10);
+    assert!(
+        h.query_by_label_contains("Smith predictor").is_some(),
+        "the step view explains the Smith-PI"
+    );
+    assert!(h.query_by_label_contains("SIMC tuning").is_some());
+    h.snapshot("step_smith_pi");
+    h.state_mut().tab = Tab::Inputs;
+    h.run_steps(2);
+    h.snapshot("inputs_with_references");
+}

@@ -24,8 +24,9 @@
 //! ```
 //!
 //! with Skogestad's "tight control" choice f = 1 (config `controllers.pi.tau_c_factor`). No
-//! gain was tried against the other controllers. The T-SEA I with the 1.2 s delay gets
-//! K_c ≈ 27 N/(m/s) in surge and 18 N·m/(rad/s) in yaw (57 N/(m/s) in sway under `track`).
+//! gain was tried against the other controllers. The T-SEA I (as the observer's model, masses
+//! × 1.2) with the 1.2 s delay gets K_c ≈ 32 N/(m/s) in surge and 22 N·m/(rad/s) in yaw
+//! (68 N/(m/s) in sway under `track`).
 //!
 //! The rule is applied to the loop each axis really closes, and with the shared guidance's
 //! default sway reference (`guidance.sway_reference = drift`) the sway loop is not the
@@ -33,7 +34,7 @@
 //! is a static function of the last command, whatever the measurement says. That process is
 //! K = 1/(−Y_v) with T = 0 and θ = T_s, for which SIMC's rule is an integral controller,
 //! K_I = K_c/T_I = 1/(K (τ_c + θ)), K_c = 0 (with τ_c = θ it halves the sway thrust each
-//! sample). The vehicle's sway-axis gains (K_c = 57) on that loop would flip F_v from one
+//! sample). The vehicle's sway-axis gains (K_c = 68) on that loop would flip F_v from one
 //! limit to the other every sample, since K_c·K > 1. With `track` the sway axis is the
 //! vehicle's, as surge and yaw.
 //!
