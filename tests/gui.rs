@@ -8,6 +8,7 @@ use auvlab::core::config::{Config, ControllerKind};
 use auvlab::core::control::ControlLaw;
 use auvlab::core::trajectory::{Preset, Trajectory};
 use egui::accesskit::Role;
+use egui_kittest::kittest::NodeT as _;
 use egui_kittest::kittest::Queryable as _;
 use egui_kittest::Harness;
 
@@ -197,15 +198,31 @@ fn a_small_sweep_runs_to_heat_maps() {
     h.get_by_label("Run sweep (4 runs)").click();
     for _ in 0..600 {
         h.run_steps(1);
-        if h.query_by_label_contains("colour from").is_some() {
+        if h.query_by_label_contains("Hover a cell").is_some() {
             break;
         }
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
     assert!(
-        h.query_by_label_contains("colour from").is_some(),
+        h.query_by_label_contains("Hover a cell").is_some(),
         "no heat map"
     );
+    // The colour bar says the metric's unit; hovering a cell reads off its parameters.
+    assert!(h.query_by_label_contains("mad_x (m)").is_some());
+    let mut found = false;
+    for y in (300..700).step_by(40) {
+        h.input_mut()
+            .events
+            .push(egui::Event::PointerMoved(egui::pos2(560.0, y as f32)));
+        h.run_steps(2);
+        if let Some(tip) = h.query_by_label_contains("mad_x = ") {
+            let text = tip.accesskit_node().label().unwrap_or_default();
+            assert!(text.contains("FMFAPC") && text.contains(" m"), "{text}");
+            found = true;
+            break;
+        }
+    }
+    assert!(found, "no cell readout under the pointer");
 }
 
 #[test]
@@ -469,4 +486,48 @@ fn the_classical_references_switch_on_and_every_tab_draws_them() {
     h.state_mut().tab = Tab::Inputs;
     h.run_steps(2);
     h.snapshot("inputs_with_references");
+}
+
+/// Issue 14: notices sit in a corner over the view; the tabs do not move when they come.
+#[test]
+fn a_notice_does_not_move_the_tabs() {
+    let mut h = harness();
+    let before = h.get_by_label("Inputs τ").rect();
+    h.state_mut()
+        .notices
+        .push(auvlab::app::Notice::info("Saved auvlab-results.csv."));
+    h.state_mut().notices.push(auvlab::app::Notice::error(
+        "Could not read x.json: not JSON",
+    ));
+    h.run_steps(3);
+    assert!(h
+        .query_by_label_contains("Saved auvlab-results.csv")
+        .is_some());
+    assert!(h.query_by_label_contains("Could not read x.json").is_some());
+    assert_eq!(h.get_by_label("Inputs τ").rect(), before);
+    // An error stays until dismissed.
+    h.get_all_by_label("×").next().unwrap().click();
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("Could not read x.json").is_none());
+}
+
+/// Issue 14: hovering a time plot reads off t and every curve's value there.
+#[test]
+fn hovering_a_time_plot_shows_the_time_and_each_value() {
+    let mut h = harness();
+    h.state_mut().tab = Tab::Inputs;
+    h.run_steps(3);
+    // Inside the first (F_u) plot, at 1280 × 800.
+    h.input_mut()
+        .events
+        .push(egui::Event::PointerMoved(egui::pos2(800.0, 190.0)));
+    h.run_steps(3);
+    let tip = h
+        .query_by_label_contains("t = ")
+        .expect("a readout under the pointer");
+    let text = tip.accesskit_node().label().unwrap_or_default();
+    for name in ["FMFAPC: ", "MFAPC: ", "MFAC: "] {
+        assert!(text.contains(name), "{text}");
+    }
+    assert!(!text.contains("NaN") && text.contains(" s"), "{text}");
 }

@@ -78,7 +78,57 @@ pub fn import_dialog(ctx: &egui::Context, inbox: &Inbox) {
     });
 }
 
-/// Offers `bytes` for saving as `file_name` (a save dialog natively, a download on the web).
+/// Offers `bytes` for saving as `file_name`: natively a save dialog; on the web the browser's
+/// download of a Blob, started at once (no dialog of ours in between), with a notice only
+/// once it was handed to the browser.
+#[cfg(target_arch = "wasm32")]
+pub fn save_dialog(ctx: &egui::Context, inbox: &Inbox, file_name: &str, bytes: Vec<u8>) {
+    let msg = match download(file_name, &bytes) {
+        Ok(()) => Notice::info(format!(
+            "Saved {file_name}: handed to the browser's downloads."
+        )),
+        Err(e) => Notice::error(format!("Could not download {file_name}: {e}")),
+    };
+    inbox.push(ctx, IoEvent::Notice(msg));
+}
+
+/// Starts a browser download of `bytes` named `file_name`: a Blob, an object URL and a click
+/// on a detached `<a download>` (web only).
+#[cfg(target_arch = "wasm32")]
+fn download(file_name: &str, bytes: &[u8]) -> Result<(), String> {
+    use wasm_bindgen::JsCast as _;
+    let js = |e: wasm_bindgen::JsValue| format!("{e:?}");
+    let parts = js_sys::Array::of1(&js_sys::Uint8Array::from(bytes));
+    let options = web_sys::BlobPropertyBag::new();
+    options.set_type("application/octet-stream");
+    let blob =
+        web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options).map_err(js)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(js)?;
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document")?;
+    let a: web_sys::HtmlAnchorElement = document
+        .create_element("a")
+        .map_err(js)?
+        .dyn_into()
+        .map_err(|_| "not an anchor element".to_string())?;
+    a.set_href(&url);
+    a.set_download(file_name);
+    a.click();
+    // The browser has taken the data once the click is handled; free the URL after that.
+    let revoke = wasm_bindgen::closure::Closure::once_into_js(move || {
+        let _ = web_sys::Url::revoke_object_url(&url);
+    });
+    if let Some(w) = web_sys::window() {
+        let _ =
+            w.set_timeout_with_callback_and_timeout_and_arguments_0(revoke.unchecked_ref(), 10_000);
+    }
+    Ok(())
+}
+
+/// Offers `bytes` for saving as `file_name`: natively a save dialog (off the UI thread), with
+/// a notice saying whether the file was written.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn save_dialog(ctx: &egui::Context, inbox: &Inbox, file_name: &str, bytes: Vec<u8>) {
     let dialog = rfd::AsyncFileDialog::new()
         .set_file_name(file_name)

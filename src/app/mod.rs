@@ -93,14 +93,19 @@ pub enum Severity {
     Error,
 }
 
-/// A line in the status area.
+/// A message in the notice corner (bottom right, over the view: it never moves the layout).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Notice {
     /// The text.
     pub text: String,
     /// How it is shown.
     pub severity: Severity,
+    /// egui time (s) it was first drawn; information expires [`NOTICE_SECONDS`] later.
+    pub shown_at: Option<f64>,
 }
+
+/// How long an information notice stays, s (errors stay until dismissed).
+pub const NOTICE_SECONDS: f64 = 8.0;
 
 impl Notice {
     /// An information line.
@@ -108,6 +113,7 @@ impl Notice {
         Self {
             text: text.into(),
             severity: Severity::Info,
+            shown_at: None,
         }
     }
 
@@ -116,6 +122,7 @@ impl Notice {
         Self {
             text: text.into(),
             severity: Severity::Error,
+            shown_at: None,
         }
     }
 }
@@ -654,35 +661,58 @@ impl AuvLabApp {
         }
     }
 
-    fn status_ui(&mut self, ui: &mut Ui) {
-        if let Some(u) = &self.undo {
-            let (mut undo, mut keep) = (false, false);
-            ui.horizontal(|ui| {
-                ui.label(style::warn_text(ui, &u.what));
-                undo = ui
-                    .button("Undo")
-                    .on_hover_text("Back to everything as it was before.")
-                    .clicked();
-                keep = ui.small_button("dismiss").clicked();
-            });
-            if undo {
-                self.undo();
-            } else if keep {
-                self.undo = None;
-            }
+    /// The notice corner: an overlay at the bottom right of the window, so that a notice
+    /// never moves what the user was about to click. Information expires after
+    /// [`NOTICE_SECONDS`]; errors and the Undo offer stay until dismissed.
+    fn notices_ui(&mut self, ctx: &egui::Context) {
+        let now = ctx.input(|i| i.time);
+        for n in &mut self.notices {
+            n.shown_at.get_or_insert(now);
         }
-        let mut dismiss = None;
-        for (i, n) in self.notices.iter().enumerate().rev().take(2) {
-            ui.horizontal(|ui| {
-                let text = match n.severity {
-                    Severity::Error => style::error_text(ui, &n.text),
-                    Severity::Info => egui::RichText::new(&n.text),
-                };
-                ui.label(text);
-                if ui.small_button("dismiss").clicked() {
-                    dismiss = Some(i);
-                }
+        self.notices.retain(|n| {
+            n.severity == Severity::Error || n.shown_at.is_none_or(|t| now - t < NOTICE_SECONDS)
+        });
+        if self.notices.iter().any(|n| n.severity == Severity::Info) {
+            ctx.request_repaint_after(std::time::Duration::from_millis(500));
+        }
+        if self.notices.is_empty() && self.undo.is_none() {
+            return;
+        }
+        let (mut undo, mut keep, mut dismiss) = (false, false, None);
+        egui::Area::new(egui::Id::unique("notices"))
+            .anchor(egui::Align2::RIGHT_BOTTOM, [-12.0, -12.0])
+            .order(egui::Order::Foreground)
+            .show(ctx, |ui| {
+                ui.set_max_width(460.0);
+                egui::Frame::popup(ui.style()).show(ui, |ui| {
+                    if let Some(u) = &self.undo {
+                        ui.horizontal_wrapped(|ui| {
+                            ui.label(style::warn_text(ui, &u.what));
+                            undo = ui
+                                .button("Undo")
+                                .on_hover_text("Back to everything as it was before.")
+                                .clicked();
+                            keep = ui.small_button("dismiss").clicked();
+                        });
+                    }
+                    for (i, n) in self.notices.iter().enumerate().rev().take(3) {
+                        ui.horizontal_wrapped(|ui| {
+                            let text = match n.severity {
+                                Severity::Error => style::error_text(ui, &n.text),
+                                Severity::Info => egui::RichText::new(&n.text),
+                            };
+                            ui.label(text);
+                            if ui.small_button("×").on_hover_text("Dismiss").clicked() {
+                                dismiss = Some(i);
+                            }
+                        });
+                    }
+                });
             });
+        if undo {
+            self.undo();
+        } else if keep {
+            self.undo = None;
         }
         if let Some(i) = dismiss {
             self.notices.remove(i);
@@ -718,9 +748,6 @@ impl AuvLabApp {
 
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
         egui::Panel::top("playback").show(ui, |ui| self.playback_ui(ui));
-        if !self.notices.is_empty() || self.undo.is_some() {
-            egui::Panel::top("status").show(ui, |ui| self.status_ui(ui));
-        }
         egui::Panel::left("parameters")
             .resizable(true)
             .default_size(330.0)
@@ -732,13 +759,14 @@ impl AuvLabApp {
             .show(ui, |ui| match self.runner.view.clone() {
                 Some(v) => {
                     // Judged on the result shown, which may lag behind the editor.
-                    panels::metrics_table::metrics_ui(ui, &v, v.paper);
+                    panels::metrics_table::metrics_ui(ui, &v, v.paper, self.runner.cursor);
                 }
                 None => {
                     ui.label("No results yet.");
                 }
             });
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui));
+        self.notices_ui(&ctx);
     }
 
     /// Puts the finished run's config in the page's link (that of the editor may be invalid

@@ -4,10 +4,19 @@ use egui::{Color32, RichText, Ui};
 
 use crate::core::config::ControllerKind;
 
+/// Size of small text (footnotes, legends) in points: egui's 9 is hard to read.
+pub const SMALL_TEXT_SIZE: f32 = 11.5;
+
 /// Adds the bundled math-symbol fonts (subsets of DejaVu Sans and Sans Mono, see
 /// `scripts/make-font-subset.sh`) as fallbacks, so that labels like Φ̂, ᵀ, ‖·‖, ⊘ and β₁
-/// render: egui's own fonts lack these glyphs.
+/// render: egui's own fonts lack these glyphs; and makes small text readable
+/// ([`SMALL_TEXT_SIZE`]).
 pub fn install_fonts(ctx: &egui::Context) {
+    ctx.all_styles_mut(|s| {
+        if let Some(f) = s.text_styles.get_mut(&egui::TextStyle::Small) {
+            f.size = SMALL_TEXT_SIZE;
+        }
+    });
     use egui::epaint::text::{FontInsert, FontPriority, InsertFontFamily};
     for (name, bytes, family) in [
         (

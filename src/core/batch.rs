@@ -205,6 +205,15 @@ impl SweepMetric {
         SweepMetric::Effort,
     ];
 
+    /// Its unit: m, ° or – (the normalised effort).
+    pub fn unit(self) -> &'static str {
+        match self {
+            SweepMetric::MadYaw => "°",
+            SweepMetric::Effort => "– (normalised)",
+            _ => "m",
+        }
+    }
+
     /// Name for labels and the command line.
     pub fn key(self) -> &'static str {
         match self {

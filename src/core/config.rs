@@ -234,8 +234,19 @@ impl Config {
                 });
             }
         }
-        let cfg: Config =
-            serde_json::from_str(text).map_err(|e| ConfigError::Parse(e.to_string()))?;
+        // The path of a misplaced value is part of the message ("controllers.lambda: invalid
+        // type: string …"), which serde_json alone reports only as a line and column.
+        let mut de = serde_json::Deserializer::from_str(text);
+        let cfg: Config = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            ConfigError::Parse(if path == "." || path.is_empty() {
+                inner.to_string()
+            } else {
+                format!("{path}: {inner}")
+            })
+        })?;
+        de.end().map_err(|e| ConfigError::Parse(e.to_string()))?;
         cfg.validate()?;
         Ok(cfg)
     }

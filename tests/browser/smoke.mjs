@@ -227,6 +227,7 @@ async function main() {
   const context = await chromium.launchPersistentContext(userDataDir, {
     executablePath,
     headless: true,
+    acceptDownloads: true,
     viewport: { width: 1280, height: 800 },
     args: [
       "--no-sandbox", // as root; harmless otherwise
@@ -334,6 +335,9 @@ async function run(context, url, args) {
     await badInput(page);
   }
 
+  // 4. File → Export results (CSV) downloads at the first click, with no dialog in between.
+  await csvDownload(page);
+
   for (const e of errors) fail(e);
   if (errors.length === 0) ok("no console errors, page errors or failed requests");
 }
@@ -390,6 +394,36 @@ async function crossCheck(page, args) {
     fail("the metrics contain no numbers to compare");
   } else {
     ok(`wasm metrics equal the native CLI's: ${n} numbers over ${Object.keys(native).length} controllers, within ${TOLERANCE}`);
+  }
+}
+
+// The File menu and its "Export results (CSV)…" item, in CSS pixels of the 1280×800 window
+// (egui draws into a canvas, so there is no DOM to click; see tests/browser/out/page.png).
+const FILE_MENU = { x: 66, y: 12 };
+const EXPORT_CSV_ITEM = { x: 125, y: 85 };
+
+async function csvDownload(page) {
+  try {
+    await page.mouse.click(FILE_MENU.x, FILE_MENU.y);
+    await page.waitForTimeout(500);
+    const [download] = await Promise.all([
+      page.waitForEvent("download", { timeout: 15000 }),
+      page.mouse.click(EXPORT_CSV_ITEM.x, EXPORT_CSV_ITEM.y),
+    ]);
+    const name = download.suggestedFilename();
+    const path = await download.path();
+    const firstLine = readFileSync(path, "utf8").split("\n")[0];
+    if (name !== "auvlab-results.csv") {
+      fail(`the CSV export downloaded ${JSON.stringify(name)}, not auvlab-results.csv`);
+    } else if (!firstLine.startsWith("controller,t_s,x_m,y_m,psi_rad")) {
+      fail(`the downloaded CSV starts with ${JSON.stringify(firstLine.slice(0, 80))}`);
+    } else {
+      ok(`File → Export results (CSV) downloaded ${name} at the first click (${firstLine.split(",").length} columns)`);
+    }
+    await page.screenshot({ path: join(outDir, "after-export.png") });
+  } catch (e) {
+    await page.screenshot({ path: join(outDir, "export-failed.png") }).catch(() => {});
+    fail(`File → Export results (CSV) gave no download: ${e.message} (see ${join(outDir, "export-failed.png")})`);
   }
 }
 

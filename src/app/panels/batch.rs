@@ -438,16 +438,7 @@ impl BatchPanel {
             ui.label("No finished runs.");
             return;
         }
-        ui.horizontal(|ui| {
-            ui.label(format!("{}: colour from {lo:.3} ", metric.key()));
-            for i in 0..=20 {
-                let (r, _) = ui.allocate_exact_size(egui::vec2(8.0, 12.0), egui::Sense::hover());
-                ui.painter().rect_filled(r, 0.0, colormap(i as f64 / 20.0));
-            }
-            ui.label(format!(
-                " to {hi:.3}; grey: diverged or failed. Hover a cell for its value."
-            ));
-        });
+        colour_bar_ui(ui, metric, lo, hi);
         let h = (ui.available_height() - 10.0).max(150.0);
         // The paper's three always have a column (saying when they were off); the classical
         // references only when they ran.
@@ -475,9 +466,11 @@ impl BatchPanel {
                         match v[k] {
                             Some(val) => (
                                 format!(
-                                    "{} = {x:.3}, {} = {y:.3}: {val:.3}",
+                                    "{} = {x:.3}, {} = {y:.3}: {} = {val:.3} {}",
                                     spec.x.param.label(),
-                                    spec.y.param.label()
+                                    spec.y.param.label(),
+                                    metric.key(),
+                                    metric.unit()
                                 ),
                                 colormap(if hi > lo { (val - lo) / (hi - lo) } else { 0.5 }),
                                 rect,
@@ -490,19 +483,38 @@ impl BatchPanel {
                         }
                     })
                     .collect();
-                Plot::new(format!("heat{k}"))
+                let resp = Plot::new(format!("heat{k}"))
                     .height(h)
                     .x_axis_label(spec.x.param.label())
                     .y_axis_label(spec.y.param.label())
+                    // The cell readout below replaces egui_plot's coordinates.
+                    .label_formatter(|_| None)
                     .show(col, move |p| {
+                        let at = p
+                            .response()
+                            .hovered()
+                            .then(|| p.pointer_coordinate())
+                            .flatten();
+                        let mut hovered = None;
                         for (name, c, rect) in cells {
+                            if let Some(at) = at {
+                                let (x0, y0, x1, y1) =
+                                    (rect[0][0], rect[0][1], rect[2][0], rect[2][1]);
+                                if (x0..=x1).contains(&at.x) && (y0..=y1).contains(&at.y) {
+                                    hovered = Some(format!("{} {name}", kind.name()));
+                                }
+                            }
                             p.polygon(
                                 Polygon::new(name, rect)
                                     .fill_color(c)
                                     .stroke(egui::Stroke::new(0.5, c)),
                             );
                         }
+                        hovered
                     });
+                if let Some(text) = resp.inner {
+                    resp.response.on_hover_text_at_pointer(text);
+                }
             }
         });
     }
@@ -662,7 +674,7 @@ impl BatchPanel {
             }
         });
         Plot::new("mc_box")
-            .legend(Legend::default())
+            .legend(Legend::default().follow_insertion_order(true))
             .y_axis_label(metric.key())
             .x_axis_formatter(|m, _| {
                 ControllerKind::ALL
@@ -675,6 +687,47 @@ impl BatchPanel {
                 }
             });
     }
+}
+
+/// The colour bar of the heat maps: the metric and its unit, the colours from `lo` to `hi` with
+/// five ticks under them.
+fn colour_bar_ui(ui: &mut Ui, metric: SweepMetric, lo: f64, hi: f64) {
+    ui.horizontal(|ui| {
+        ui.label(format!("{} ({})", metric.key(), metric.unit()));
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(260.0, 30.0), egui::Sense::hover());
+        let bar =
+            egui::Rect::from_min_size(rect.min + egui::vec2(10.0, 0.0), egui::vec2(240.0, 12.0));
+        let steps = 48;
+        for i in 0..steps {
+            let w = bar.width() / steps as f32;
+            let r = egui::Rect::from_min_size(
+                bar.min + egui::vec2(w * i as f32, 0.0),
+                egui::vec2(w + 0.5, bar.height()),
+            );
+            ui.painter()
+                .rect_filled(r, 0.0, colormap((i as f64 + 0.5) / steps as f64));
+        }
+        let text = ui.visuals().text_color();
+        for j in 0..=4 {
+            let f = j as f64 / 4.0;
+            let x = bar.left() + bar.width() * f as f32;
+            ui.painter().line_segment(
+                [
+                    egui::pos2(x, bar.bottom()),
+                    egui::pos2(x, bar.bottom() + 3.0),
+                ],
+                egui::Stroke::new(1.0, text),
+            );
+            ui.painter().text(
+                egui::pos2(x, bar.bottom() + 4.0),
+                egui::Align2::CENTER_TOP,
+                crate::app::panels::plots::readout(lo + f * (hi - lo)),
+                egui::FontId::proportional(11.0),
+                text,
+            );
+        }
+        ui.label("grey: diverged or failed. Hover a cell for its parameters and value.");
+    });
 }
 
 #[cfg(test)]

@@ -9,8 +9,23 @@ use crate::app::style;
 use crate::core::trajectory::Preset;
 use crate::report::{paper_row, table_values};
 
-/// Draws the table for `view`; `paper` is the preset whose Table 3/4 values to show.
-pub fn metrics_ui(ui: &mut Ui, view: &RunView, paper: Option<Preset>) {
+/// Draws the table for `view`; `paper` is the preset whose Table 3/4 values to show; `cursor`
+/// is the playback time (s) the plots show up to.
+pub fn metrics_ui(ui: &mut Ui, view: &RunView, paper: Option<Preset>, cursor: f64) {
+    let end = view
+        .result
+        .lanes
+        .iter()
+        .map(|l| l.series.t.last().copied().unwrap_or(0.0))
+        .fold(0.0, f64::max);
+    let span = if cursor + 1e-9 < end {
+        format!(
+            "Metrics over the whole run, 0–{end:.0} s (the plots show up to t = {cursor:.1} s)."
+        )
+    } else {
+        format!("Metrics over the whole run, 0–{end:.0} s.")
+    };
+    ui.label(RichText::new(span).weak());
     let heads = [
         "STD_x m",
         "MAD_x m",
@@ -32,7 +47,7 @@ pub fn metrics_ui(ui: &mut Ui, view: &RunView, paper: Option<Preset>) {
                 ui.strong("RMSE x / y m");
                 ui.strong("max |e| x / y m");
                 ui.strong("cross-track mean / max m");
-                ui.strong("effort").on_hover_text("Σ‖Δτ̄‖ of the normalised input: how busy the thrusters are.");
+                ui.strong("effort Σ‖Δτ̄‖ (–)").on_hover_text("Σ‖Δτ̄‖ of the normalised input: how busy the thrusters are.");
                 ui.strong("at limit F_u / F_v / M_r %").on_hover_text("Share of the samples with each command at its actuator limit.");
                 ui.strong("reversals /min").on_hover_text("How often each command swings across ±5 % of its limit, per minute: tens mean a limit cycle, a few are braking and turning.");
                 ui.strong("Φ̂ error").on_hover_text("Median ‖Φ̂ − Φ‖_F / ‖Φ‖_F against the plant's true one-sample Jacobian after 30 s (needs the true Jacobian, PJM tab).");
@@ -72,6 +87,6 @@ pub fn metrics_ui(ui: &mut Ui, view: &RunView, paper: Option<Preset>) {
             });
     });
     if paper.is_some() {
-        ui.small("The paper's STD_ψ uses its own heading convention; ours is the spread of the continuous heading. See the README for where and why our numbers differ.");
+        ui.label(RichText::new("The paper's STD_ψ uses its own heading convention; ours is the spread of the continuous heading. See the README for where and why our numbers differ.").weak());
     }
 }

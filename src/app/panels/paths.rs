@@ -3,7 +3,9 @@
 //! click to add one at the end, select and delete), plus the waypoint table.
 
 use egui::{Color32, Ui};
-use egui_plot::{Legend, Line, LineStyle, MarkerShape, Plot, PlotPoint, Points, Polygon};
+use egui_plot::{
+    AxisHints, Legend, Line, LineStyle, MarkerShape, Plot, PlotPoint, Points, Polygon,
+};
 
 use crate::app::runner::RunView;
 use crate::app::style;
@@ -109,9 +111,18 @@ impl PathEditor {
         }
         let resp = Plot::new("paths")
             .data_aspect(1.0)
-            .legend(Legend::default())
-            .x_axis_label("x (m)")
-            .y_axis_label("y (m)")
+            // Controllers in table order, as everywhere else.
+            .legend(Legend::default().follow_insertion_order(true))
+            // Enough tick labels to read a position off (the default spacing left the
+            // hexagon's x axis with 0 and 100 only).
+            .custom_x_axes(vec![AxisHints::new_x()
+                .label("x (m)")
+                .label_spacing(32.0..=48.0)
+                .formatter(super::plots::tick_label)])
+            .custom_y_axes(vec![AxisHints::new_y()
+                .label("y (m)")
+                .label_spacing(24.0..=36.0)
+                .formatter(super::plots::tick_label)])
             .allow_drag(!editing)
             .allow_double_click_reset(true)
             .show(ui, move |plot_ui| {

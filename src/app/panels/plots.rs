@@ -2,7 +2,7 @@
 //! the latest run up to the playback cursor.
 
 use egui::{Color32, Ui};
-use egui_plot::{AxisHints, Legend, Line, LineStyle, Plot, VLine};
+use egui_plot::{AxisHints, Line, LineStyle, Plot, VLine};
 
 use crate::app::runner::RunView;
 use crate::app::style;
@@ -61,7 +61,8 @@ pub struct Curve {
     pub dashed: bool,
 }
 
-/// A time plot of `curves` with the playback cursor as a vertical line.
+/// A time plot of `curves` with the playback cursor as a vertical line and its legend above
+/// it (outside the data).
 pub fn time_plot_ui(
     ui: &mut Ui,
     id: &str,
@@ -70,32 +71,143 @@ pub fn time_plot_ui(
     cursor: f64,
     height: f32,
 ) {
-    plot_ui(ui, id, y_label, curves, cursor, height, true);
+    legend_row_ui(ui, &curves);
+    plot_ui(ui, id, y_label, curves, cursor, height);
 }
 
-fn plot_ui(
-    ui: &mut Ui,
-    id: &str,
-    y_label: &str,
-    curves: Vec<Curve>,
-    cursor: f64,
-    height: f32,
-    legend: bool,
-) {
-    let mut plot = Plot::new(id).height(height);
-    if legend {
-        plot = plot.legend(Legend::default());
+/// One swatch per distinct curve name, in the order the curves come (the table order for
+/// controllers); a dashed swatch for a dashed curve.
+pub fn legend_row_ui(ui: &mut Ui, curves: &[Curve]) {
+    ui.horizontal_wrapped(|ui| {
+        ui.spacing_mut().item_spacing.x = 4.0;
+        let mut seen: Vec<&str> = Vec::new();
+        for c in curves {
+            if seen.contains(&c.name.as_str()) {
+                continue;
+            }
+            seen.push(&c.name);
+            let (rect, _) = ui.allocate_exact_size(egui::vec2(18.0, 10.0), egui::Sense::hover());
+            let y = rect.center().y;
+            let stroke = egui::Stroke::new(2.0, c.color);
+            if c.dashed {
+                for k in 0..3 {
+                    let x0 = rect.left() + 7.0 * k as f32;
+                    ui.painter()
+                        .line_segment([egui::pos2(x0, y), egui::pos2(x0 + 4.0, y)], stroke);
+                }
+            } else {
+                ui.painter().line_segment(
+                    [egui::pos2(rect.left(), y), egui::pos2(rect.right(), y)],
+                    stroke,
+                );
+            }
+            ui.small(&c.name);
+            ui.add_space(6.0);
+        }
+    });
+}
+
+/// The value of a curve at time `t`: its point nearest in t, if `t` lies within its span.
+fn value_at(points: &[[f64; 2]], t: f64) -> Option<f64> {
+    let (first, last) = (points.first()?, points.last()?);
+    if t < first[0] || t > last[0] {
+        return None;
     }
-    // Time labels 40 px apart at full strength (egui_plot's default wants 60–80 px, which
-    // leaves the narrow PJM plots with a lone "0").
-    plot.custom_x_axes(vec![AxisHints::new_x()
-        .label("t (s)")
-        .label_spacing(30.0..=40.0)])
-        .y_axis_label(y_label)
+    let i = points.partition_point(|p| p[0] < t);
+    let nearest = match (points.get(i.wrapping_sub(1)), points.get(i)) {
+        (Some(a), Some(b)) if (t - a[0]).abs() <= (b[0] - t).abs() => a,
+        (_, Some(b)) => b,
+        (Some(a), None) => a,
+        (None, None) => return None,
+    };
+    nearest[1].is_finite().then_some(nearest[1])
+}
+
+/// A number for a readout: four significant digits or so, never "NaN".
+pub fn readout(v: f64) -> String {
+    let a = v.abs();
+    if a >= 1000.0 {
+        format!("{v:.0}")
+    } else if a >= 10.0 {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.4}")
+    }
+}
+
+/// A tick label with as many decimals as its grid step needs (0.02 → "0.02", not "0.0").
+pub fn tick_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f64>) -> String {
+    let decimals = (-mark.step_size.abs().log10().floor()).clamp(0.0, 12.0) as usize;
+    let text = format!("{:.*}", decimals, mark.value);
+    // "-0.00" is 0.
+    if text
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        text.trim_start_matches('-').to_string()
+    } else {
+        text
+    }
+}
+
+/// Grid steps on the 1–2–5 ladder (…, 0.01, 0.02, 0.05, 0.1, …), so that a small range gets
+/// intermediate labels; egui_plot's default ladder is powers of ten only, which leaves a
+/// 90 px plot of 0–0.1 with two labels.
+pub fn nice_grid_spacer<'a>() -> Box<dyn Fn(egui_plot::GridInput) -> Vec<egui_plot::GridMark> + 'a>
+{
+    egui_plot::uniform_grid_spacer(|input| {
+        let base = input.base_step_size.abs().max(1e-300);
+        let mut exp = base.log10().floor() as i32;
+        let ladder = [1.0, 2.0, 5.0];
+        let mut steps = Vec::with_capacity(3);
+        let mut k = 0;
+        while steps.len() < 3 {
+            let step = ladder[k] * 10f64.powi(exp);
+            if step >= base {
+                steps.push(step);
+            }
+            k += 1;
+            if k == ladder.len() {
+                k = 0;
+                exp += 1;
+            }
+        }
+        [steps[0], steps[1], steps[2]]
+    })
+}
+
+fn plot_ui(ui: &mut Ui, id: &str, y_label: &str, curves: Vec<Curve>, cursor: f64, height: f32) {
+    // Labels 30–40 px apart at full strength (egui_plot's default wants 60–80 px, which
+    // leaves the narrow PJM plots with a lone "0"), and a y axis that reads off at least
+    // three values on a 90 px plot.
+    let response = Plot::new(id)
+        .height(height)
+        .custom_x_axes(vec![AxisHints::new_x()
+            .label("t (s)")
+            .label_spacing(30.0..=40.0)])
+        .custom_y_axes(vec![AxisHints::new_y()
+            .label(y_label)
+            .label_spacing(16.0..=26.0)
+            .formatter(tick_label)])
+        .y_grid_spacer(nice_grid_spacer())
         .link_axis(egui::Id::unique("time_axis"), [true, false])
         .link_cursor(egui::Id::unique("time_cursor"), [true, false])
+        // Our readout below replaces the coordinates egui_plot would print.
+        .label_formatter(|_| None)
         .show(ui, move |plot_ui| {
+            let t = plot_ui
+                .response()
+                .hovered()
+                .then(|| plot_ui.pointer_coordinate().map(|p| p.x))
+                .flatten();
+            let mut text = t.map(|t| format!("t = {t:.2} s"));
             for c in curves {
+                if let (Some(t), Some(text)) = (t, text.as_mut()) {
+                    if let Some(v) = value_at(&c.points, t) {
+                        text.push_str(&format!("\n{}: {}", c.name, readout(v)));
+                    }
+                }
                 let mut line = Line::new(c.name, c.points).color(c.color).width(1.2);
                 if c.dashed {
                     line = line.style(LineStyle::dashed_dense()).width(1.0);
@@ -107,7 +219,11 @@ fn plot_ui(
                     .color(Color32::from_gray(140))
                     .width(0.8),
             );
+            text
         });
+    if let Some(text) = response.inner {
+        response.response.on_hover_text_at_pointer(text);
+    }
 }
 
 fn lanes(view: &RunView) -> impl Iterator<Item = &LaneResult> {
@@ -240,6 +356,12 @@ pub fn pjm_ui(
 ) -> bool {
     let last = view.index_at(cursor);
     let mut rerun = false;
+    // Sized to the view, scrolled when the window is too short for all ten plots.
+    let avail = ui.available_height();
+    egui::ScrollArea::vertical()
+        .id_salt("pjm_scroll")
+        .auto_shrink([false; 2])
+        .show(ui, |ui| {
     ui.horizontal(|ui| {
         ui.checkbox(show_predicted, "AR prediction Φ̂(k+1) (eqs 18–20), dashed, paler");
         rerun = ui
@@ -265,7 +387,7 @@ pub fn pjm_ui(
             style::controller_label(ui, l.controller);
         }
     });
-    let h = ((ui.available_height() - 170.0) / 3.0 - 10.0).max(90.0);
+    let h = ((avail - 220.0) / 3.0 - 10.0).max(90.0);
     ui.columns(3, |cols| {
         for (c, col) in cols.iter_mut().enumerate() {
             for r in 0..3 {
@@ -310,7 +432,6 @@ pub fn pjm_ui(
                     curves,
                     cursor,
                     h,
-                    false,
                 );
             }
         }
@@ -319,14 +440,17 @@ pub fn pjm_ui(
         .filter(|l| !l.series.f_d.is_empty())
         .flat_map(|l| {
             (0..3).map(move |a| Curve {
-                name: format!("{} f̂_d,{}", l.controller.name(), ["u", "v", "r"][a]),
+                // One legend entry per controller; the axis is the line style.
+                name: l.controller.name().to_string(),
                 color: style::controller_color(l.controller).gamma_multiply([1.0, 0.7, 0.45][a]),
                 points: decimated(&l.series.t, last, |i| l.series.f_d[i][a]),
                 dashed: a > 0,
             })
         })
         .collect();
-    time_plot_ui(ui, "fd", "f̂_d (eq 12)", curves, cursor, 140.0);
+    ui.small("f̂_d (eq 12), normalised: u solid, v and r dashed and paler.");
+    time_plot_ui(ui, "fd", "f̂_d (–)", curves, cursor, 140.0);
+        });
     rerun
 }
 
