@@ -531,3 +531,134 @@ fn hovering_a_time_plot_shows_the_time_and_each_value() {
     }
     assert!(!text.contains("NaN") && text.contains(" s"), "{text}");
 }
+
+/// Issue 16: seeded random use over every tab and panel: 10,000 clicks, drags, scrolls, key
+/// presses and text entries (the menu bar, whose items open native file dialogs, is left out).
+/// Nothing panics, no shown number is NaN or infinite, and what is shown re-simulates to the
+/// same metrics.
+#[test]
+fn random_use_breaks_nothing() {
+    use auvlab::core::sim::Simulation;
+    use egui::{Event, Key, Modifiers, PointerButton, Pos2};
+    let mut app = AuvLabApp::default();
+    app.state.config.simulation.duration = Some(30.0);
+    let mut h = harness_with(app);
+    let start = h.state().state.config.clone();
+    let mut changes = 0;
+    let mut seed = 0x5eed_u64;
+    let mut rand = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    let pos = |r: u64| Pos2::new((r % 1280) as f32, 30.0 + ((r >> 20) % 770) as f32);
+    let keys = [
+        Key::Space,
+        Key::R,
+        Key::Enter,
+        Key::Escape,
+        Key::Tab,
+        Key::ArrowUp,
+        Key::ArrowDown,
+        Key::Backspace,
+        Key::Num1,
+    ];
+    let texts = ["0", "-1", "1e9", "0.5", "abc", "", "NaN", "3"];
+    let button = |p: Pos2, pressed: bool| Event::PointerButton {
+        pos: p,
+        button: PointerButton::Primary,
+        pressed,
+        modifiers: Modifiers::default(),
+    };
+    for i in 0..10_000u32 {
+        let r = rand();
+        let events = &mut h.input_mut().events;
+        match r % 10 {
+            0..=2 => {
+                let p = pos(rand());
+                events.extend([Event::PointerMoved(p), button(p, true), button(p, false)]);
+            }
+            3 | 4 => {
+                let (a, b) = (pos(rand()), pos(rand()));
+                events.extend([Event::PointerMoved(a), button(a, true)]);
+                events.extend((1..=4).map(|k| Event::PointerMoved(a + (b - a) * (k as f32 / 4.0))));
+                events.push(button(b, false));
+            }
+            5 => events.push(Event::PointerMoved(pos(rand()))),
+            6 => events.push(Event::MouseWheel {
+                unit: egui::MouseWheelUnit::Line,
+                delta: egui::vec2(0.0, if r & 1 == 0 { 3.0 } else { -3.0 }),
+                modifiers: Modifiers::default(),
+                phase: egui::TouchPhase::Move,
+                source: egui::MouseWheelSource::Wheel,
+            }),
+            7 | 8 => {
+                let key = keys[(rand() % keys.len() as u64) as usize];
+                events.push(Event::Key {
+                    key,
+                    physical_key: None,
+                    pressed: true,
+                    repeat: false,
+                    modifiers: Modifiers::default(),
+                });
+                events.push(Event::Key {
+                    key,
+                    physical_key: None,
+                    pressed: false,
+                    repeat: false,
+                    modifiers: Modifiers::default(),
+                });
+            }
+            _ => events.push(Event::Text(
+                texts[(rand() % texts.len() as u64) as usize].to_string(),
+            )),
+        }
+        if i % 4 == 3 {
+            h.step();
+            if h.state().state.config != start {
+                changes += 1;
+            }
+        }
+        if i % 250 == 0 {
+            // Every tab gets its share, and runs stay short.
+            h.state_mut().tab = Tab::ALL[(rand() % Tab::ALL.len() as u64) as usize];
+            h.state_mut().state.config.simulation.duration = Some(30.0);
+            h.step();
+            let nodes: Vec<_> = h.root().children_recursive().collect();
+            assert!(nodes.len() > 50, "event {i}: only {} widgets", nodes.len());
+            for n in nodes {
+                let ak = n.accesskit_node();
+                for text in [ak.label(), ak.value()].into_iter().flatten() {
+                    let bad = text
+                        .split(|c: char| !c.is_alphanumeric() && c != '.')
+                        .any(|w| w == "NaN" || w == "inf");
+                    // Text the monkey typed itself is no shown result.
+                    assert!(
+                        !bad || ak.role() == Role::TextInput,
+                        "event {i}: {text:?} on screen"
+                    );
+                }
+            }
+        }
+    }
+    // The events reached the widgets: the configuration was edited along the way.
+    assert!(changes > 100, "the config changed in only {changes} frames");
+    // Let the last run finish, then check that it is what its config gives.
+    for _ in 0..2000 {
+        if !h.state().runner.busy() {
+            break;
+        }
+        h.step();
+    }
+    let app = h.state();
+    if let Some(v) = app.runner.view.as_ref() {
+        let again = Simulation::with_recording(&v.result.config, false)
+            .unwrap()
+            .run();
+        for (shown, fresh) in v.result.lanes.iter().zip(&again.lanes) {
+            assert_eq!(shown.controller, fresh.controller);
+            assert_eq!(shown.metrics, fresh.metrics, "{}", shown.controller);
+        }
+    }
+}

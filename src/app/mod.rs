@@ -53,7 +53,8 @@ pub enum Tab {
 }
 
 impl Tab {
-    const ALL: [Tab; 11] = [
+    /// Every tab, in the order of the tab bar.
+    pub const ALL: [Tab; 11] = [
         Tab::Paths,
         Tab::Outputs,
         Tab::Velocities,

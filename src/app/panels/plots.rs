@@ -245,7 +245,8 @@ fn diverged_note(ui: &mut Ui, view: &RunView) {
 pub fn outputs_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
     diverged_note(ui, view);
     let last = view.index_at(cursor);
-    let h = (ui.available_height() / 3.0 - 8.0).max(120.0);
+    // Each plot has its legend row (about 22 px) above it.
+    let h = (ui.available_height() / 3.0 - 30.0).max(100.0);
     let refc = style::reference_color(ui);
     let labels = ["x (m)", "y (m)", "ψ (°)"];
     for (axis, label) in labels.iter().enumerate() {
@@ -284,7 +285,8 @@ fn scale(axis: usize, v: f64) -> f64 {
 pub fn inputs_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
     diverged_note(ui, view);
     let last = view.index_at(cursor);
-    let h = (ui.available_height() / 3.0 - 8.0).max(120.0);
+    // Each plot has its legend row (about 22 px) above it.
+    let h = (ui.available_height() / 3.0 - 30.0).max(100.0);
     for (axis, label) in ["F_u (N)", "F_v (N)", "M_r (N·m)"].iter().enumerate() {
         let curves = lanes(view)
             .map(|l| Curve {
@@ -302,7 +304,8 @@ pub fn inputs_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
 pub fn errors_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
     diverged_note(ui, view);
     let last = view.index_at(cursor);
-    let h = (ui.available_height() / 3.0 - 8.0).max(120.0);
+    // Each plot has its legend row (about 22 px) above it.
+    let h = (ui.available_height() / 3.0 - 30.0).max(100.0);
     for (axis, label) in ["x_d − x (m)", "y_d − y (m)", "ψ_d − ψ (°)"]
         .iter()
         .enumerate()
@@ -322,7 +325,8 @@ pub fn errors_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
 /// Velocities u, v, r against the guidance references x_d(k+1) the controllers track.
 pub fn velocities_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
     let last = view.index_at(cursor);
-    let h = (ui.available_height() / 3.0 - 8.0).max(120.0);
+    // Each plot has its legend row (about 22 px) above it.
+    let h = (ui.available_height() / 3.0 - 30.0).max(100.0);
     for (axis, label) in ["u (m/s)", "v (m/s)", "r (°/s)"].iter().enumerate() {
         let mut curves = Vec::new();
         for l in lanes(view) {
@@ -472,7 +476,7 @@ pub fn observer_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
     let green = style::controller_color(ControllerKind::Fmfapc);
     let gray = Color32::from_gray(150);
     let refc = style::reference_color(ui);
-    let h = ((ui.available_height() - 10.0) / 4.0 - 8.0).max(100.0);
+    let h = ((ui.available_height() - 30.0) / 4.0 - 30.0).max(90.0);
     ui.columns(2, |cols| {
         for (col, (axis, label)) in cols.iter_mut().zip([(3usize, "u (m/s)"), (5, "r (°/s)")]) {
             let sc = |v: f64| if axis == 5 { v.to_degrees() } else { v };
