@@ -46,6 +46,15 @@ pub enum TableFormat {
     Json,
 }
 
+/// Output format of `lessons`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LessonsFormat {
+    /// Number, title and question, one lesson per line.
+    Text,
+    /// `[{"id", "title", "question", "config"}, …]`.
+    Json,
+}
+
 /// Output format of `ablation`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum AblationFormat {
@@ -122,6 +131,13 @@ pub enum Command {
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+    },
+    /// The guided lessons (assets/lessons/): `--format json` gives
+    /// `[{"id", "title", "question", "config"}, …]` with each lesson's full config.
+    Lessons {
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = LessonsFormat::Text)]
+        format: LessonsFormat,
     },
     /// Run one config file (the same JSON the app imports and exports).
     Run {
@@ -322,6 +338,20 @@ fn run_command(cmd: Command) -> Result<(), String> {
                 }
             };
             write_out(out.as_deref(), &text)
+        }
+        Command::Lessons { format } => {
+            let lessons = crate::lessons::built_in()?;
+            let text = match format {
+                LessonsFormat::Json => {
+                    serde_json::to_string_pretty(&crate::lessons::list_json(&lessons)?)
+                        .unwrap_or_default()
+                }
+                LessonsFormat::Text => lessons
+                    .iter()
+                    .map(|l| format!("{:>2}. {}: {}\n", l.id, l.title, l.question))
+                    .collect(),
+            };
+            write_out(None, &text)
         }
         Command::Run {
             config,

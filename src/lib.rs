@@ -9,11 +9,13 @@
 //!
 //! * [`core`] is the headless numeric core: plant, controllers, observer, trajectories,
 //!   metrics and the simulation runner. It never touches a GUI, the browser or a clock.
+//! * [`lessons`] are the guided lessons (data in `assets/lessons/`), answered from each run.
 //! * `app` is the egui/eframe dashboard (feature `gui`), a thin layer over the core.
 //! * `cli` is the command line (native only); `web` the browser entry and JS API (wasm32).
 
 pub mod core;
 pub mod figures;
+pub mod lessons;
 pub mod report;
 
 #[cfg(feature = "gui")]

@@ -130,6 +130,23 @@ fn issue_11_run_reports_saturation_and_pjm_error_and_reproduce_its_spread() {
     }
 }
 
+/// Issue 13: `auvlab lessons --format json` lists every lesson with its full config.
+#[test]
+fn lessons_list_their_questions_and_full_configs() {
+    let (code, out, err) = auvlab(&["lessons", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let lessons = v.as_array().unwrap();
+    assert!(lessons.len() >= 8);
+    for (i, l) in lessons.iter().enumerate() {
+        assert_eq!(l["id"], i + 1);
+        assert!(l["title"].is_string() && l["question"].is_string());
+        // A complete config: it runs as it is.
+        let cfg = auvlab::core::config::Config::from_json(&l["config"].to_string()).unwrap();
+        assert!(cfg.name.starts_with("Lesson "));
+    }
+}
+
 /// Issue 12: `auvlab ablation` has every variant, both scenarios and the documented keys.
 #[test]
 fn ablation_lists_every_variant_with_intervals() {

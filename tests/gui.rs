@@ -662,3 +662,55 @@ fn random_use_breaks_nothing() {
         }
     }
 }
+
+/// Issue 13: a walk through every lesson from the Lessons menu: each loads its scenario and
+/// tab, runs, and shows an answer written from its own run's numbers.
+#[test]
+fn a_walk_through_all_lessons() {
+    let mut h = harness();
+    h.get_by_label("Lessons").click();
+    h.run_steps(2);
+    h.get_by_label_contains("1. The vehicle").click();
+    h.run_steps(2);
+    let n = h.state().lessons.lessons.len();
+    assert!(n >= 8);
+    for i in 0..n {
+        let lesson = h.state().lessons.lessons[i].clone();
+        assert_eq!(h.state().lessons.open, Some(i));
+        assert_eq!(
+            Some(h.state().tab),
+            Tab::from_key(&lesson.tab),
+            "lesson {}",
+            lesson.id
+        );
+        assert!(h.query_by_label(&lesson.question).is_some());
+        // Let its run finish.
+        for _ in 0..400 {
+            if !h.state().runner.busy() {
+                break;
+            }
+            h.step();
+        }
+        h.run_steps(2);
+        h.get_by_label("Show the answer (from this run's numbers)")
+            .click();
+        h.run_steps(2);
+        let view = h.state().runner.view.clone().unwrap();
+        let expected = lesson.answer(&view.result).unwrap();
+        assert!(
+            h.query_by_label(&expected).is_some(),
+            "lesson {}: the answer {expected:?} is not shown",
+            lesson.id
+        );
+        if i == 0 {
+            h.snapshot("lesson_1");
+        }
+        if i + 1 < n {
+            h.get_by_label("Next").click();
+            h.run_steps(2);
+        }
+    }
+    h.get_by_label("Close").click();
+    h.run_steps(2);
+    assert!(h.state().lessons.open.is_none());
+}

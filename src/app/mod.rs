@@ -53,6 +53,14 @@ pub enum Tab {
 }
 
 impl Tab {
+    /// The tab a lesson names (`paths`, `outputs`, …, see [`crate::lessons::TABS`]).
+    pub fn from_key(key: &str) -> Option<Tab> {
+        crate::lessons::TABS
+            .iter()
+            .position(|k| *k == key)
+            .map(|i| Tab::ALL[i])
+    }
+
     /// Every tab, in the order of the tab bar.
     pub const ALL: [Tab; 11] = [
         Tab::Paths,
@@ -154,6 +162,8 @@ pub struct AuvLabApp {
     show_predicted: bool,
     analysis: panels::analysis::AnalysisPanel,
     batch: panels::batch::BatchPanel,
+    /// The guided lessons and which one is open.
+    pub lessons: panels::lessons::LessonPanel,
     inbox: Inbox,
     #[cfg(target_arch = "wasm32")]
     last_hash: String,
@@ -182,32 +192,50 @@ impl AuvLabApp {
         #[cfg(target_arch = "wasm32")]
         let mut undo = None;
         #[cfg(target_arch = "wasm32")]
+        let mut lesson = None;
+        #[cfg(target_arch = "wasm32")]
         if let Some(hash) = io::page_hash() {
-            match state::config_from_hash(&hash) {
-                Ok(Some(cfg)) => {
-                    let before = state.clone();
-                    match state.adopt_link(cfg) {
-                        state::LinkOutcome::Unchanged => {}
-                        state::LinkOutcome::Preset(s) => notices
-                            .push(Notice::info(format!("Opened {} from the link.", s.label()))),
-                        state::LinkOutcome::Custom { replaced } => {
-                            notices.push(Notice::info("Loaded the configuration from the link."));
-                            if replaced {
-                                undo = Some(Undo {
+            if let Some(n) = hash.strip_prefix("#lesson=") {
+                match n.parse::<usize>() {
+                    Ok(n) if n >= 1 => lesson = Some(n - 1),
+                    _ => notices.push(Notice::error(format!(
+                        "The link asks for lesson {n:?}: not a lesson number."
+                    ))),
+                }
+            } else {
+                match state::config_from_hash(&hash) {
+                    Ok(Some(cfg)) => {
+                        let before = state.clone();
+                        match state.adopt_link(cfg) {
+                            state::LinkOutcome::Unchanged => {}
+                            state::LinkOutcome::Preset(s) => notices
+                                .push(Notice::info(format!("Opened {} from the link.", s.label()))),
+                            state::LinkOutcome::Custom { replaced } => {
+                                notices
+                                    .push(Notice::info("Loaded the configuration from the link."));
+                                if replaced {
+                                    undo = Some(Undo {
                                     what: "The link's configuration replaced your previous custom scenario.".into(),
                                     before,
                                 });
+                                }
                             }
                         }
                     }
+                    Ok(None) => {}
+                    Err(msg) => notices.push(Notice::error(msg)),
                 }
-                Ok(None) => {}
-                Err(msg) => notices.push(Notice::error(msg)),
             }
         }
-        let app = Self::from_state(state, notices);
+        #[allow(unused_mut)]
+        let mut app = Self::from_state(state, notices);
         #[cfg(target_arch = "wasm32")]
-        let app = Self { undo, ..app };
+        {
+            app.undo = undo;
+            if let Some(i) = lesson {
+                app.open_lesson(i);
+            }
+        }
         app
     }
 
@@ -224,6 +252,7 @@ impl AuvLabApp {
             show_predicted: false,
             analysis: Default::default(),
             batch: Default::default(),
+            lessons: Default::default(),
             inbox: Inbox::default(),
             #[cfg(target_arch = "wasm32")]
             last_hash: String::new(),
@@ -362,6 +391,40 @@ impl AuvLabApp {
         }
     }
 
+    /// Opens lesson `index` (0-based): its config becomes the custom scenario (a different
+    /// custom scenario it replaces can be had back with Undo) and its tab is shown.
+    pub fn open_lesson(&mut self, index: usize) {
+        let Some(lesson) = self.lessons.lessons.get(index).cloned() else {
+            self.notify(Notice::error(format!("There is no lesson {}.", index + 1)));
+            return;
+        };
+        match lesson.config() {
+            Ok(cfg) => {
+                let before = self.state.clone();
+                let replaced = before
+                    .custom
+                    .as_ref()
+                    .is_some_and(|c| !same_scenario(c, &cfg) && !c.name.starts_with("Lesson "));
+                self.state.config = cfg.clone();
+                self.state.custom = Some(cfg);
+                self.state.scenario = Scenario::Custom;
+                self.editor.trajectory_replaced();
+                self.rerun();
+                if let Some(t) = Tab::from_key(&lesson.tab) {
+                    self.tab = t;
+                }
+                self.lessons.set_open(index);
+                if replaced {
+                    self.offer_undo(
+                        format!("Lesson {} replaced your custom scenario.", lesson.id),
+                        before,
+                    );
+                }
+            }
+            Err(e) => self.notify(Notice::error(e)),
+        }
+    }
+
     /// Back to the defaults (scenario 1, Table 2), with an Undo.
     pub fn reset_to_defaults(&mut self) {
         let before = std::mem::take(&mut self.state);
@@ -416,6 +479,21 @@ impl AuvLabApp {
     fn menu_ui(&mut self, ui: &mut Ui) {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.strong("auvlab");
+            ui.menu_button("Lessons", |ui| {
+                if let Some(e) = &self.lessons.error {
+                    ui.label(style::error_text(ui, e.as_str()));
+                }
+                let mut open = None;
+                for (i, l) in self.lessons.lessons.iter().enumerate() {
+                    if ui.button(format!("{}. {}", l.id, l.title)).on_hover_text(&l.question).clicked() {
+                        open = Some(i);
+                    }
+                }
+                if let Some(i) = open {
+                    self.open_lesson(i);
+                    ui.close();
+                }
+            });
             ui.menu_button("File", |ui| {
                 if ui.button("Import config…").on_hover_text("Or drop a config .json file on the window.").clicked() {
                     io::import_dialog(ui.ctx(), &self.inbox);
@@ -749,6 +827,27 @@ impl AuvLabApp {
 
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
         egui::Panel::top("playback").show(ui, |ui| self.playback_ui(ui));
+        if self.lessons.open.is_some() {
+            let view = self.runner.view.clone();
+            let action = egui::Panel::right("lesson")
+                .resizable(true)
+                .default_size(340.0)
+                .min_size(240.0)
+                .show(ui, |ui| {
+                    self.lessons.ui(
+                        ui,
+                        view.as_deref(),
+                        self.runner.generation,
+                        self.runner.busy(),
+                    )
+                })
+                .inner;
+            match action {
+                Some(panels::lessons::LessonAction::Open(i)) => self.open_lesson(i),
+                Some(panels::lessons::LessonAction::Close) => self.lessons.open = None,
+                None => {}
+            }
+        }
         egui::Panel::left("parameters")
             .resizable(true)
             .default_size(330.0)
@@ -777,7 +876,13 @@ impl AuvLabApp {
         let Some(v) = &self.runner.view else {
             return;
         };
-        let hash = state::config_to_hash(&v.result.config);
+        // While a lesson's own scenario is shown, the link opens the lesson.
+        let hash = match self.lessons.current() {
+            Some(l) if l.config().ok().as_ref() == Some(&v.result.config) => {
+                format!("#lesson={}", l.id)
+            }
+            _ => state::config_to_hash(&v.result.config),
+        };
         if hash != self.last_hash {
             io::set_page_hash(&hash);
             self.last_hash = hash;

@@ -338,6 +338,20 @@ async function run(context, url, args) {
   // 4. File → Export results (CSV) downloads at the first click, with no dialog in between.
   await csvDownload(page);
 
+  // 5. A link to a lesson opens it (screenshot for a look: tests/browser/out/lesson-1.png).
+  try {
+    await page.goto(url + "#lesson=1", { waitUntil: "load", timeout: LOAD_TIMEOUT_MS });
+    await page.reload({ waitUntil: "load", timeout: LOAD_TIMEOUT_MS });
+    await page.waitForFunction(() => !document.getElementById("loading"), null, { timeout: LOAD_TIMEOUT_MS });
+    await page.waitForTimeout(SETTLE_MS);
+    const hash = await page.evaluate(() => location.hash);
+    await page.screenshot({ path: join(outDir, "lesson-1.png") });
+    if (hash === "#lesson=1") ok("#lesson=1 opened and kept the lesson's link (screenshot lesson-1.png)");
+    else fail(`#lesson=1 became ${JSON.stringify(hash)} after the lesson's run`);
+  } catch (e) {
+    fail(`opening #lesson=1 failed: ${e.message}`);
+  }
+
   for (const e of errors) fail(e);
   if (errors.length === 0) ok("no console errors, page errors or failed requests");
 }

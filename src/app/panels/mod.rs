@@ -3,6 +3,7 @@
 pub mod analysis;
 pub mod batch;
 pub mod controls;
+pub mod lessons;
 pub mod metrics_table;
 pub mod paths;
 pub mod plots;

@@ -1,0 +1,148 @@
+//! The lesson panel: one guided step of the paper's argument at a time ([`crate::lessons`]),
+//! with back/next, where to look, the question, and the answer written from the run shown.
+
+use egui::{RichText, Ui};
+
+use crate::app::runner::RunView;
+use crate::lessons::Lesson;
+
+/// What the user asked the panel for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LessonAction {
+    /// Load lesson number `index` (0-based) into the dashboard.
+    Open(usize),
+    /// Close the panel (the scenario stays).
+    Close,
+}
+
+/// The lessons and which one is open.
+#[derive(Clone, Debug)]
+pub struct LessonPanel {
+    /// The built-in lessons (empty if their files failed to parse, with the reason).
+    pub lessons: Vec<Lesson>,
+    /// Why the built-in lessons could not be read, if they could not.
+    pub error: Option<String>,
+    /// The open lesson (0-based), if any.
+    pub open: Option<usize>,
+    /// The answer of the open lesson, once its run has finished: (run generation, text).
+    answer: Option<(u64, Result<String, String>)>,
+    /// Whether the answer is unfolded.
+    pub show_answer: bool,
+}
+
+impl Default for LessonPanel {
+    fn default() -> Self {
+        let (lessons, error) = match crate::lessons::built_in() {
+            Ok(l) => (l, None),
+            Err(e) => (Vec::new(), Some(e)),
+        };
+        Self {
+            lessons,
+            error,
+            open: None,
+            answer: None,
+            show_answer: false,
+        }
+    }
+}
+
+impl LessonPanel {
+    /// The open lesson.
+    pub fn current(&self) -> Option<&Lesson> {
+        self.lessons.get(self.open?)
+    }
+
+    /// Marks lesson `index` open (the app loads its config).
+    pub fn set_open(&mut self, index: usize) {
+        self.open = Some(index);
+        self.answer = None;
+        self.show_answer = false;
+    }
+
+    /// The answer for the run `view` (generation `generation`) if that run is the open
+    /// lesson's, worked out once per run.
+    pub fn answer_for(
+        &mut self,
+        view: Option<&RunView>,
+        generation: u64,
+        busy: bool,
+    ) -> Option<&Result<String, String>> {
+        let lesson = self.current()?;
+        let view = view?;
+        let fresh = self.answer.as_ref().is_none_or(|(g, _)| *g != generation);
+        if fresh {
+            if busy || lesson.config().ok().as_ref() != Some(&view.result.config) {
+                // The run shown is not (or not yet) the lesson's.
+                return None;
+            }
+            let text = lesson.answer(&view.result);
+            self.answer = Some((generation, text));
+        }
+        self.answer.as_ref().map(|(_, a)| a)
+    }
+
+    /// The panel; returns what the user asked for.
+    pub fn ui(
+        &mut self,
+        ui: &mut Ui,
+        view: Option<&RunView>,
+        generation: u64,
+        busy: bool,
+    ) -> Option<LessonAction> {
+        let mut action = None;
+        let n = self.lessons.len();
+        let Some(i) = self.open.filter(|&i| i < n) else {
+            return Some(LessonAction::Close);
+        };
+        ui.horizontal(|ui| {
+            if ui.add_enabled(i > 0, egui::Button::new("Back")).clicked() {
+                action = Some(LessonAction::Open(i - 1));
+            }
+            ui.label(format!("Lesson {} of {n}", i + 1));
+            if ui
+                .add_enabled(i + 1 < n, egui::Button::new("Next"))
+                .clicked()
+            {
+                action = Some(LessonAction::Open(i + 1));
+            }
+            if ui
+                .button("Close")
+                .on_hover_text("Close the lesson; the scenario stays.")
+                .clicked()
+            {
+                action = Some(LessonAction::Close);
+            }
+        });
+        ui.add(egui::ProgressBar::new((i + 1) as f32 / n as f32).desired_height(4.0));
+        let lesson = self.lessons[i].clone();
+        egui::ScrollArea::vertical().id_salt("lesson_text").show(ui, |ui| {
+            ui.heading(&lesson.title);
+            ui.label(&lesson.text);
+            ui.add_space(4.0);
+            ui.label(RichText::new("Look at").strong());
+            ui.label(&lesson.look_at);
+            ui.add_space(4.0);
+            ui.label(RichText::new("Question").strong());
+            ui.label(&lesson.question);
+            ui.add_space(4.0);
+            let show = &mut self.show_answer;
+            ui.checkbox(show, "Show the answer (from this run's numbers)");
+            let show = *show;
+            match self.answer_for(view, generation, busy) {
+                None => {
+                    ui.label(RichText::new("The lesson's run is not finished yet (or the scenario was changed: reopen the lesson).").weak());
+                }
+                Some(Ok(text)) if show => {
+                    ui.label(text.as_str());
+                }
+                Some(Ok(_)) => {}
+                Some(Err(e)) => {
+                    ui.label(crate::app::style::error_text(ui, e.as_str()));
+                }
+            }
+            ui.add_space(8.0);
+            ui.label(RichText::new(format!("Link to this lesson: #lesson={}. Lessons are JSON files in assets/lessons/ (see the README).", lesson.id)).weak());
+        });
+        action
+    }
+}

@@ -1,0 +1,332 @@
+//! Guided lessons through the paper's argument: each loads a scenario, says where to look,
+//! asks one question and answers it from *that run's own numbers* once it has finished.
+//!
+//! # Format
+//!
+//! A lesson is a JSON file (the built-in ones are `assets/lessons/NN.json`):
+//!
+//! ```json
+//! {
+//!   "id": 3,
+//!   "title": "Add the 1.2 s delay",
+//!   "text": "A few sentences, with the equation numbers.",
+//!   "preset": "comb",
+//!   "changes": {"controllers.enabled": {"mfac": true, "mfapc": false, "fmfapc": false},
+//!               "simulation.true_pjm": true},
+//!   "tab": "inputs",
+//!   "look_at": "Which tab and curves to look at.",
+//!   "question": "One question.",
+//!   "answer": "F_u is at its limit {MFAC.saturated_fraction.0:%0} % of the time …"
+//! }
+//! ```
+//!
+//! * `preset` is `comb` or `hexagon`; `changes` maps dotted config paths (those of
+//!   `auvlab config`) to their new values. The lesson's config is the preset with those
+//!   changes, validated as any config.
+//! * `tab` is one of `paths`, `outputs`, `velocities`, `inputs`, `errors`, `pjm`, `observer`,
+//!   `stability`, `step`, `sweep`, `montecarlo`.
+//! * `answer` is a template. `{path}` inserts a number or text of the run: `FMFAPC.mad_x`
+//!   (any key of `auvlab run`'s metrics JSON, per controller; arrays by index, e.g.
+//!   `MFAC.saturated_fraction.0`), `config.current.speed` (any config value),
+//!   `observer.est_err_u`, `observer.meas_err_u` (RMS surge-speed error of FMFAPC's observer
+//!   estimate and of the delayed measurement, m/s), `observer.est_err_pos`,
+//!   `observer.meas_err_pos` (RMS position error, m), `stability.passed`, `stability.total`,
+//!   `stability.failed` (Theorem 1's checks on FMFAPC's run, or the first controller's).
+//!   `{path:2}` gives 2 decimals, `{path:%0}` a percentage with none. `{?a<b|yes|no}` (or
+//!   `>`, or a single path, true when it is neither null, false nor 0) picks a phrase.
+//!
+//! A referenced number the run does not have is an error, never a blank.
+
+use serde::{Deserialize, Serialize};
+use serde_json::{json, Map, Value};
+
+use crate::core::config::{Config, ControllerKind};
+use crate::core::sim::RunResult;
+use crate::core::stability;
+use crate::core::trajectory::Preset;
+
+/// The built-in lessons' files, in order.
+const BUILT_IN: [&str; 8] = [
+    include_str!("../assets/lessons/01.json"),
+    include_str!("../assets/lessons/02.json"),
+    include_str!("../assets/lessons/03.json"),
+    include_str!("../assets/lessons/04.json"),
+    include_str!("../assets/lessons/05.json"),
+    include_str!("../assets/lessons/06.json"),
+    include_str!("../assets/lessons/07.json"),
+    include_str!("../assets/lessons/08.json"),
+];
+
+/// The tabs a lesson may open (the dashboard's, by their lower-case names).
+pub const TABS: [&str; 11] = [
+    "paths",
+    "outputs",
+    "velocities",
+    "inputs",
+    "errors",
+    "pjm",
+    "observer",
+    "stability",
+    "step",
+    "sweep",
+    "montecarlo",
+];
+
+/// One lesson (see the module docs for the format).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Lesson {
+    /// Number shown as "lesson N" and used in links (`#lesson=N`).
+    pub id: u32,
+    /// Title.
+    pub title: String,
+    /// What it is about, with equation numbers.
+    pub text: String,
+    /// Scenario it starts from: `comb` or `hexagon`.
+    pub preset: Preset,
+    /// Dotted config paths and their new values.
+    #[serde(default)]
+    pub changes: Map<String, Value>,
+    /// The tab it opens.
+    pub tab: String,
+    /// Where to look.
+    pub look_at: String,
+    /// The question.
+    pub question: String,
+    /// The answer's template.
+    pub answer: String,
+}
+
+impl Lesson {
+    /// Parses a lesson file and checks that its config is valid and its tab exists.
+    pub fn from_json(text: &str) -> Result<Self, String> {
+        let lesson: Lesson =
+            serde_json::from_str(text).map_err(|e| format!("not a lesson file: {e}"))?;
+        if !TABS.contains(&lesson.tab.as_str()) {
+            return Err(format!(
+                "lesson {}: tab {:?} is none of {}",
+                lesson.id,
+                lesson.tab,
+                TABS.join(", ")
+            ));
+        }
+        lesson.config()?;
+        Ok(lesson)
+    }
+
+    /// The config it runs: its preset with its changes.
+    pub fn config(&self) -> Result<Config, String> {
+        let mut v = serde_json::to_value(Config::preset(self.preset))
+            .map_err(|e| format!("lesson {}: {e}", self.id))?;
+        for (path, value) in &self.changes {
+            let mut at = &mut v;
+            for key in path.split('.') {
+                at = at
+                    .as_object_mut()
+                    .and_then(|o| o.get_mut(key))
+                    .ok_or_else(|| format!("lesson {}: the config has no `{path}`", self.id))?;
+            }
+            *at = value.clone();
+        }
+        let mut cfg = Config::from_json(&v.to_string())
+            .map_err(|e| format!("lesson {}: its config is not valid: {e}", self.id))?;
+        cfg.name = format!("Lesson {}: {}", self.id, self.title);
+        Ok(cfg)
+    }
+
+    /// The answer, written from `result` (the run of [`Lesson::config`]).
+    pub fn answer(&self, result: &RunResult) -> Result<String, String> {
+        render(&self.answer, &context(result)).map_err(|e| format!("lesson {}: {e}", self.id))
+    }
+}
+
+/// The built-in lessons, in order.
+pub fn built_in() -> Result<Vec<Lesson>, String> {
+    BUILT_IN.iter().map(|t| Lesson::from_json(t)).collect()
+}
+
+/// `[{"id", "title", "question", "config"}, …]` for `auvlab lessons --format json`.
+pub fn list_json(lessons: &[Lesson]) -> Result<Value, String> {
+    lessons
+        .iter()
+        .map(|l| {
+            Ok(json!({
+                "id": l.id,
+                "title": l.title,
+                "question": l.question,
+                "config": serde_json::to_value(l.config()?).map_err(|e| e.to_string())?,
+            }))
+        })
+        .collect::<Result<Vec<_>, String>>()
+        .map(Value::Array)
+}
+
+/// What an answer may refer to (see the module docs).
+pub fn context(r: &RunResult) -> Value {
+    let mut top = match crate::report::metrics_value(r) {
+        Value::Object(m) => m,
+        _ => Map::new(),
+    };
+    top.insert(
+        "config".into(),
+        serde_json::to_value(&r.config).unwrap_or(Value::Null),
+    );
+    if let Some(l) = r.lane(ControllerKind::Fmfapc) {
+        let s = &l.series;
+        let rms = |f: &dyn Fn(usize) -> f64| {
+            let n = s.len().max(1) as f64;
+            ((0..s.len()).map(|i| f(i).powi(2)).sum::<f64>() / n).sqrt()
+        };
+        let pos = |v: &[f64; 6], i: usize| (v[0] - s.eta[i][0]).hypot(v[1] - s.eta[i][1]);
+        top.insert(
+            "observer".into(),
+            json!({
+                "est_err_u": rms(&|i| s.believed[i][3] - s.nu[i][0]),
+                "meas_err_u": rms(&|i| s.measured[i][3] - s.nu[i][0]),
+                "est_err_pos": rms(&|i| pos(&s.believed[i], i)),
+                "meas_err_pos": rms(&|i| pos(&s.measured[i], i)),
+            }),
+        );
+    }
+    let lane = r.lane(ControllerKind::Fmfapc).or(r.lanes.first());
+    if let Some(l) = lane {
+        let checks = stability::theorem1(&r.config, Some(l));
+        let failed: Vec<&str> = checks
+            .iter()
+            .filter(|c| !c.passed)
+            .map(|c| c.name.as_str())
+            .collect();
+        top.insert(
+            "stability".into(),
+            json!({
+                "passed": checks.len() - failed.len(),
+                "total": checks.len(),
+                "failed": if failed.is_empty() { "none".to_string() } else { failed.join("; ") },
+            }),
+        );
+    }
+    Value::Object(top)
+}
+
+/// The value at dotted `path` in `ctx` (object keys and array indices).
+fn lookup<'a>(ctx: &'a Value, path: &str) -> Option<&'a Value> {
+    path.split('.').try_fold(ctx, |v, key| match v {
+        Value::Object(m) => m.get(key),
+        Value::Array(a) => a.get(key.parse::<usize>().ok()?),
+        _ => None,
+    })
+}
+
+fn number(ctx: &Value, operand: &str) -> Result<f64, String> {
+    if let Ok(x) = operand.trim().parse::<f64>() {
+        return Ok(x);
+    }
+    lookup(ctx, operand.trim())
+        .and_then(Value::as_f64)
+        .ok_or_else(|| format!("`{operand}` is not a number of this run"))
+}
+
+fn truthy(v: Option<&Value>) -> bool {
+    match v {
+        None | Some(Value::Null) | Some(Value::Bool(false)) => false,
+        Some(Value::Number(n)) => n.as_f64() != Some(0.0),
+        _ => true,
+    }
+}
+
+/// Fills in `template` from `ctx` (the syntax of the module docs).
+pub fn render(template: &str, ctx: &Value) -> Result<String, String> {
+    let mut out = String::with_capacity(template.len() + 64);
+    let mut rest = template;
+    while let Some(start) = rest.find('{') {
+        out.push_str(&rest[..start]);
+        let end = rest[start..]
+            .find('}')
+            .ok_or_else(|| format!("unclosed `{{` in {:?}", &rest[start..]))?
+            + start;
+        out.push_str(&field(&rest[start + 1..end], ctx)?);
+        rest = &rest[end + 1..];
+    }
+    out.push_str(rest);
+    Ok(out)
+}
+
+fn field(spec: &str, ctx: &Value) -> Result<String, String> {
+    if let Some(choice) = spec.strip_prefix('?') {
+        let mut parts = choice.splitn(3, '|');
+        let (cond, yes, no) = (
+            parts.next().unwrap_or(""),
+            parts.next().unwrap_or(""),
+            parts.next().unwrap_or(""),
+        );
+        let holds = if let Some((a, b)) = cond.split_once('<') {
+            number(ctx, a)? < number(ctx, b)?
+        } else if let Some((a, b)) = cond.split_once('>') {
+            number(ctx, a)? > number(ctx, b)?
+        } else {
+            let path = cond.trim();
+            if !path_exists(ctx, path) {
+                return Err(format!("`{path}` is not a value of this run"));
+            }
+            truthy(lookup(ctx, path))
+        };
+        return Ok(if holds { yes } else { no }.to_string());
+    }
+    let (path, format) = match spec.split_once(':') {
+        Some((p, f)) => (p.trim(), Some(f.trim())),
+        None => (spec.trim(), None),
+    };
+    let value = lookup(ctx, path).ok_or_else(|| format!("`{path}` is not a value of this run"))?;
+    match (value, format) {
+        (Value::Number(n), None) if n.is_i64() || n.is_u64() => Ok(n.to_string()),
+        (Value::Number(n), f) => {
+            let x = n.as_f64().unwrap_or(f64::NAN);
+            let (scale, decimals) = match f {
+                Some(f) if f.starts_with('%') => (100.0, &f[1..]),
+                Some(f) => (1.0, f),
+                None => (1.0, "3"),
+            };
+            let decimals: usize = decimals
+                .parse()
+                .map_err(|_| format!("`{spec}`: the format is :N or :%N"))?;
+            Ok(format!("{:.*}", decimals, scale * x))
+        }
+        (Value::String(s), _) => Ok(s.clone()),
+        (Value::Null, _) => Ok("–".into()),
+        (Value::Bool(b), _) => Ok(if *b { "yes" } else { "no" }.into()),
+        _ => Err(format!("`{path}` is not a number or text")),
+    }
+}
+
+/// Whether `path` names something in `ctx`; a controller's key that is `null` (e.g.
+/// `diverged`) exists.
+fn path_exists(ctx: &Value, path: &str) -> bool {
+    lookup(ctx, path).is_some()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn templates_format_numbers_percentages_and_choices() {
+        let ctx = json!({"A": {"x": 0.123456, "f": [0.25, 1.0], "d": null}, "B": {"x": 2.0}});
+        let t = "{A.x:2} {A.f.0:%0} % {?A.x<B.x|less|more} {?A.d|bad|fine} {A.d}";
+        assert_eq!(render(t, &ctx).unwrap(), "0.12 25 % less fine –");
+        assert!(render("{A.nope}", &ctx).unwrap_err().contains("A.nope"));
+        assert!(render("{?A.x>C.y|a|b}", &ctx).is_err());
+        assert!(render("{A.x", &ctx).is_err());
+    }
+
+    #[test]
+    fn a_lesson_with_an_unknown_path_or_tab_is_refused() {
+        let mut l = built_in().unwrap().remove(0);
+        l.changes.insert("controllers.no_such".into(), json!(1));
+        assert!(l.config().unwrap_err().contains("controllers.no_such"));
+        let mut v = serde_json::to_value(built_in().unwrap().remove(0)).unwrap();
+        v["tab"] = json!("nowhere");
+        assert!(Lesson::from_json(&v.to_string())
+            .unwrap_err()
+            .contains("nowhere"));
+    }
+}
