@@ -240,7 +240,8 @@ impl Config {
         let cfg: Config = serde_path_to_error::deserialize(&mut de).map_err(|e| {
             let path = e.path().to_string();
             let inner = e.into_inner();
-            ConfigError::Parse(if path == "." || path.is_empty() {
+            // "?" and "." are serde_path_to_error's names for "no field" (the document).
+            ConfigError::Parse(if matches!(path.as_str(), "." | "?" | "") {
                 inner.to_string()
             } else {
                 format!("{path}: {inner}")

@@ -413,8 +413,8 @@ async function crossCheck(page, args) {
 
 // The File menu and its "Export results (CSV)…" item, in CSS pixels of the 1280×800 window
 // (egui draws into a canvas, so there is no DOM to click; see tests/browser/out/page.png).
-const FILE_MENU = { x: 66, y: 12 };
-const EXPORT_CSV_ITEM = { x: 125, y: 85 };
+const FILE_MENU = { x: 123, y: 12 };
+const EXPORT_CSV_ITEM = { x: 182, y: 85 };
 
 async function csvDownload(page) {
   try {
