@@ -714,3 +714,28 @@ fn a_walk_through_all_lessons() {
     h.run_steps(2);
     assert!(h.state().lessons.open.is_none());
 }
+
+/// Issue 13: the View menu's presentation mode zooms the whole dashboard (text and lines),
+/// and switches back.
+#[test]
+fn presentation_mode_enlarges_the_dashboard() {
+    let mut h = harness();
+    assert!(!auvlab::app::style::presenting(&h.ctx));
+    for on in [true, false] {
+        h.get_by_label("View").click();
+        h.run_steps(2);
+        h.get_by_label("Presentation mode").click();
+        h.run_steps(3);
+        assert_eq!(auvlab::app::style::presenting(&h.ctx), on);
+        assert_eq!(
+            h.ctx.zoom_factor(),
+            if on {
+                auvlab::app::style::PRESENT_ZOOM
+            } else {
+                1.0
+            }
+        );
+        h.key_press(egui::Key::Escape);
+        h.run_steps(2);
+    }
+}

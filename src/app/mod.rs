@@ -195,7 +195,19 @@ impl AuvLabApp {
         let mut lesson = None;
         #[cfg(target_arch = "wasm32")]
         if let Some(hash) = io::page_hash() {
-            if let Some(n) = hash.strip_prefix("#lesson=") {
+            // "#present", alone or after the rest: "#lesson=3&present".
+            let (hash, present) = match hash
+                .strip_suffix("&present")
+                .or(hash.strip_suffix("#present"))
+            {
+                Some(rest) => (rest.to_string(), true),
+                None => (hash, false),
+            };
+            if present {
+                style::set_presenting(&cc.egui_ctx, true);
+            }
+            if hash.is_empty() {
+            } else if let Some(n) = hash.strip_prefix("#lesson=") {
                 match n.parse::<usize>() {
                     Ok(n) if n >= 1 => lesson = Some(n - 1),
                     _ => notices.push(Notice::error(format!(
@@ -571,6 +583,16 @@ impl AuvLabApp {
             if choice != self.state.scenario {
                 self.select_scenario(choice);
             }
+            ui.menu_button("View", |ui| {
+                let mut on = style::presenting(ui.ctx());
+                if ui
+                    .checkbox(&mut on, "Presentation mode")
+                    .on_hover_text("Larger text and thicker lines, for a lecture hall (a link with #present opens in it).")
+                    .changed()
+                {
+                    style::set_presenting(ui.ctx(), on);
+                }
+            });
             ui.separator();
             theme_ui(ui);
             ui.hyperlink_to("paper", "https://doi.org/10.3390/jmse11010207")
@@ -815,7 +837,7 @@ impl AuvLabApp {
         self.keyboard(&ctx);
         if self.runner.advance() {
             #[cfg(target_arch = "wasm32")]
-            self.update_hash();
+            self.update_hash(&ctx);
         }
         // Batch jobs progress whichever tab is open.
         self.batch.poll();
@@ -872,7 +894,7 @@ impl AuvLabApp {
     /// Puts the finished run's config in the page's link (that of the editor may be invalid
     /// by now), so that the address bar always opens what is shown.
     #[cfg(target_arch = "wasm32")]
-    fn update_hash(&mut self) {
+    fn update_hash(&mut self, ctx: &egui::Context) {
         let Some(v) = &self.runner.view else {
             return;
         };
@@ -882,6 +904,11 @@ impl AuvLabApp {
                 format!("#lesson={}", l.id)
             }
             _ => state::config_to_hash(&v.result.config),
+        };
+        let hash = if style::presenting(ctx) {
+            format!("{hash}&present")
+        } else {
+            hash
         };
         if hash != self.last_hash {
             io::set_page_hash(&hash);

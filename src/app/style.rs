@@ -4,6 +4,29 @@ use egui::{Color32, RichText, Ui};
 
 use crate::core::config::ControllerKind;
 
+/// Zoom of the presentation mode (View menu, `#present` in a link): larger text and
+/// thicker lines for a lecture hall.
+pub const PRESENT_ZOOM: f32 = 1.4;
+
+/// Whether the presentation mode is on.
+pub fn presenting(ctx: &egui::Context) -> bool {
+    ctx.zoom_factor() >= PRESENT_ZOOM - 1e-3
+}
+
+/// Switches the presentation mode.
+pub fn set_presenting(ctx: &egui::Context, on: bool) {
+    ctx.set_zoom_factor(if on { PRESENT_ZOOM } else { 1.0 });
+}
+
+/// A plot line's width (points): `base`, and half as much again in presentation mode.
+pub fn line_width(ctx: &egui::Context, base: f32) -> f32 {
+    if presenting(ctx) {
+        1.5 * base
+    } else {
+        base
+    }
+}
+
 /// Size of small text (footnotes, legends) in points: egui's 9 is hard to read.
 pub const SMALL_TEXT_SIZE: f32 = 11.5;
 

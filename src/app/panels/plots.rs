@@ -181,6 +181,10 @@ fn plot_ui(ui: &mut Ui, id: &str, y_label: &str, curves: Vec<Curve>, cursor: f64
     // Labels 30–40 px apart at full strength (egui_plot's default wants 60–80 px, which
     // leaves the narrow PJM plots with a lone "0"), and a y axis that reads off at least
     // three values on a 90 px plot.
+    let (w, w_dashed) = (
+        style::line_width(ui.ctx(), 1.2),
+        style::line_width(ui.ctx(), 1.0),
+    );
     let response = Plot::new(id)
         .height(height)
         .custom_x_axes(vec![AxisHints::new_x()
@@ -208,9 +212,9 @@ fn plot_ui(ui: &mut Ui, id: &str, y_label: &str, curves: Vec<Curve>, cursor: f64
                         text.push_str(&format!("\n{}: {}", c.name, readout(v)));
                     }
                 }
-                let mut line = Line::new(c.name, c.points).color(c.color).width(1.2);
+                let mut line = Line::new(c.name, c.points).color(c.color).width(w);
                 if c.dashed {
-                    line = line.style(LineStyle::dashed_dense()).width(1.0);
+                    line = line.style(LineStyle::dashed_dense()).width(w_dashed);
                 }
                 plot_ui.line(line);
             }
