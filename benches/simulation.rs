@@ -103,6 +103,28 @@ fn main() {
             secs[0],
             std::thread::available_parallelism().map_or(1, |n| n.get())
         );
+        // `auvlab ablation --runs 20`: every variant on both scenarios.
+        use auvlab::core::ablation;
+        let nb = auvlab::core::batch::Neighbourhood { runs: 20, seed: 1 };
+        let mut secs: Vec<f64> = (0..5)
+            .map(|_| {
+                let t0 = Instant::now();
+                let r = auvlab::cli::run_parallel(ablation::job_count(20), None, |i| {
+                    let (v, sc, k) = ablation::job(i, 20);
+                    ablation::run_one(&ablation::VARIANTS[v], ablation::SCENARIOS[sc], &nb, k)
+                });
+                black_box(r.unwrap());
+                t0.elapsed().as_secs_f64()
+            })
+            .collect();
+        secs.sort_by(f64::total_cmp);
+        println!(
+            "{:<48} median {:>7.2} s   min {:>7.2} s   (5 studies on {} threads)",
+            "Ablation study, 20 runs (12 variants, 2 scen.)",
+            secs[2],
+            secs[0],
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        );
     }
     let mut one = Config::preset(Preset::Comb);
     for kind in ControllerKind::ALL {

@@ -739,3 +739,73 @@ fn presentation_mode_enlarges_the_dashboard() {
         h.run_steps(2);
     }
 }
+
+/// Issue 13: pin the run, change λ, and read the change against the pin in the table; the
+/// pin is labelled by what differs and survives a reload.
+#[test]
+fn pinning_a_run_and_changing_lambda_shows_the_change() {
+    let mut h = harness();
+    let before = mad_x(h.state(), ControllerKind::Fmfapc).unwrap();
+    h.get_by_label("Pin this run").click();
+    h.run_steps(2);
+    assert_eq!(h.state().state.pins.len(), 1);
+    h.get_by_role_and_label(Role::Slider, "λ")
+        .set_value_accesskit(1.0);
+    h.run_steps(3);
+    for _ in 0..400 {
+        if !h.state().runner.busy() {
+            break;
+        }
+        h.step();
+    }
+    h.run_steps(2);
+    assert!(h
+        .query_by_label_contains("pin 1: controllers.lambda 0.56 → 1")
+        .is_some());
+    let after = mad_x(h.state(), ControllerKind::Fmfapc).unwrap();
+    assert_ne!(before, after);
+    assert!(
+        h.query_all_by_label("  Δ vs pin 1").count() >= 3,
+        "a Δ row per controller"
+    );
+    let d = format!("{:+.3}", after - before);
+    assert!(
+        h.query_all_by_label_contains(&d).next().is_some(),
+        "the Δ of FMFAPC's MAD_x ({d}) is in the table"
+    );
+    h.state_mut().tab = Tab::Inputs;
+    h.run_steps(2);
+    h.snapshot("pinned_inputs");
+    // The pin is part of the stored state: a reload re-simulates it.
+    let stored = h.state().state.clone();
+    let mut again = harness_with(AuvLabApp::from_state(stored, Vec::new()));
+    again.run_steps(3);
+    assert_eq!(again.state().pinned_results().len(), 1);
+}
+
+/// Issue 13: a link with a lesson and two pins opens to that lesson with those pins.
+#[test]
+fn a_link_with_a_lesson_and_two_pins_opens_to_the_same_state() {
+    use auvlab::app::state::{pins_to_hash, split_hash};
+    let mut a = Config::preset(Preset::Comb);
+    a.delay.seconds = 0.6;
+    let mut b = Config::preset(Preset::Comb);
+    b.controllers.lambda = 1.0;
+    let link = format!("#lesson=4{}", pins_to_hash(&[a.clone(), b.clone()]));
+    let mut h = harness();
+    let ctx = h.ctx.clone();
+    h.state_mut().apply_link_parts(&ctx, &split_hash(&link));
+    h.run_steps(3);
+    let app = h.state();
+    assert_eq!(app.lessons.open, Some(3));
+    assert_eq!(app.state.pins, vec![a, b]);
+    assert_eq!(
+        app.state.config,
+        app.lessons.lessons[3].config().unwrap(),
+        "the lesson's scenario is shown"
+    );
+    for _ in 0..10 {
+        h.step();
+    }
+    assert_eq!(h.state().pinned_results().len(), 2);
+}

@@ -18,7 +18,10 @@ pub mod widgets;
 
 use egui::Ui;
 
+use std::sync::Arc;
+
 use crate::core::config::{Config, ControllerKind};
+use crate::core::sim::{RunResult, Simulation};
 use io::{Inbox, IoEvent};
 use panels::paths::{waypoint_table_ui, PathEditor};
 use runner::Runner;
@@ -164,6 +167,8 @@ pub struct AuvLabApp {
     batch: panels::batch::BatchPanel,
     /// The guided lessons and which one is open.
     pub lessons: panels::lessons::LessonPanel,
+    /// The runs of `state.pins` (None until re-simulated).
+    pinned: Vec<Option<Arc<RunResult>>>,
     inbox: Inbox,
     #[cfg(target_arch = "wasm32")]
     last_hash: String,
@@ -192,63 +197,116 @@ impl AuvLabApp {
         #[cfg(target_arch = "wasm32")]
         let mut undo = None;
         #[cfg(target_arch = "wasm32")]
-        let mut lesson = None;
+        let parts = io::page_hash()
+            .map(|h| state::split_hash(&h))
+            .unwrap_or_default();
         #[cfg(target_arch = "wasm32")]
-        if let Some(hash) = io::page_hash() {
-            // "#present", alone or after the rest: "#lesson=3&present".
-            let (hash, present) = match hash
-                .strip_suffix("&present")
-                .or(hash.strip_suffix("#present"))
-            {
-                Some(rest) => (rest.to_string(), true),
-                None => (hash, false),
-            };
-            if present {
-                style::set_presenting(&cc.egui_ctx, true);
-            }
-            if hash.is_empty() {
-            } else if let Some(n) = hash.strip_prefix("#lesson=") {
-                match n.parse::<usize>() {
-                    Ok(n) if n >= 1 => lesson = Some(n - 1),
-                    _ => notices.push(Notice::error(format!(
-                        "The link asks for lesson {n:?}: not a lesson number."
-                    ))),
-                }
-            } else {
-                match state::config_from_hash(&hash) {
-                    Ok(Some(cfg)) => {
-                        let before = state.clone();
-                        match state.adopt_link(cfg) {
-                            state::LinkOutcome::Unchanged => {}
-                            state::LinkOutcome::Preset(s) => notices
-                                .push(Notice::info(format!("Opened {} from the link.", s.label()))),
-                            state::LinkOutcome::Custom { replaced } => {
-                                notices
-                                    .push(Notice::info("Loaded the configuration from the link."));
-                                if replaced {
-                                    undo = Some(Undo {
-                                    what: "The link's configuration replaced your previous custom scenario.".into(),
-                                    before,
-                                });
-                                }
-                            }
+        match state::config_from_hash(&parts.main) {
+            Ok(Some(cfg)) => {
+                let before = state.clone();
+                match state.adopt_link(cfg) {
+                    state::LinkOutcome::Unchanged => {}
+                    state::LinkOutcome::Preset(s) => {
+                        notices.push(Notice::info(format!("Opened {} from the link.", s.label())))
+                    }
+                    state::LinkOutcome::Custom { replaced } => {
+                        notices.push(Notice::info("Loaded the configuration from the link."));
+                        if replaced {
+                            undo = Some(Undo {
+                                what: "The link's configuration replaced your previous custom scenario.".into(),
+                                before,
+                            });
                         }
                     }
-                    Ok(None) => {}
-                    Err(msg) => notices.push(Notice::error(msg)),
                 }
             }
+            Ok(None) => {}
+            Err(msg) => notices.push(Notice::error(msg)),
         }
         #[allow(unused_mut)]
         let mut app = Self::from_state(state, notices);
         #[cfg(target_arch = "wasm32")]
         {
             app.undo = undo;
-            if let Some(i) = lesson {
-                app.open_lesson(i);
-            }
+            app.apply_link_parts(&cc.egui_ctx, &parts);
         }
         app
+    }
+
+    /// What a link adds to its config: `#lesson=N` opens lesson N, `&pins=…` replaces the
+    /// pinned runs, `&present` switches the presentation mode on. (The `#cfg=…` part is read
+    /// when the app starts.)
+    pub fn apply_link_parts(&mut self, ctx: &egui::Context, parts: &state::LinkParts) {
+        if parts.present {
+            style::set_presenting(ctx, true);
+        }
+        if let Some(n) = parts.main.strip_prefix("#lesson=") {
+            match n.parse::<usize>() {
+                Ok(n) if n >= 1 => self.open_lesson(n - 1),
+                _ => self.notify(Notice::error(format!(
+                    "The link asks for lesson {n:?}: not a lesson number."
+                ))),
+            }
+        }
+        if let Some(p) = &parts.pins {
+            match state::pins_from_hash(p) {
+                Ok(pins) => {
+                    self.state.pins = pins;
+                    self.pinned.clear();
+                }
+                Err(e) => self.notify(Notice::error(e)),
+            }
+        }
+    }
+
+    /// Pins the run shown: it stays drawn, faded, behind the live runs and is compared with
+    /// them in the metrics table (at most [`state::MAX_PINS`]).
+    pub fn pin_current(&mut self) {
+        let Some(v) = self.runner.view.clone() else {
+            return;
+        };
+        if self.state.pins.len() >= state::MAX_PINS {
+            self.notify(Notice::error(format!(
+                "At most {} runs can be pinned: remove one first.",
+                state::MAX_PINS
+            )));
+            return;
+        }
+        self.refresh_pins(usize::MAX);
+        self.state.pins.push(v.result.config.clone());
+        self.pinned.push(Some(Arc::new(v.result.clone())));
+    }
+
+    /// Removes pin `i` (0-based).
+    pub fn remove_pin(&mut self, i: usize) {
+        if i < self.state.pins.len() {
+            self.state.pins.remove(i);
+            if i < self.pinned.len() {
+                self.pinned.remove(i);
+            }
+        }
+    }
+
+    /// The pinned runs that have been (re-)simulated, with their pin number (0-based).
+    pub fn pinned_results(&self) -> Vec<(usize, Arc<RunResult>)> {
+        self.pinned
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| r.clone().map(|r| (i, r)))
+            .collect()
+    }
+
+    /// Re-simulates at most `budget` pinned configs that have no run yet (after a reload or
+    /// a link: runs are deterministic, so the pin is what it was).
+    fn refresh_pins(&mut self, budget: usize) {
+        self.pinned.resize(self.state.pins.len(), None);
+        let mut left = budget;
+        for (cfg, slot) in self.state.pins.iter().zip(self.pinned.iter_mut()) {
+            if slot.is_none() && left > 0 {
+                left -= 1;
+                *slot = Simulation::new(cfg).ok().map(|s| Arc::new(s.run()));
+            }
+        }
     }
 
     /// An app showing `state`, with `notices` to display; starts the first run.
@@ -265,6 +323,7 @@ impl AuvLabApp {
             analysis: Default::default(),
             batch: Default::default(),
             lessons: Default::default(),
+            pinned: Vec::new(),
             inbox: Inbox::default(),
             #[cfg(target_arch = "wasm32")]
             last_hash: String::new(),
@@ -601,6 +660,8 @@ impl AuvLabApp {
     }
 
     fn playback_ui(&mut self, ui: &mut Ui) {
+        let mut pin = false;
+        let pins_full = self.state.pins.len() >= state::MAX_PINS;
         ui.horizontal(|ui| {
             let r = &mut self.runner;
             if ui
@@ -658,6 +719,13 @@ impl AuvLabApp {
                         .text("simulating…"),
                 );
             }
+            pin = ui
+                .add_enabled(r.view.is_some() && !pins_full, egui::Button::new("Pin this run"))
+                .on_hover_text(format!(
+                    "Keep the run shown, drawn faded behind the live runs, with Δ rows in the table (up to {}).",
+                    state::MAX_PINS
+                ))
+                .clicked();
             if let Some(v) = &r.view {
                 for l in &v.result.lanes {
                     if let Some(d) = &l.diverged {
@@ -670,6 +738,39 @@ impl AuvLabApp {
                 }
             }
         });
+        if pin {
+            self.pin_current();
+        }
+        self.pins_ui(ui);
+    }
+
+    /// One chip per pin, labelled by what differs from the live config (nothing without pins,
+    /// so that the layout does not move for those who never pin).
+    fn pins_ui(&mut self, ui: &mut Ui) {
+        if self.state.pins.is_empty() {
+            return;
+        }
+        let mut remove = None;
+        ui.horizontal_wrapped(|ui| {
+            ui.small("Pinned:");
+            let live = &self.state.config;
+            for (i, cfg) in self.state.pins.iter().enumerate() {
+                ui.label(
+                    egui::RichText::new(format!("pin {}: {}", i + 1, state::pin_label(cfg, live)))
+                        .small(),
+                );
+                if ui
+                    .small_button("×")
+                    .on_hover_text("Remove this pin")
+                    .clicked()
+                {
+                    remove = Some(i);
+                }
+            }
+        });
+        if let Some(i) = remove {
+            self.remove_pin(i);
+        }
     }
 
     fn left_panel_ui(&mut self, ui: &mut Ui) {
@@ -721,6 +822,7 @@ impl AuvLabApp {
             Tab::MonteCarlo => return self.batch.monte_carlo_ui(ui, &self.state.config),
             _ => {}
         }
+        let pins = self.pinned_results();
         if self.tab == Tab::Paths {
             if self.editor.ui(
                 ui,
@@ -728,6 +830,7 @@ impl AuvLabApp {
                 view.as_deref(),
                 cursor,
                 &mut self.state.show_vehicles,
+                &pins,
             ) {
                 self.config_edited();
             }
@@ -739,10 +842,10 @@ impl AuvLabApp {
         };
         match self.tab {
             Tab::Paths => {}
-            Tab::Outputs => panels::plots::outputs_ui(ui, &view, cursor),
+            Tab::Outputs => panels::plots::outputs_ui(ui, &view, cursor, &pins),
             Tab::Velocities => panels::plots::velocities_ui(ui, &view, cursor),
-            Tab::Inputs => panels::plots::inputs_ui(ui, &view, cursor),
-            Tab::Errors => panels::plots::errors_ui(ui, &view, cursor),
+            Tab::Inputs => panels::plots::inputs_ui(ui, &view, cursor, &pins),
+            Tab::Errors => panels::plots::errors_ui(ui, &view, cursor, &pins),
             Tab::Pjm => {
                 let mut t = self.state.config.simulation.true_pjm;
                 if panels::plots::pjm_ui(ui, &view, cursor, &mut self.show_predicted, &mut t) {
@@ -839,8 +942,9 @@ impl AuvLabApp {
             #[cfg(target_arch = "wasm32")]
             self.update_hash(&ctx);
         }
-        // Batch jobs progress whichever tab is open.
+        // Batch jobs progress whichever tab is open; pinned runs are re-simulated one a frame.
         self.batch.poll();
+        self.refresh_pins(1);
         let dt = ctx.input(|i| i.stable_dt) as f64;
         self.runner.tick(dt.min(0.1), self.state.speed.factor());
         if self.runner.busy() || self.runner.playing || self.batch.busy() {
@@ -881,7 +985,8 @@ impl AuvLabApp {
             .show(ui, |ui| match self.runner.view.clone() {
                 Some(v) => {
                     // Judged on the result shown, which may lag behind the editor.
-                    panels::metrics_table::metrics_ui(ui, &v, v.paper, self.runner.cursor);
+                    let pins = self.pinned_results();
+                    panels::metrics_table::metrics_ui(ui, &v, v.paper, self.runner.cursor, &pins);
                 }
                 None => {
                     ui.label("No results yet.");
@@ -905,11 +1010,15 @@ impl AuvLabApp {
             }
             _ => state::config_to_hash(&v.result.config),
         };
-        let hash = if style::presenting(ctx) {
-            format!("{hash}&present")
-        } else {
-            hash
-        };
+        let hash = format!(
+            "{hash}{}{}",
+            state::pins_to_hash(&self.state.pins),
+            if style::presenting(ctx) {
+                "&present"
+            } else {
+                ""
+            }
+        );
         if hash != self.last_hash {
             io::set_page_hash(&hash);
             self.last_hash = hash;

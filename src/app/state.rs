@@ -110,7 +110,13 @@ pub struct Persisted {
     pub speed: Speed,
     /// Show the vehicles' poses on the path plot.
     pub show_vehicles: bool,
+    /// Pinned runs' configs (at most [`MAX_PINS`]), drawn faded behind the live run and
+    /// compared in the metrics table; re-simulated when restored (runs are deterministic).
+    pub pins: Vec<Config>,
 }
+
+/// Most runs that can be pinned at once.
+pub const MAX_PINS: usize = 4;
 
 impl Default for Persisted {
     fn default() -> Self {
@@ -128,6 +134,7 @@ impl Default for Persisted {
             custom: None,
             speed: Speed::X30,
             show_vehicles: true,
+            pins: Vec::new(),
         }
     }
 }
@@ -224,12 +231,135 @@ pub fn config_to_hash(cfg: &Config) -> String {
     )
 }
 
+/// The parts of a link's fragment: `#cfg=…` or `#lesson=N` first, then `&pins=…` and
+/// `&present` in any order.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct LinkParts {
+    /// `#cfg=…`, `#lesson=N` or empty.
+    pub main: String,
+    /// The base64 payload of `pins=…`, if present.
+    pub pins: Option<String>,
+    /// Whether `present` is there.
+    pub present: bool,
+}
+
+/// Splits a fragment into its [`LinkParts`].
+pub fn split_hash(hash: &str) -> LinkParts {
+    let mut parts = LinkParts::default();
+    for (i, part) in hash.trim_start_matches('#').split('&').enumerate() {
+        if part == "present" {
+            parts.present = true;
+        } else if let Some(p) = part.strip_prefix("pins=") {
+            parts.pins = Some(p.to_string());
+        } else if i == 0 && !part.is_empty() {
+            parts.main = format!("#{part}");
+        }
+    }
+    parts
+}
+
+/// The `&pins=…` part that carries `pins` (empty without pins).
+pub fn pins_to_hash(pins: &[Config]) -> String {
+    if pins.is_empty() {
+        return String::new();
+    }
+    let json = serde_json::to_string(pins).unwrap_or_default();
+    format!(
+        "&pins={}",
+        base64::engine::general_purpose::URL_SAFE_NO_PAD.encode(json)
+    )
+}
+
+/// The pinned configs of a `pins=` payload (each validated), at most [`MAX_PINS`].
+pub fn pins_from_hash(payload: &str) -> Result<Vec<Config>, String> {
+    if payload.len() > MAX_HASH_BYTES {
+        return Err(format!("the link's pins are over {MAX_HASH_BYTES} bytes"));
+    }
+    let bytes = base64::engine::general_purpose::URL_SAFE_NO_PAD
+        .decode(payload.trim_end_matches('='))
+        .map_err(|e| format!("the link's pins are damaged (not base64: {e})"))?;
+    let values: Vec<serde_json::Value> =
+        serde_json::from_slice(&bytes).map_err(|e| format!("the link's pins are damaged: {e}"))?;
+    if values.len() > MAX_PINS {
+        return Err(format!(
+            "the link has {} pins; at most {MAX_PINS}",
+            values.len()
+        ));
+    }
+    values
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            Config::from_json(&v.to_string())
+                .map_err(|e| format!("the link's pin {} was refused: {e}", i + 1))
+        })
+        .collect()
+}
+
+/// What differs between a pinned config and the live one, in a few words:
+/// `delay.seconds 1.2 → 0.6, controllers.lambda 0.56 → 1` (the label and the recording
+/// options do not count; a changed trajectory is "trajectory").
+pub fn pin_label(pin: &Config, live: &Config) -> String {
+    fn leaves(v: &serde_json::Value, at: &str, out: &mut Vec<(String, String)>) {
+        match v {
+            serde_json::Value::Object(m) => {
+                for (k, x) in m {
+                    let path = if at.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{at}.{k}")
+                    };
+                    if path == "name" || path == "simulation.true_pjm" {
+                        continue;
+                    }
+                    if path == "trajectory" {
+                        out.push((path, x.to_string()));
+                        continue;
+                    }
+                    leaves(x, &path, out);
+                }
+            }
+            other => out.push((at.to_string(), other.to_string())),
+        }
+    }
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    leaves(&serde_json::to_value(pin).unwrap_or_default(), "", &mut a);
+    leaves(&serde_json::to_value(live).unwrap_or_default(), "", &mut b);
+    let (a, b): (
+        std::collections::BTreeMap<_, _>,
+        std::collections::BTreeMap<_, _>,
+    ) = (a.into_iter().collect(), b.into_iter().collect());
+    let none = "–".to_string();
+    let mut paths: Vec<&String> = a.keys().chain(b.keys()).collect();
+    paths.sort();
+    paths.dedup();
+    let diffs: Vec<String> = paths
+        .into_iter()
+        .filter(|p| a.get(*p) != b.get(*p))
+        .map(|path| {
+            if path == "trajectory" {
+                "trajectory".to_string()
+            } else {
+                let (old, new) = (a.get(path).unwrap_or(&none), b.get(path).unwrap_or(&none));
+                format!("{path} {old} → {new}")
+            }
+        })
+        .collect();
+    match diffs.len() {
+        0 => "same as the live run".into(),
+        1..=3 => diffs.join(", "),
+        n => format!("{}, and {} more", diffs[..2].join(", "), n - 2),
+    }
+}
+
 /// Reads a config from a URL fragment. `Ok(None)` when the fragment carries no config;
 /// `Err` with a message for a broken, oversized or invalid one.
 pub fn config_from_hash(hash: &str) -> Result<Option<Config>, String> {
     let Some(payload) = hash.strip_prefix(HASH_PREFIX) else {
         return Ok(None);
     };
+    // Further parts (`&pins=…`, `&present`) are not the config's.
+    let payload = payload.split('&').next().unwrap_or(payload);
     if hash.len() > MAX_HASH_BYTES {
         return Err(format!(
             "the link's config is {} bytes; at most {MAX_HASH_BYTES} are accepted",
@@ -249,6 +379,29 @@ pub fn config_from_hash(hash: &str) -> Result<Option<Config>, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn links_carry_pins_and_presentation_beside_the_config_or_lesson() {
+        let mut a = Config::preset(Preset::Comb);
+        a.delay.seconds = 0.6;
+        let b = Config::preset(Preset::Hexagon);
+        let pins = vec![a.clone(), b.clone()];
+        let hash = format!("#lesson=3{}&present", pins_to_hash(&pins));
+        let parts = split_hash(&hash);
+        assert_eq!(parts.main, "#lesson=3");
+        assert!(parts.present);
+        assert_eq!(
+            pins_from_hash(parts.pins.as_deref().unwrap()).unwrap(),
+            pins
+        );
+        let with_cfg = format!("{}{}", config_to_hash(&b), pins_to_hash(&pins));
+        assert_eq!(config_from_hash(&with_cfg).unwrap(), Some(b.clone()));
+        assert!(pins_from_hash("!!").unwrap_err().contains("damaged"));
+        let live = Config::preset(Preset::Comb);
+        assert_eq!(pin_label(&a, &live), "delay.seconds 0.6 → 1.2");
+        assert_eq!(pin_label(&live, &live), "same as the live run");
+        assert!(pin_label(&b, &live).contains("trajectory"));
+    }
 
     #[test]
     fn hash_round_trip_and_rejections() {

@@ -11,7 +11,16 @@ use crate::report::{paper_row, table_values};
 
 /// Draws the table for `view`; `paper` is the preset whose Table 3/4 values to show; `cursor`
 /// is the playback time (s) the plots show up to.
-pub fn metrics_ui(ui: &mut Ui, view: &RunView, paper: Option<Preset>, cursor: f64) {
+///
+/// With pinned runs (`pins`: pin number and run), each controller gets one row per pin with
+/// the change of the live value against the pinned one, Δ and %.
+pub fn metrics_ui(
+    ui: &mut Ui,
+    view: &RunView,
+    paper: Option<Preset>,
+    cursor: f64,
+    pins: &[(usize, std::sync::Arc<crate::core::sim::RunResult>)],
+) {
     let end = view
         .result
         .lanes
@@ -76,6 +85,19 @@ pub fn metrics_ui(ui: &mut Ui, view: &RunView, paper: Option<Preset>, cursor: f6
                         None => ui.label("ok"),
                     };
                     ui.end_row();
+                    for (i, pinned) in pins {
+                        let Some(old) = pinned.lane(lane.controller) else {
+                            continue;
+                        };
+                        ui.label(RichText::new(format!("  Δ vs pin {}", i + 1)).weak())
+                            .on_hover_text("Live value minus the pinned run's, and the change in per cent of the pinned value.");
+                        for (now, then) in table_values(m).iter().zip(table_values(&old.metrics)) {
+                            let d = now - then;
+                            let pct = if then.abs() > 1e-12 { format!(" ({:+.0} %)", 100.0 * d / then) } else { String::new() };
+                            ui.label(RichText::new(format!("{d:+.3}{pct}")).monospace().weak());
+                        }
+                        ui.end_row();
+                    }
                     if let Some((p, row)) = paper.and_then(|p| Some((p, paper_row(p, lane.controller)?))) {
                         ui.label(RichText::new(format!("  paper (Table {})", if p == Preset::Comb { 3 } else { 4 })).weak());
                         for v in row {

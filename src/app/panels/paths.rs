@@ -39,7 +39,8 @@ fn vehicle_outline(x: f64, y: f64, psi: f64, length: f64) -> Vec<[f64; 2]> {
 }
 
 impl PathEditor {
-    /// Draws the view; returns true when the trajectory was edited.
+    /// Draws the view, with the `pins` (pin number, run) faded behind; returns true when the
+    /// trajectory was edited.
     pub fn ui(
         &mut self,
         ui: &mut Ui,
@@ -47,6 +48,7 @@ impl PathEditor {
         view: Option<&RunView>,
         cursor: f64,
         show_vehicles: &mut bool,
+        pins: &[(usize, std::sync::Arc<crate::core::sim::RunResult>)],
     ) -> bool {
         let mut changed = false;
         ui.horizontal(|ui| {
@@ -82,6 +84,21 @@ impl PathEditor {
         let selected = self.selected;
         let mut lines: Vec<(String, Color32, Vec<[f64; 2]>)> = Vec::new();
         let mut poses: Vec<(Color32, Vec<[f64; 2]>)> = Vec::new();
+        // Pinned runs first, so that the live ones are drawn over them; no legend entry (an
+        // empty name), the chips above say what each pin is.
+        for (_, r) in pins {
+            for l in &r.lanes {
+                let s = &l.series;
+                let stride = (s.len() / 4000).max(1);
+                let pts: Vec<[f64; 2]> =
+                    s.eta.iter().step_by(stride).map(|e| [e[0], e[1]]).collect();
+                lines.push((
+                    String::new(),
+                    style::controller_color(l.controller).gamma_multiply(0.35),
+                    pts,
+                ));
+            }
+        }
         if let Some(v) = view {
             let last = v.index_at(cursor);
             for l in &v.result.lanes {

@@ -7,7 +7,7 @@ use egui_plot::{AxisHints, Line, LineStyle, Plot, VLine};
 use crate::app::runner::RunView;
 use crate::app::style;
 use crate::core::config::ControllerKind;
-use crate::core::sim::LaneResult;
+use crate::core::sim::{LaneResult, RunResult};
 
 /// Most points drawn per curve; longer series are reduced to the min and max of each bucket,
 /// so peaks and resets stay visible.
@@ -81,7 +81,12 @@ pub fn legend_row_ui(ui: &mut Ui, curves: &[Curve]) {
     ui.horizontal_wrapped(|ui| {
         ui.spacing_mut().item_spacing.x = 4.0;
         let mut seen: Vec<&str> = Vec::new();
+        let mut pinned = false;
         for c in curves {
+            if c.name.starts_with(PIN_PREFIX) {
+                pinned = true;
+                continue;
+            }
             if seen.contains(&c.name.as_str()) {
                 continue;
             }
@@ -103,6 +108,9 @@ pub fn legend_row_ui(ui: &mut Ui, curves: &[Curve]) {
             }
             ui.small(&c.name);
             ui.add_space(6.0);
+        }
+        if pinned {
+            ui.small("faded, dashed: pinned runs");
         }
     });
 }
@@ -230,6 +238,36 @@ fn plot_ui(ui: &mut Ui, id: &str, y_label: &str, curves: Vec<Curve>, cursor: f64
     }
 }
 
+/// Pinned runs (pin number, run), drawn faded and dashed behind the live ones.
+pub type Pins = [(usize, std::sync::Arc<RunResult>)];
+
+/// One faded, dashed curve per controller of each pinned run: `value(series, i)` for the
+/// samples up to time `cursor` (s).
+fn pinned_curves(
+    pins: &Pins,
+    cursor: f64,
+    value: impl Fn(&crate::core::sim::Series, usize) -> f64,
+) -> Vec<Curve> {
+    let mut out = Vec::new();
+    for (i, r) in pins {
+        for l in &r.lanes {
+            let s = &l.series;
+            let ts = r.config.simulation.sample_time;
+            let last = ((cursor / ts).floor().max(0.0) as usize).min(s.len().saturating_sub(1));
+            out.push(Curve {
+                name: format!("{PIN_PREFIX}{} {}", i + 1, l.controller.name()),
+                color: style::controller_color(l.controller).gamma_multiply(0.4),
+                points: decimated(&s.t, last, |k| value(s, k)),
+                dashed: true,
+            });
+        }
+    }
+    out
+}
+
+/// Names of pinned curves start with this; the legend row shows them as one entry.
+const PIN_PREFIX: &str = "pin ";
+
 fn lanes(view: &RunView) -> impl Iterator<Item = &LaneResult> {
     view.result.lanes.iter()
 }
@@ -246,7 +284,7 @@ fn diverged_note(ui: &mut Ui, view: &RunView) {
 }
 
 /// Control outputs x, y, ψ against their references (paper Figures 1b–d, 3b–d).
-pub fn outputs_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
+pub fn outputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     diverged_note(ui, view);
     let last = view.index_at(cursor);
     // Each plot has its legend row (about 22 px) above it.
@@ -254,7 +292,7 @@ pub fn outputs_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
     let refc = style::reference_color(ui);
     let labels = ["x (m)", "y (m)", "ψ (°)"];
     for (axis, label) in labels.iter().enumerate() {
-        let mut curves = Vec::new();
+        let mut curves = pinned_curves(pins, cursor, |s, i| scale(axis, s.eta[i][axis]));
         if let Some(first) = view.result.lanes.first() {
             let s = &first.series;
             curves.push(Curve {
@@ -286,26 +324,25 @@ fn scale(axis: usize, v: f64) -> f64 {
 }
 
 /// Control inputs F_u, F_v, M_r (paper Figures 1e–g, 3e–g).
-pub fn inputs_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
+pub fn inputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     diverged_note(ui, view);
     let last = view.index_at(cursor);
     // Each plot has its legend row (about 22 px) above it.
     let h = (ui.available_height() / 3.0 - 30.0).max(100.0);
     for (axis, label) in ["F_u (N)", "F_v (N)", "M_r (N·m)"].iter().enumerate() {
-        let curves = lanes(view)
-            .map(|l| Curve {
-                name: l.controller.name().into(),
-                color: style::controller_color(l.controller),
-                points: decimated(&l.series.t, last, |i| l.series.tau[i][axis]),
-                dashed: false,
-            })
-            .collect();
+        let mut curves = pinned_curves(pins, cursor, |s, i| s.tau[i][axis]);
+        curves.extend(lanes(view).map(|l| Curve {
+            name: l.controller.name().into(),
+            color: style::controller_color(l.controller),
+            points: decimated(&l.series.t, last, |i| l.series.tau[i][axis]),
+            dashed: false,
+        }));
         time_plot_ui(ui, &format!("in{axis}"), label, curves, cursor, h);
     }
 }
 
 /// Tracking errors x_d − x, y_d − y, ψ_d − ψ (paper Figures 2b–d, 4b–d).
-pub fn errors_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
+pub fn errors_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     diverged_note(ui, view);
     let last = view.index_at(cursor);
     // Each plot has its legend row (about 22 px) above it.
@@ -314,14 +351,13 @@ pub fn errors_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
         .iter()
         .enumerate()
     {
-        let curves = lanes(view)
-            .map(|l| Curve {
-                name: l.controller.name().into(),
-                color: style::controller_color(l.controller),
-                points: decimated(&l.series.t, last, |i| scale(axis, l.series.error[i][axis])),
-                dashed: false,
-            })
-            .collect();
+        let mut curves = pinned_curves(pins, cursor, |s, i| scale(axis, s.error[i][axis]));
+        curves.extend(lanes(view).map(|l| Curve {
+            name: l.controller.name().into(),
+            color: style::controller_color(l.controller),
+            points: decimated(&l.series.t, last, |i| scale(axis, l.series.error[i][axis])),
+            dashed: false,
+        }));
         time_plot_ui(ui, &format!("err{axis}"), label, curves, cursor, h);
     }
 }
