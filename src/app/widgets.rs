@@ -59,7 +59,22 @@ impl<'a> Param<'a> {
     /// Draws the row (call inside a 3-column `egui::Grid`) and returns whether it changed.
     pub fn ui(self, ui: &mut Ui, value: &mut f64) -> bool {
         let mut changed = false;
-        let label = ui.label(self.label).on_hover_text(self.help);
+        // The help, then the range the exact entry accepts, read off the widget itself so
+        // that it cannot disagree with it.
+        let unit = if self.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", self.unit)
+        };
+        let help = format!(
+            "{}\nAccepts {} to {}{unit}; the slider spans {} to {}.",
+            self.help,
+            self.hard.start(),
+            self.hard.end(),
+            self.slider.start(),
+            self.slider.end()
+        );
+        let label = ui.label(self.label).on_hover_text(&help);
         let mut v = *value;
         let slider = egui::Slider::new(&mut v, self.slider.clone())
             .logarithmic(self.log)
@@ -68,7 +83,7 @@ impl<'a> Param<'a> {
         if ui
             .add(slider)
             .labelled_by(label.id)
-            .on_hover_text(self.help)
+            .on_hover_text(&help)
             .changed()
         {
             changed = true;
@@ -86,7 +101,7 @@ impl<'a> Param<'a> {
         if ui
             .add(drag)
             .labelled_by(label.id)
-            .on_hover_text(self.help)
+            .on_hover_text(&help)
             .changed()
         {
             changed = true;
@@ -108,6 +123,12 @@ pub fn int_param(
     value: &mut usize,
     range: RangeInclusive<usize>,
 ) -> bool {
+    let help = format!(
+        "{help}\nAn integer from {} to {}.",
+        range.start(),
+        range.end()
+    );
+    let help = help.as_str();
     let label = ui.label(label).on_hover_text(help);
     let mut v = *value;
     let mut changed = ui
