@@ -30,38 +30,67 @@ pub fn line_width(ctx: &egui::Context, base: f32) -> f32 {
 /// Size of small text (footnotes, legends) in points: egui's 9 is hard to read.
 pub const SMALL_TEXT_SIZE: f32 = 11.5;
 
-/// Adds the bundled math-symbol fonts (subsets of DejaVu Sans and Sans Mono, see
-/// `scripts/make-font-subset.sh`) as fallbacks, so that labels like Φ̂, ᵀ, ‖·‖, ⊘ and β₁
-/// render: egui's own fonts lack these glyphs; and makes small text readable
-/// ([`SMALL_TEXT_SIZE`]).
+/// Installs the app's fonts and makes small text readable ([`SMALL_TEXT_SIZE`]): egui's text
+/// fonts cut to the scripts the dashboard shows (Ubuntu Light and Hack, Latin and Greek, see
+/// `scripts/make-font-subset.sh`; egui's full default fonts are not embedded, which keeps the
+/// web build small), egui's five icons, and subsets of DejaVu Sans and Sans Mono as
+/// fallbacks, so that labels like Φ̂, ᵀ, ‖·‖, ⊘ and β₁ render.
 pub fn install_fonts(ctx: &egui::Context) {
+    use egui::{FontData, FontDefinitions, FontFamily, FontTweak};
+    use std::sync::Arc;
     ctx.all_styles_mut(|s| {
         if let Some(f) = s.text_styles.get_mut(&egui::TextStyle::Small) {
             f.size = SMALL_TEXT_SIZE;
         }
     });
-    use egui::epaint::text::{FontInsert, FontPriority, InsertFontFamily};
-    for (name, bytes, family) in [
+    let mut fonts = FontDefinitions::empty();
+    let data: [(&str, &'static [u8], FontTweak); 5] = [
+        (
+            "Ubuntu-Light",
+            include_bytes!("../../assets/fonts/Ubuntu-Light-subset.ttf"),
+            FontTweak::default(),
+        ),
+        (
+            "Hack",
+            include_bytes!("../../assets/fonts/Hack-Regular-subset.ttf"),
+            FontTweak::default(),
+        ),
+        (
+            "egui-icons",
+            include_bytes!("../../assets/fonts/egui-icons.ttf"),
+            // As egui sizes them.
+            FontTweak {
+                scale: 0.90,
+                ..Default::default()
+            },
+        ),
         (
             "dejavu-math",
-            include_bytes!("../../assets/fonts/DejaVuSans-math.ttf").as_slice(),
-            egui::FontFamily::Proportional,
+            include_bytes!("../../assets/fonts/DejaVuSans-math.ttf"),
+            FontTweak::default(),
         ),
         (
             "dejavu-mono-math",
-            include_bytes!("../../assets/fonts/DejaVuSansMono-math.ttf").as_slice(),
-            egui::FontFamily::Monospace,
+            include_bytes!("../../assets/fonts/DejaVuSansMono-math.ttf"),
+            FontTweak::default(),
         ),
-    ] {
-        ctx.add_font(FontInsert {
-            name: name.to_string(),
-            data: egui::FontData::from_static(bytes),
-            families: vec![InsertFontFamily {
-                family,
-                priority: FontPriority::Lowest,
-            }],
-        });
+    ];
+    for (name, bytes, tweak) in data {
+        fonts.font_data.insert(
+            name.to_string(),
+            Arc::new(FontData::from_static(bytes).tweak(tweak)),
+        );
     }
+    let family = |names: &[&str]| names.iter().map(|n| n.to_string()).collect::<Vec<_>>();
+    fonts.families.insert(
+        FontFamily::Proportional,
+        family(&["Ubuntu-Light", "egui-icons", "dejavu-math"]),
+    );
+    fonts.families.insert(
+        FontFamily::Monospace,
+        family(&["Hack", "Ubuntu-Light", "egui-icons", "dejavu-mono-math"]),
+    );
+    ctx.set_fonts(fonts);
 }
 
 /// The fixed colour of a controller, used in every plot, table and export.

@@ -237,7 +237,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             });
             let n = (d.seconds / ts).round();
             if (n * ts - d.seconds).abs() > 1e-9 {
-                ui.label(style::warn_text(ui, format!("⚠ d is not a whole number of samples: the plant's measurement is interpolated, but the observer assumes {n:.0} samples ({:.2} s) and compensates {:+.2} s too much.", n * ts, n * ts - d.seconds)).small());
+                ui.label(style::warn_text(ui, format!("Note: d is not a whole number of samples: the plant's measurement is interpolated, but the observer assumes {n:.0} samples ({:.2} s) and compensates {:+.2} s too much.", n * ts, n * ts - d.seconds)).small());
             } else {
                 ui.small(format!("= {n:.0} samples of {ts} s; the observer compensates them."));
             }
