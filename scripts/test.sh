@@ -12,7 +12,7 @@ set -euo pipefail
 cd "$AUVLAB_ROOT"
 
 # gzip'd wasm budget (bytes).
-WASM_GZIP_MAX=$((3 * 1000 * 1000))
+WASM_GZIP_MAX=$((2500 * 1000))
 OUT=tests/browser/out
 mkdir -p "$OUT"
 
