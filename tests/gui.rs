@@ -455,19 +455,7 @@ fn the_classical_references_switch_on_and_every_tab_draws_them() {
     assert_eq!(v.result.lanes.len(), 5);
     let pi = v.result.lane(ControllerKind::SmithPi).unwrap();
     assert!(pi.diverged.is_none() && pi.metrics.x.mad.is_finite());
-    for tab in [
-        Tab::Paths,
-        Tab::Outputs,
-        Tab::Velocities,
-        Tab::Inputs,
-        Tab::Errors,
-        Tab::Pjm,
-        Tab::Observer,
-        Tab::Stability,
-        Tab::Step,
-        Tab::Sweep,
-        Tab::MonteCarlo,
-    ] {
+    for tab in Tab::ALL {
         h.state_mut().tab = tab;
         h.run_steps(2);
     }

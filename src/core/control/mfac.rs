@@ -109,14 +109,6 @@ impl Controller for Mfac {
             resets: self.last.reset,
         })
     }
-
-    fn clone_box(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
-    }
-
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
 }
 
 #[cfg(test)]

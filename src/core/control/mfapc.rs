@@ -288,14 +288,6 @@ impl Controller for Mfapc {
             resets: tr.update.reset,
         })
     }
-
-    fn clone_box(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
-    }
-
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
 }
 
 #[cfg(test)]

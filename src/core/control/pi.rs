@@ -234,14 +234,6 @@ impl Controller for Pi {
     fn step(&mut self, x: &Vec3, refs: &[Vec3]) -> Vec3 {
         self.control(x, &refs[0])
     }
-
-    fn clone_box(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
-    }
-
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
 }
 
 #[cfg(test)]

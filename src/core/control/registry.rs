@@ -39,9 +39,29 @@ pub struct PjmView {
     pub resets: ResetMask,
 }
 
-/// One controller of the lab. Implementations must be deterministic, allocate nothing in
-/// [`Controller::step`] and never read a clock.
-pub trait Controller: std::fmt::Debug + Send + Sync {
+/// What every [`Controller`] gets for free from `Clone + 'static`: a boxed copy (a
+/// simulation can be cloned, e.g. by the step-by-step view) and its concrete type (for views
+/// that show a controller's internals).
+pub trait ControllerBase {
+    /// A boxed copy.
+    fn clone_box(&self) -> Box<dyn Controller>;
+    /// The concrete type.
+    fn as_any(&self) -> &dyn std::any::Any;
+}
+
+impl<T: Controller + Clone + 'static> ControllerBase for T {
+    fn clone_box(&self) -> Box<dyn Controller> {
+        Box::new(self.clone())
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
+
+/// One controller of the lab (a `Clone` type; see [`ControllerBase`]). Implementations must
+/// be deterministic, allocate nothing in [`Controller::step`] and never read a clock.
+pub trait Controller: ControllerBase + std::fmt::Debug + Send + Sync {
     /// How many velocity references [`Controller::step`] reads: 1 for x̄_d(k+1) alone, N for
     /// a predictive law. At most [`super::MAX_N`].
     fn horizon(&self) -> usize;
@@ -58,12 +78,6 @@ pub trait Controller: std::fmt::Debug + Send + Sync {
     /// Told, after [`Controller::step`], the input ū(k) the lane commands (normalised, after
     /// the actuator clamp): for controllers that keep a model of the plant.
     fn commanded(&mut self, _u: &Vec3) {}
-
-    /// A boxed copy (a simulation can be cloned, e.g. by the step-by-step view).
-    fn clone_box(&self) -> Box<dyn Controller>;
-
-    /// The concrete type, for views that show a controller's internals.
-    fn as_any(&self) -> &dyn std::any::Any;
 }
 
 impl Clone for Box<dyn Controller> {

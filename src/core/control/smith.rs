@@ -108,14 +108,6 @@ impl Controller for SmithPi {
         self.head = (self.head + 1) % self.model_nu.len();
         self.model_nu[self.head] = self.model_state.nu;
     }
-
-    fn clone_box(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
-    }
-
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
 }
 
 #[cfg(test)]
