@@ -1,10 +1,10 @@
 //! The extension point for controllers: the [`Controller`] trait and the list of controllers
-//! ([`controllers!`] below) that the runner, the metrics table, the plots, the CLI and the
+//! (`controllers!` at the end of this file) that the runner, the metrics table, the plots, the CLI and the
 //! config all read.
 //!
 //! # Adding a controller
 //!
-//! 1. Write one file in `src/core/control/` with a type that implements [`Controller`] and a
+//! 1. Write one file in `src/core/control/` with a `Clone` type that implements [`Controller`] and a
 //!    `pub const SPEC: ControllerSpec` that says its name, colour, what it is and how to build
 //!    it from a [`BuildContext`] (see `pi.rs`, the PI controller, as the example).
 //! 2. Add `pub mod your_file;` to `control/mod.rs` and one line to the `controllers!` list
