@@ -797,3 +797,24 @@ fn a_link_with_a_lesson_and_two_pins_opens_to_the_same_state() {
     }
     assert_eq!(h.state().pinned_results().len(), 2);
 }
+
+/// Issue 13: a parameter's hover text gives its range and scenario 1's value, read off the
+/// widget and the preset.
+#[test]
+fn a_parameters_hover_text_gives_its_range_and_default() {
+    let mut h = harness();
+    h.get_by_role_and_label(Role::Slider, "λ").hover();
+    // Past egui's tooltip delay.
+    for _ in 0..10 {
+        h.step();
+        std::thread::sleep(std::time::Duration::from_millis(60));
+    }
+    assert!(
+        h.query_by_label_contains("Scenario 1's value: 0.56")
+            .is_some(),
+        "λ's hover text gives scenario 1's value"
+    );
+    assert!(h
+        .query_by_label_contains("Accepts 0.000001 to 1000000; the slider spans 0.01 to 10.")
+        .is_some());
+}

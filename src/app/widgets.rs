@@ -15,6 +15,7 @@ pub struct Param<'a> {
     hard: RangeInclusive<f64>,
     log: bool,
     decimals: usize,
+    default: Option<f64>,
 }
 
 impl<'a> Param<'a> {
@@ -29,6 +30,7 @@ impl<'a> Param<'a> {
             hard,
             log: false,
             decimals: 3,
+            default: None,
         }
     }
 
@@ -50,6 +52,12 @@ impl<'a> Param<'a> {
         self
     }
 
+    /// The value scenario 1 (Table 2 and the documented defaults) has, for the hover text.
+    pub fn default_value(mut self, v: f64) -> Self {
+        self.default = Some(v);
+        self
+    }
+
     /// Decimals shown.
     pub fn decimals(mut self, d: usize) -> Self {
         self.decimals = d;
@@ -66,8 +74,11 @@ impl<'a> Param<'a> {
         } else {
             format!(" {}", self.unit)
         };
+        let default = self.default.map_or(String::new(), |d| {
+            format!(" Scenario 1's value: {d}{unit}.")
+        });
         let help = format!(
-            "{}\nAccepts {} to {}{unit}; the slider spans {} to {}.",
+            "{}\nAccepts {} to {}{unit}; the slider spans {} to {}.{default}",
             self.help,
             self.hard.start(),
             self.hard.end(),

@@ -13,6 +13,7 @@ use crate::core::control::{
 use crate::core::current::CurrentVariation;
 use crate::core::guidance::SwayReference;
 use crate::core::observer::ObserverModel;
+use crate::core::trajectory::Preset;
 
 /// Which controllers are enabled, as checkboxes in their colours. Returns true on change.
 pub fn controllers_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
@@ -50,6 +51,8 @@ fn grid(ui: &mut Ui, id: &str, add: impl FnOnce(&mut Ui) -> bool) -> bool {
 
 /// All parameter sections. Returns true when anything changed.
 pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
+    // What each hover text gives as "scenario 1's value".
+    let def = Config::preset(Preset::Comb);
     let mut changed = false;
     egui::CollapsingHeader::new("Controller (Table 2)")
         .default_open(true)
@@ -64,6 +67,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                 )
                 .log()
                 .hard(1e-6..=1e6)
+                .default_value(def.controllers.lambda)
                 .ui(ui, &mut p.lambda);
                 c |= Param::new(
                     "μ",
@@ -72,6 +76,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                 )
                 .log()
                 .hard(1e-6..=1e6)
+                .default_value(def.controllers.mu)
                 .ui(ui, &mut p.mu);
                 c |= Param::new(
                     "ζ",
@@ -79,6 +84,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                     0.01..=2.0,
                 )
                 .hard(1e-6..=2.0)
+                .default_value(def.controllers.zeta)
                 .ui(ui, &mut p.zeta);
                 c |= Param::new(
                     "ρ",
@@ -86,6 +92,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                     0.01..=1.0,
                 )
                 .hard(1e-6..=1.0)
+                .default_value(def.controllers.rho)
                 .ui(ui, &mut p.rho);
                 c
             });
@@ -112,7 +119,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                 c |= int_param(ui, "n_p", "Order of the AR model that predicts future PJMs (eq 18; Remark 3: 2–7).", &mut p.ar_order, 1..=MAX_AR_ORDER);
                 c |= Param::new("δ", "Penalty of the AR coefficient update, eqs 19–20, in (0, 1].", 0.01..=1.0)
                     .hard(1e-6..=1.0)
-                    .ui(ui, &mut p.delta);
+                    .default_value(def.controllers.delta).ui(ui, &mut p.delta);
                 c
             });
             changed |= ui
@@ -178,11 +185,11 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             .log()
             .hard(1e-9..=1e3)
             .decimals(4)
-            .ui(ui, &mut p.reset.beta1);
+            .default_value(def.controllers.reset.beta1).ui(ui, &mut p.reset.beta1);
             c |= Param::new("α", "|φ_ii| ≥ αβ₁ also resets (α ≥ 1).", 1.0..=1000.0)
                 .log()
                 .hard(1.0..=1e6)
-                .ui(ui, &mut p.reset.alpha);
+                .default_value(def.controllers.reset.alpha).ui(ui, &mut p.reset.alpha);
             c |= Param::new(
                 "β₂",
                 "|φ_ij| ≥ β₂ (i ≠ j) resets the off-diagonal element.",
@@ -190,7 +197,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             )
             .log()
             .hard(1e-9..=1e3)
-            .ui(ui, &mut p.reset.beta2);
+            .default_value(def.controllers.reset.beta2).ui(ui, &mut p.reset.beta2);
             for i in 0..3 {
                 let label = ["φ₁₁(1)", "φ₂₂(1)", "φ₃₃(1)"][i];
                 c |= Param::new(
@@ -200,7 +207,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                 )
                 .log()
                 .hard(1e-9..=1e3)
-                .ui(ui, &mut p.phi_init[i][i]);
+                .default_value(def.controllers.phi_init[i][i]).ui(ui, &mut p.phi_init[i][i]);
             }
             c
         });
@@ -218,21 +225,21 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                     .unit("s")
                     .hard(0.0..=10.0)
                     .decimals(2)
-                    .ui(ui, &mut d.seconds);
+                    .default_value(def.delay.seconds).ui(ui, &mut d.seconds);
                 c |= Param::new("band ±", "Uncertain delay: d varies uniformly within ± this band (seeded), redrawn every period.", 0.0..=2.0)
                     .unit("s")
                     .hard(0.0..=5.0)
                     .decimals(2)
-                    .ui(ui, &mut d.jitter_seconds);
+                    .default_value(def.delay.jitter_seconds).ui(ui, &mut d.jitter_seconds);
                 c |= Param::new("period", "How long each drawn delay holds.", 0.1..=20.0)
                     .unit("s")
                     .hard(0.01..=1e4)
-                    .ui(ui, &mut d.jitter_period_s);
+                    .default_value(def.delay.jitter_period_s).ui(ui, &mut d.jitter_period_s);
                 c |= Param::new("input", "Actuation delay (rounded to whole samples).", 0.0..=3.0)
                     .unit("s")
                     .hard(0.0..=5.0)
                     .decimals(2)
-                    .ui(ui, &mut d.input_seconds);
+                    .default_value(def.delay.input_seconds).ui(ui, &mut d.input_seconds);
                 c
             });
             let n = (d.seconds / ts).round();
@@ -250,12 +257,12 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             ch |= Param::new("speed", "Current speed (paper: 0.2 m/s).", 0.0..=1.0)
                 .unit("m/s")
                 .hard(0.0..=3.0)
-                .ui(ui, &mut c.speed);
+                .default_value(def.current.speed).ui(ui, &mut c.speed);
             ch |= Param::new("direction", "Direction the current flows towards, from the x axis towards y (90° = along +y).", -180.0..=180.0)
                 .unit("°")
                 .hard(-360.0..=360.0)
                 .decimals(1)
-                .ui(ui, &mut c.direction_deg);
+                .default_value(def.current.direction_deg).ui(ui, &mut c.direction_deg);
             ch
         });
         let mut varying = c.variation.is_some();
@@ -273,18 +280,18 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                 ch |= Param::new("σ speed", "Stationary standard deviation of the speed.", 0.0..=0.3)
                     .unit("m/s")
                     .hard(0.0..=1.0)
-                    .ui(ui, &mut v.speed_std);
+                    .default_value(CurrentVariation::default().speed_std).ui(ui, &mut v.speed_std);
                 ch |= Param::new("σ direction", "Stationary standard deviation of the direction.", 0.0..=90.0)
                     .unit("°")
                     .hard(0.0..=180.0)
                     .decimals(1)
-                    .ui(ui, &mut v.direction_std_deg);
+                    .default_value(CurrentVariation::default().direction_std_deg).ui(ui, &mut v.direction_std_deg);
                 ch |= Param::new("T", "Correlation time.", 1.0..=600.0)
                     .log()
                     .unit("s")
                     .hard(1e-3..=1e5)
                     .decimals(1)
-                    .ui(ui, &mut v.time_constant_s);
+                    .default_value(CurrentVariation::default().time_constant_s).ui(ui, &mut v.time_constant_s);
                 ch
             });
         }
@@ -296,17 +303,17 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             c |= Param::new("added mass ×", "Plant uncertainty: the true added-mass coefficients are the T-SEA I values × this.", 0.3..=3.0)
                 .log()
                 .hard(0.1..=5.0)
-                .ui(ui, &mut cfg.plant.added_mass_scale);
+                .default_value(def.plant.added_mass_scale).ui(ui, &mut cfg.plant.added_mass_scale);
             c |= Param::new("damping ×", "Plant uncertainty: the true damping coefficients are the T-SEA I values × this.", 0.3..=3.0)
                 .log()
                 .hard(0.1..=5.0)
-                .ui(ui, &mut cfg.plant.damping_scale);
+                .default_value(def.plant.damping_scale).ui(ui, &mut cfg.plant.damping_scale);
             c |= Param::new("observer mismatch", "The observer's model has mass, I_z, added mass and damping × (1 + mismatch), thrust as commanded: an input gain 1/(1 + mismatch) off on every axis. It never knows the truth.", -0.5..=1.0)
                 .hard(-0.89..=5.0)
-                .ui(ui, &mut cfg.observer.model_mismatch);
+                .default_value(def.observer.model_mismatch).ui(ui, &mut cfg.observer.model_mismatch);
             c |= Param::new("observer pole", "Pole of the observer's estimation-error dynamics per sample (0 = deadbeat, near 1 = slow).", 0.0..=0.99)
                 .hard(0.0..=0.999)
-                .ui(ui, &mut cfg.observer.pole);
+                .default_value(def.observer.pole).ui(ui, &mut cfg.observer.pole);
             c
         });
         let o = &mut cfg.observer;
@@ -356,7 +363,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             .log()
             .unit("1/s")
             .hard(1e-4..=10.0)
-            .ui(ui, &mut g.position_gain);
+            .default_value(def.guidance.position_gain).ui(ui, &mut g.position_gain);
             c |= Param::new(
                 "K_ψ",
                 "Heading gain: yaw-rate reference per radian of heading error.",
@@ -365,23 +372,23 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             .log()
             .unit("1/s")
             .hard(1e-4..=20.0)
-            .ui(ui, &mut g.heading_gain);
+            .default_value(def.guidance.heading_gain).ui(ui, &mut g.heading_gain);
             c |= Param::new("U_max", "Largest commanded speed over ground.", 0.1..=2.0)
                 .unit("m/s")
                 .hard(0.01..=5.0)
-                .ui(ui, &mut g.max_speed);
+                .default_value(def.guidance.max_speed).ui(ui, &mut g.max_speed);
             c |= Param::new("r_max", "Largest commanded yaw rate.", 1.0..=30.0)
                 .unit("°/s")
                 .hard(0.01..=180.0)
                 .decimals(1)
-                .ui(ui, &mut g.max_yaw_rate_deg_s);
+                .default_value(def.guidance.max_yaw_rate_deg_s).ui(ui, &mut g.max_yaw_rate_deg_s);
             c |= Param::new(
                 "κ surge",
                 "Share of the last command's thrust headroom the surge reference may ask for to speed up or brake (a rate limit that the thruster can follow).",
                 0.05..=1.0,
             )
             .hard(1e-6..=1.0)
-            .ui(ui, &mut g.surge_authority);
+            .default_value(def.guidance.surge_authority).ui(ui, &mut g.surge_authority);
             ui.label("sway");
             ui.horizontal(|ui| {
                 c |= ui
@@ -402,7 +409,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             .log()
             .unit("m/s")
             .hard(1e-4..=5.0)
-            .ui(ui, &mut g.max_sway_change);
+            .default_value(def.guidance.max_sway_change).ui(ui, &mut g.max_sway_change);
             c |= Param::new(
                 "T_β",
                 "Filter time of the drift angle the heading compensates (0 = off).",
@@ -411,7 +418,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             .unit("s")
             .hard(0.0..=1e4)
             .decimals(1)
-            .ui(ui, &mut g.drift_time_constant_s);
+            .default_value(def.guidance.drift_time_constant_s).ui(ui, &mut g.drift_time_constant_s);
             c
         });
     });
@@ -427,7 +434,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             .log()
             .hard(1e-3..=100.0)
             .decimals(2)
-            .ui(ui, &mut cfg.controllers.pi.tau_c_factor)
+            .default_value(def.controllers.pi.tau_c_factor).ui(ui, &mut cfg.controllers.pi.tau_c_factor)
         });
     });
 
@@ -442,15 +449,15 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                 c |= Param::new(names[i], "Standard deviation of white measurement noise (seeded, the same for every controller).", 0.0..=tops[i])
                     .unit(units[i])
                     .hard(0.0..=1e3)
-                    .ui(ui, &mut s.noise_std[i]);
+                    .default_value(def.sensors.noise_std[i]).ui(ui, &mut s.noise_std[i]);
             }
             c |= Param::new("dropout", "Probability that a sample is lost; the controller then sees the previous one again.", 0.0..=0.9)
                 .hard(0.0..=0.999)
-                .ui(ui, &mut s.dropout_probability);
+                .default_value(def.sensors.dropout_probability).ui(ui, &mut s.dropout_probability);
             c |= Param::new("quantum x, y", "Quantisation step of the position measurement (0 = none).", 0.0..=2.0)
                 .unit("m")
                 .hard(0.0..=1e3)
-                .ui(ui, &mut s.quantisation[0]);
+                .default_value(def.sensors.quantisation[0]).ui(ui, &mut s.quantisation[0]);
             s.quantisation[1] = s.quantisation[0];
             c
         });
@@ -463,7 +470,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             c |= Param::new("T_s", "Controller sample time; the plant is integrated with RK4 substeps inside each sample.", 0.02..=0.5)
                 .unit("s")
                 .hard(0.01..=1.0)
-                .ui(ui, &mut sim.sample_time);
+                .default_value(def.simulation.sample_time).ui(ui, &mut sim.sample_time);
             ui.label("seed").on_hover_text("Seed of every random process (current variation, delay jitter, sensor faults).");
             ui.label("");
             c |= ui.add(egui::DragValue::new(&mut sim.seed)).changed();
@@ -493,6 +500,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
 /// The output scale's rule, its c and a button that re-derives Φ̂(1) and the reset bounds from
 /// it. Returns whether anything changed.
 fn normalisation_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
+    let def = Config::preset(Preset::Comb);
     let mut changed = false;
     let n = &mut cfg.controllers.normalisation;
     if n.nu_scale.is_none() {
@@ -505,7 +513,7 @@ fn normalisation_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             .log()
             .hard(1e-6..=10.0)
             .decimals(3)
-            .ui(ui, &mut n.nominal_pjm)
+            .default_value(def.controllers.normalisation.nominal_pjm).ui(ui, &mut n.nominal_pjm)
         });
     }
     let c = cfg.controllers.normalisation.nominal_pjm;
