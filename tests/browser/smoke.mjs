@@ -362,9 +362,17 @@ async function crossCheck(page, args) {
     result = await withTimeout(
       page.evaluate(() => {
         const config = window.wasmBindings.preset_config("comb");
-        const start = performance.now();
-        const metrics = window.wasmBindings.simulate(config);
-        return { config, metrics, ms: performance.now() - start };
+        // One run for the cross-check, then 14 more for the median (a benchmark figure, not
+        // a pass/fail: README, Benchmarks).
+        const times = [];
+        let metrics = null;
+        for (let i = 0; i < 15; i++) {
+          const start = performance.now();
+          metrics = window.wasmBindings.simulate(config);
+          times.push(performance.now() - start);
+        }
+        times.sort((a, b) => a - b);
+        return { config, metrics, ms: times[7] };
       }),
       SIMULATE_TIMEOUT_MS,
       'simulate(preset_config("comb")) in the page',
@@ -373,7 +381,7 @@ async function crossCheck(page, args) {
     fail(`simulate(preset_config("comb")) failed in the page: ${e.message}`);
     return;
   }
-  console.log(`  wasm simulate(comb) took ${(result.ms / 1000).toFixed(2)} s`);
+  console.log(`  wasm simulate(comb), three controllers, metrics only: median ${result.ms.toFixed(1)} ms of 15`);
   let wasmMetrics;
   try {
     wasmMetrics = JSON.parse(result.metrics);
