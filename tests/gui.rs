@@ -818,3 +818,28 @@ fn a_parameters_hover_text_gives_its_range_and_default() {
         .query_by_label_contains("Accepts 0.000001 to 1000000; the slider spans 0.01 to 10.")
         .is_some());
 }
+
+/// Issue 13: a teacher's own lesson file, imported (or dropped), opens as a lesson.
+#[test]
+fn an_imported_lesson_file_opens_as_a_lesson() {
+    let mut h = harness();
+    let mut lesson = serde_json::to_value(&h.state().lessons.lessons[1]).unwrap();
+    lesson["id"] = serde_json::json!(9);
+    lesson["title"] = serde_json::json!("My own lesson");
+    lesson["changes"]["delay.seconds"] = serde_json::json!(0.5);
+    h.state_mut()
+        .import_config("mine.json", &lesson.to_string());
+    h.run_steps(3);
+    let app = h.state();
+    assert_eq!(app.lessons.open, Some(app.lessons.lessons.len() - 1));
+    assert_eq!(app.state.config.delay.seconds, 0.5);
+    assert!(h.query_by_label("My own lesson").is_some());
+    // A broken one is refused with the reason, and nothing else changes.
+    lesson["tab"] = serde_json::json!("nowhere");
+    h.state_mut()
+        .import_config("broken.json", &lesson.to_string());
+    h.run_steps(2);
+    assert!(h
+        .query_by_label_contains("broken.json was not opened")
+        .is_some());
+}

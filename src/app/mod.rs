@@ -453,8 +453,23 @@ impl AuvLabApp {
     }
 
     /// Replaces the config with an imported one (validated), as the custom scenario; a
-    /// different custom scenario it replaces can be had back with Undo.
+    /// different custom scenario it replaces can be had back with Undo. A lesson file
+    /// ([`crate::lessons`]) opens as a lesson instead.
     pub fn import_config(&mut self, name: &str, text: &str) {
+        // A lesson file (it has a question) opens as a lesson, after the built-in ones.
+        let is_lesson = serde_json::from_str::<serde_json::Value>(text)
+            .is_ok_and(|v| v.get("question").is_some());
+        if is_lesson {
+            match crate::lessons::Lesson::from_json(text) {
+                Ok(lesson) => {
+                    self.lessons.lessons.push(lesson);
+                    self.open_lesson(self.lessons.lessons.len() - 1);
+                    self.notify(Notice::info(format!("Opened the lesson in {name}.")));
+                }
+                Err(e) => self.notify(Notice::error(format!("{name} was not opened: {e}"))),
+            }
+            return;
+        }
         match Config::from_json(text) {
             Ok(cfg) => {
                 let before = self.state.clone();
