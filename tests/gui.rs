@@ -761,6 +761,11 @@ fn pinning_a_run_and_changing_lambda_shows_the_change() {
         h.query_all_by_label_contains(&d).next().is_some(),
         "the Δ of FMFAPC's MAD_x ({d}) is in the table"
     );
+    // Every tab draws with a pin (the PJM and velocity plots draw it too).
+    for tab in Tab::ALL {
+        h.state_mut().tab = tab;
+        h.run_steps(2);
+    }
     h.state_mut().tab = Tab::Inputs;
     h.run_steps(2);
     h.snapshot("pinned_inputs");

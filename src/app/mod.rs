@@ -877,12 +877,13 @@ impl AuvLabApp {
         match self.tab {
             Tab::Paths => {}
             Tab::Outputs => panels::plots::outputs_ui(ui, &view, cursor, &pins),
-            Tab::Velocities => panels::plots::velocities_ui(ui, &view, cursor),
+            Tab::Velocities => panels::plots::velocities_ui(ui, &view, cursor, &pins),
             Tab::Inputs => panels::plots::inputs_ui(ui, &view, cursor, &pins),
             Tab::Errors => panels::plots::errors_ui(ui, &view, cursor, &pins),
             Tab::Pjm => {
                 let mut t = self.state.config.simulation.true_pjm;
-                if panels::plots::pjm_ui(ui, &view, cursor, &mut self.show_predicted, &mut t) {
+                if panels::plots::pjm_ui(ui, &view, cursor, &mut self.show_predicted, &mut t, &pins)
+                {
                     self.set_true_pjm(t);
                 }
             }

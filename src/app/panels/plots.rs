@@ -242,15 +242,16 @@ fn plot_ui(ui: &mut Ui, id: &str, y_label: &str, curves: Vec<Curve>, cursor: f64
 pub type Pins = [(usize, std::sync::Arc<RunResult>)];
 
 /// One faded, dashed curve per controller of each pinned run: `value(series, i)` for the
-/// samples up to time `cursor` (s).
+/// samples up to time `cursor` (s); with `pjm`, only for controllers that estimate a PJM.
 fn pinned_curves(
     pins: &Pins,
     cursor: f64,
+    pjm: bool,
     value: impl Fn(&crate::core::sim::Series, usize) -> f64,
 ) -> Vec<Curve> {
     let mut out = Vec::new();
     for (i, r) in pins {
-        for l in &r.lanes {
+        for l in r.lanes.iter().filter(|l| !pjm || !l.series.phi.is_empty()) {
             let s = &l.series;
             let ts = r.config.simulation.sample_time;
             let last = ((cursor / ts).floor().max(0.0) as usize).min(s.len().saturating_sub(1));
@@ -292,7 +293,7 @@ pub fn outputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     let refc = style::reference_color(ui);
     let labels = ["x (m)", "y (m)", "ψ (°)"];
     for (axis, label) in labels.iter().enumerate() {
-        let mut curves = pinned_curves(pins, cursor, |s, i| scale(axis, s.eta[i][axis]));
+        let mut curves = pinned_curves(pins, cursor, false, |s, i| scale(axis, s.eta[i][axis]));
         if let Some(first) = view.result.lanes.first() {
             let s = &first.series;
             curves.push(Curve {
@@ -330,7 +331,7 @@ pub fn inputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     // Each plot has its legend row (about 22 px) above it.
     let h = (ui.available_height() / 3.0 - 30.0).max(100.0);
     for (axis, label) in ["F_u (N)", "F_v (N)", "M_r (N·m)"].iter().enumerate() {
-        let mut curves = pinned_curves(pins, cursor, |s, i| s.tau[i][axis]);
+        let mut curves = pinned_curves(pins, cursor, false, |s, i| s.tau[i][axis]);
         curves.extend(lanes(view).map(|l| Curve {
             name: l.controller.name().into(),
             color: style::controller_color(l.controller),
@@ -351,7 +352,7 @@ pub fn errors_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
         .iter()
         .enumerate()
     {
-        let mut curves = pinned_curves(pins, cursor, |s, i| scale(axis, s.error[i][axis]));
+        let mut curves = pinned_curves(pins, cursor, false, |s, i| scale(axis, s.error[i][axis]));
         curves.extend(lanes(view).map(|l| Curve {
             name: l.controller.name().into(),
             color: style::controller_color(l.controller),
@@ -363,12 +364,12 @@ pub fn errors_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
 }
 
 /// Velocities u, v, r against the guidance references x_d(k+1) the controllers track.
-pub fn velocities_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
+pub fn velocities_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     let last = view.index_at(cursor);
     // Each plot has its legend row (about 22 px) above it.
     let h = (ui.available_height() / 3.0 - 30.0).max(100.0);
     for (axis, label) in ["u (m/s)", "v (m/s)", "r (°/s)"].iter().enumerate() {
-        let mut curves = Vec::new();
+        let mut curves = pinned_curves(pins, cursor, false, |s, i| scale(axis, s.nu[i][axis]));
         for l in lanes(view) {
             let s = &l.series;
             let c = style::controller_color(l.controller);
@@ -397,6 +398,7 @@ pub fn pjm_ui(
     cursor: f64,
     show_predicted: &mut bool,
     true_pjm: &mut bool,
+    pins: &Pins,
 ) -> bool {
     let last = view.index_at(cursor);
     let mut rerun = false;
@@ -436,7 +438,7 @@ pub fn pjm_ui(
         for (c, col) in cols.iter_mut().enumerate() {
             for r in 0..3 {
                 let e = 3 * r + c;
-                let mut curves = Vec::new();
+                let mut curves = pinned_curves(pins, cursor, true, |s, i| s.phi[i][e]);
                 // Controllers without a PJM estimate (the PI references) have nothing here.
                 for l in lanes(view).filter(|l| !l.series.phi.is_empty()) {
                     let color = style::controller_color(l.controller);
