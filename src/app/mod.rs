@@ -1040,9 +1040,7 @@ impl AuvLabApp {
         };
         // While a lesson's own scenario is shown, the link opens the lesson.
         let hash = match self.lessons.current() {
-            Some(l) if l.config().ok().as_ref() == Some(&v.result.config) => {
-                format!("#lesson={}", l.id)
-            }
+            Some(l) if self.lessons.shows_lesson_run(&v.result) => format!("#lesson={}", l.id),
             _ => state::config_to_hash(&v.result.config),
         };
         let hash = format!(

@@ -28,6 +28,9 @@ pub struct LessonPanel {
     answer: Option<(u64, Result<String, String>)>,
     /// Whether the answer is unfolded.
     pub show_answer: bool,
+    /// The open lesson's config, worked out once when it opens (compared with the run shown
+    /// every frame).
+    config: Option<crate::core::config::Config>,
 }
 
 impl Default for LessonPanel {
@@ -42,6 +45,7 @@ impl Default for LessonPanel {
             open: None,
             answer: None,
             show_answer: false,
+            config: None,
         }
     }
 }
@@ -57,6 +61,12 @@ impl LessonPanel {
         self.open = Some(index);
         self.answer = None;
         self.show_answer = false;
+        self.config = self.lessons.get(index).and_then(|l| l.config().ok());
+    }
+
+    /// Whether `result` is the run of the open lesson's own scenario.
+    pub fn shows_lesson_run(&self, result: &crate::core::sim::RunResult) -> bool {
+        self.open.is_some() && self.config.as_ref() == Some(&result.config)
     }
 
     /// The answer for the run `view` (generation `generation`) if that run is the open
@@ -67,11 +77,11 @@ impl LessonPanel {
         generation: u64,
         busy: bool,
     ) -> Option<&Result<String, String>> {
-        let lesson = self.current()?;
         let view = view?;
         let fresh = self.answer.as_ref().is_none_or(|(g, _)| *g != generation);
         if fresh {
-            if busy || lesson.config().ok().as_ref() != Some(&view.result.config) {
+            let lesson = self.current()?;
+            if busy || self.config.as_ref() != Some(&view.result.config) {
                 // The run shown is not (or not yet) the lesson's.
                 return None;
             }
