@@ -264,6 +264,16 @@ fn open_app() -> Result<(), String> {
     Err("this build has no GUI (built without the `gui` feature); try `auvlab --help`".into())
 }
 
+/// `--runs` of `reproduce` and `ablation`: 1 to [`MAX_RUNS`].
+fn check_runs(runs: usize) -> Result<(), String> {
+    if runs == 0 || runs > MAX_RUNS {
+        return Err(format!(
+            "--runs must be between 1 and {MAX_RUNS}, not {runs}"
+        ));
+    }
+    Ok(())
+}
+
 fn run_command(cmd: Command) -> Result<(), String> {
     match cmd {
         Command::Reproduce {
@@ -272,11 +282,7 @@ fn run_command(cmd: Command) -> Result<(), String> {
             seed,
             threads,
         } => {
-            if runs == 0 || runs > MAX_RUNS {
-                return Err(format!(
-                    "--runs must be between 1 and {MAX_RUNS}, not {runs}"
-                ));
-            }
+            check_runs(runs)?;
             let tables = report::reproduce();
             let stats = {
                 let nb = Neighbourhood { runs, seed };
@@ -320,11 +326,7 @@ fn run_command(cmd: Command) -> Result<(), String> {
             out,
             threads,
         } => {
-            if runs == 0 || runs > MAX_RUNS {
-                return Err(format!(
-                    "--runs must be between 1 and {MAX_RUNS}, not {runs}"
-                ));
-            }
+            check_runs(runs)?;
             let nb = Neighbourhood { runs, seed };
             let results = run_parallel(ablation::job_count(runs), threads, |i| {
                 let (v, s, r) = ablation::job(i, runs);
