@@ -3,6 +3,7 @@
 # headless-core guard, the native tests, the release web build with its size budget, and the
 # headless-Chromium smoke test of that build against the native CLI. Stages run one after the
 # other (CI machines have 2 cores) and print their times; the first failure stops the run.
+# Also clippy and the tests without the `gui` feature, and the docs with warnings denied.
 # It starts with scripts/setup.sh, which installs what is missing (a no-op, ~2 s, when all is
 # there), so that it works on a fresh machine.
 set -euo pipefail
@@ -134,8 +135,13 @@ stage "clippy (native)" cargo clippy --all-targets -- -D warnings
 # dev-dependencies do not compile for wasm32 (proptest's default fork feature pulls in
 # wait-timeout, which has no wasm32 implementation).
 stage "clippy (wasm32)" cargo clippy --lib --bins --target wasm32-unknown-unknown -- -D warnings
+stage "clippy (headless)" cargo clippy --all-targets --no-default-features -- -D warnings
 stage "core guard" core_guard
+stage "cargo doc" env RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet
 stage "cargo test (native)" native_tests
+# The headless build's tests: the core, the CLI and the figures without the `gui` feature
+# (the GUI tests are compiled out there).
+stage "cargo test (headless)" limit 30 cargo test --no-default-features --quiet
 stage "native CLI metrics" native_metrics
 stage "trunk build --release" web_build
 stage "wasm size" wasm_size

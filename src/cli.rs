@@ -55,6 +55,29 @@ pub enum LessonsFormat {
     Json,
 }
 
+/// Output format of `params`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ParamsFormat {
+    /// Path, symbol, unit, valid range and default, one parameter per line.
+    Text,
+    /// `[{"path", "symbol", "unit", "min", "max", "default", "equation", "help", …}, …]`.
+    Json,
+    /// The Markdown table of the README's parameter list.
+    Md,
+}
+
+/// The help of a sweep axis argument, with the keys of the sweepable parameters.
+fn axis_help(which: &str) -> String {
+    let keys: Vec<String> = SweepParam::ALL
+        .iter()
+        .map(|p| format!("{} ({})", p.key(), p.spec().symbol))
+        .collect();
+    format!(
+        "{which} as PARAM=FROM:TO:STEPS; PARAM is a key or config path: {}",
+        keys.join(", ")
+    )
+}
+
 /// Output format of `ablation`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum AblationFormat {
@@ -139,6 +162,14 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = LessonsFormat::Text)]
         format: LessonsFormat,
     },
+    /// Every number of a config with its symbol, unit, valid range, default, equation and
+    /// help (the parameter table, src/core/params): `--format json` gives
+    /// `[{"path", "symbol", "unit", "min", "max", "default", "equation", "help"}, …]`.
+    Params {
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = ParamsFormat::Text)]
+        format: ParamsFormat,
+    },
     /// Run one config file (the same JSON the app imports and exports).
     Run {
         /// Path of the config JSON.
@@ -166,13 +197,11 @@ pub enum Command {
         /// Scenario when no config is given.
         #[arg(long, value_enum, default_value_t = PresetArg::Comb)]
         preset: PresetArg,
-        /// x axis as PARAM=FROM:TO:STEPS (params: lambda, mu, zeta, delay, current_speed,
-        /// current_direction, horizon_n, horizon_nu, observer_mismatch, damping_scale,
-        /// position_gain).
-        #[arg(long)]
+        /// x axis (help from the parameter table).
+        #[arg(long, help = axis_help("x axis"))]
         x: String,
-        /// y axis, same form.
-        #[arg(long)]
+        /// y axis (help from the parameter table).
+        #[arg(long, help = axis_help("y axis"))]
         y: String,
         /// Metric: mad_x, mad_y, mad_yaw_deg, rmse_position, cross_track_mean, control_effort.
         #[arg(long, default_value = "mad_x")]
@@ -227,41 +256,32 @@ pub enum Command {
     },
 }
 
-/// Parses the arguments and runs; returns the process exit code.
-pub fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
-        Ok(c) => c,
+/// Parses the process arguments: `Ok(None)` without a subcommand (the binary then opens
+/// the desktop app), `Err(code)` after printing help, the version or a usage error.
+pub fn parse_args() -> Result<Option<Command>, ExitCode> {
+    match Cli::try_parse() {
+        Ok(c) => Ok(c.command),
         Err(e) => {
             // --help and --version are "errors" that print to stdout and succeed.
             let _ = e.print();
-            return if e.use_stderr() {
+            Err(if e.use_stderr() {
                 ExitCode::from(2)
             } else {
                 ExitCode::SUCCESS
-            };
+            })
         }
-    };
-    let result = match cli.command {
-        None => open_app(),
-        Some(cmd) => run_command(cmd),
-    };
-    match result {
+    }
+}
+
+/// Runs one subcommand; an error is printed once, as `error: …`, and exits non-zero.
+pub fn run(cmd: Command) -> ExitCode {
+    match run_command(cmd) {
         Ok(()) => ExitCode::SUCCESS,
         Err(msg) => {
             eprintln!("error: {msg}");
             ExitCode::FAILURE
         }
     }
-}
-
-#[cfg(feature = "gui")]
-fn open_app() -> Result<(), String> {
-    crate::app::run_native().map_err(|e| format!("could not open the desktop app: {e}"))
-}
-
-#[cfg(not(feature = "gui"))]
-fn open_app() -> Result<(), String> {
-    Err("this build has no GUI (built without the `gui` feature); try `auvlab --help`".into())
 }
 
 /// `--runs` of `reproduce` and `ablation`: 1 to [`MAX_RUNS`].
@@ -351,6 +371,30 @@ fn run_command(cmd: Command) -> Result<(), String> {
                 LessonsFormat::Text => lessons
                     .iter()
                     .map(|l| format!("{:>2}. {}: {}\n", l.id, l.title, l.question))
+                    .collect(),
+            };
+            write_out(None, &text)
+        }
+        Command::Params { format } => {
+            use crate::core::params;
+            let text = match format {
+                ParamsFormat::Json => {
+                    serde_json::to_string_pretty(&params::rows()).unwrap_or_default() + "\n"
+                }
+                ParamsFormat::Md => params::markdown(),
+                ParamsFormat::Text => params::all()
+                    .iter()
+                    .map(|p| {
+                        let cfg = Config::default();
+                        format!(
+                            "{:<42} {:<8} {:<8} {} (default {})\n",
+                            p.path,
+                            p.symbol,
+                            p.unit,
+                            p.allowed_in(&cfg),
+                            p.default_value().map_or("none".into(), params::short)
+                        )
+                    })
                     .collect(),
             };
             write_out(None, &text)
@@ -693,7 +737,7 @@ fn write_out(path: Option<&Path>, text: &str) -> Result<(), String> {
             // truncated file in place of an earlier result.
             let mut part = p.as_os_str().to_owned();
             part.push(".part");
-            let part = std::path::PathBuf::from(part);
+            let part = PathBuf::from(part);
             std::fs::write(&part, text)
                 .and_then(|_| std::fs::rename(&part, p))
                 .map_err(|e| {

@@ -7,7 +7,30 @@
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> std::process::ExitCode {
-    auvlab::cli::main()
+    match auvlab::cli::parse_args() {
+        Ok(Some(command)) => auvlab::cli::run(command),
+        Ok(None) => open_app(),
+        Err(code) => code,
+    }
+}
+
+#[cfg(all(not(target_arch = "wasm32"), feature = "gui"))]
+fn open_app() -> std::process::ExitCode {
+    match auvlab::app::run_native() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: could not open the desktop app: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+#[cfg(all(not(target_arch = "wasm32"), not(feature = "gui")))]
+fn open_app() -> std::process::ExitCode {
+    eprintln!(
+        "error: this build has no GUI (built without the `gui` feature); try `auvlab --help`"
+    );
+    std::process::ExitCode::FAILURE
 }
 
 #[cfg(target_arch = "wasm32")]

@@ -3,6 +3,7 @@
 
 use auvlab::core::config::Config;
 use auvlab::core::current::CurrentVariation;
+use auvlab::core::params::{self, Scale};
 use auvlab::core::sim::Simulation;
 use auvlab::core::trajectory::{Trajectory, Waypoint};
 use proptest::prelude::*;
@@ -19,52 +20,63 @@ fn waypoints() -> impl Strategy<Value = Vec<Waypoint>> {
     })
 }
 
+/// Values a user can set with the mouse: uniform over the parameter's dashboard slider from
+/// the parameter table (log-uniform on a log slider).
+fn slider_values(path: &'static str) -> BoxedStrategy<f64> {
+    let s = params::spec(path)
+        .slider
+        .expect("a parameter with a slider");
+    match s.scale {
+        Scale::Linear => (s.min..=s.max).boxed(),
+        Scale::Log => (s.min.ln()..=s.max.ln())
+            .prop_map(move |l| l.exp().clamp(s.min, s.max))
+            .boxed(),
+    }
+}
+
+/// The table's parameters the generator varies, each within its slider.
+const VARIED: [&str; 11] = [
+    "controllers.lambda",
+    "controllers.mu",
+    "controllers.zeta",
+    "controllers.rho",
+    "delay.seconds",
+    "delay.jitter_seconds",
+    "current.speed",
+    "current.direction_deg",
+    "plant.damping_scale",
+    "observer.model_mismatch",
+    "sensors.dropout_probability",
+];
+
 prop_compose! {
     fn config()(
         wps in waypoints(),
-        lambda in 0.01f64..10.0,
-        mu in 0.01f64..10.0,
-        zeta in 0.05f64..2.0,
-        rho in 0.05f64..1.0,
+        values in VARIED.map(slider_values).to_vec(),
         nu in 1usize..=5,
         extra_n in 0usize..10,
         ar in 1usize..=7,
-        delay in 0.0f64..3.0,
-        jitter in 0.0f64..0.5,
-        speed in 0.0f64..0.6,
-        dir in -180.0f64..180.0,
         vary in any::<bool>(),
-        damping in 0.3f64..3.0,
-        mismatch in -0.5f64..1.0,
         eq22 in any::<bool>(),
         noise in 0.0f64..0.5,
-        dropout in 0.0f64..0.5,
         seed in any::<u64>(),
     ) -> Config {
         let mut c = Config {
             trajectory: Trajectory { waypoints: wps },
             ..Default::default()
         };
+        for (path, v) in VARIED.iter().zip(values) {
+            params::spec(path).set(&mut c, v);
+        }
         let p = &mut c.controllers;
-        p.lambda = lambda;
-        p.mu = mu;
-        p.zeta = zeta;
-        p.rho = rho;
         p.horizon_nu = nu;
         p.horizon_n = nu + extra_n;
         p.ar_order = ar;
         if eq22 {
             p.law = auvlab::core::control::ControlLaw::Eq22;
         }
-        c.delay.seconds = delay;
-        c.delay.jitter_seconds = jitter;
-        c.current.speed = speed;
-        c.current.direction_deg = dir;
         c.current.variation = vary.then(CurrentVariation::default);
-        c.plant.damping_scale = damping;
-        c.observer.model_mismatch = mismatch;
         c.sensors.noise_std = [noise, noise, noise, noise * 0.1, noise * 0.1, noise];
-        c.sensors.dropout_probability = dropout;
         c.simulation.seed = seed;
         c
     }

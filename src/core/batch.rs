@@ -11,6 +11,7 @@ use super::config::{Config, ControllerKind};
 use super::control::CONTROLLER_COUNT;
 use super::error::{ConfigError, FieldError};
 use super::metrics::Metrics;
+use super::params::{self, ParamSpec};
 use super::rng::Rng;
 use super::sim::{RunResult, Simulation};
 
@@ -78,26 +79,39 @@ impl SweepParam {
         }
     }
 
-    /// The parameter with this [`SweepParam::key`].
+    /// The parameter with this [`SweepParam::key`] or config path (`lambda` or
+    /// `controllers.lambda`).
     pub fn from_key(key: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|p| p.key() == key)
+        Self::ALL
+            .into_iter()
+            .find(|p| p.key() == key || p.path() == key)
     }
 
-    /// Label with unit.
-    pub fn label(self) -> &'static str {
+    /// Its config path, the key of its entry in the parameter table.
+    pub fn path(self) -> &'static str {
         match self {
-            SweepParam::Lambda => "λ",
-            SweepParam::Mu => "μ",
-            SweepParam::Zeta => "ζ",
-            SweepParam::Delay => "delay d (s)",
-            SweepParam::CurrentSpeed => "current speed (m/s)",
-            SweepParam::CurrentDirection => "current direction (°)",
-            SweepParam::HorizonN => "N",
-            SweepParam::HorizonNu => "N_u",
-            SweepParam::ObserverMismatch => "observer mismatch",
-            SweepParam::DampingScale => "plant damping ×",
-            SweepParam::PositionGain => "K_p (1/s)",
+            SweepParam::Lambda => "controllers.lambda",
+            SweepParam::Mu => "controllers.mu",
+            SweepParam::Zeta => "controllers.zeta",
+            SweepParam::Delay => "delay.seconds",
+            SweepParam::CurrentSpeed => "current.speed",
+            SweepParam::CurrentDirection => "current.direction_deg",
+            SweepParam::HorizonN => "controllers.horizon_n",
+            SweepParam::HorizonNu => "controllers.horizon_nu",
+            SweepParam::ObserverMismatch => "observer.model_mismatch",
+            SweepParam::DampingScale => "plant.damping_scale",
+            SweepParam::PositionGain => "guidance.position_gain",
         }
+    }
+
+    /// Its entry in the parameter table (symbol, unit, valid range, setter).
+    pub fn spec(self) -> &'static ParamSpec {
+        params::spec(self.path())
+    }
+
+    /// Label with unit, from the parameter table: "λ", "d (s)".
+    pub fn label(self) -> String {
+        self.spec().symbol_with_unit()
     }
 
     /// A sensible default range (from, to).
@@ -119,31 +133,12 @@ impl SweepParam {
 
     /// Whether the parameter takes whole numbers.
     pub fn integer(self) -> bool {
-        matches!(self, SweepParam::HorizonN | SweepParam::HorizonNu)
+        self.spec().integer
     }
 
-    /// Sets the parameter in `cfg`.
+    /// Sets the parameter in `cfg` (through the table's setter, which keeps N_u ≤ N).
     pub fn apply(self, cfg: &mut Config, v: f64) {
-        let p = &mut cfg.controllers;
-        match self {
-            SweepParam::Lambda => p.lambda = v,
-            SweepParam::Mu => p.mu = v,
-            SweepParam::Zeta => p.zeta = v,
-            SweepParam::Delay => cfg.delay.seconds = v,
-            SweepParam::CurrentSpeed => cfg.current.speed = v,
-            SweepParam::CurrentDirection => cfg.current.direction_deg = v,
-            SweepParam::HorizonN => {
-                p.horizon_n = v.round().max(1.0) as usize;
-                p.horizon_nu = p.horizon_nu.min(p.horizon_n);
-            }
-            SweepParam::HorizonNu => {
-                p.horizon_nu = v.round().max(1.0) as usize;
-                p.horizon_n = p.horizon_n.max(p.horizon_nu);
-            }
-            SweepParam::ObserverMismatch => cfg.observer.model_mismatch = v,
-            SweepParam::DampingScale => cfg.plant.damping_scale = v,
-            SweepParam::PositionGain => cfg.guidance.position_gain = v,
-        }
+        self.spec().set(cfg, v);
     }
 }
 

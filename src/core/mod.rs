@@ -13,6 +13,9 @@
 //! * body frame: surge `u` forward, sway `v` to starboard, yaw rate `r` (ν = [u, v, r]ᵀ);
 //! * inputs τ = [F_u, F_v, M_r]ᵀ in N, N, N·m (eq 2).
 
+// Every public item of the numeric core is documented, with its units and frame.
+#![deny(missing_docs)]
+
 pub mod ablation;
 pub mod batch;
 pub mod config;
@@ -24,6 +27,7 @@ pub mod guidance;
 pub mod math;
 pub mod metrics;
 pub mod observer;
+pub mod params;
 pub mod plant;
 pub mod rng;
 pub mod sim;

@@ -4,16 +4,13 @@
 use egui::Ui;
 
 use crate::app::style;
-use crate::app::widgets::{int_param, Param};
+use crate::app::widgets::param_ui;
 use crate::core::config::{Config, ControllerKind};
 use crate::core::control::pjm::EstimatorDisturbance;
-use crate::core::control::{
-    ControlLaw, DisturbancePrediction, ResetParams, MAX_AR_ORDER, MAX_N, MAX_NU,
-};
+use crate::core::control::{ControlLaw, DisturbancePrediction, ResetParams};
 use crate::core::current::CurrentVariation;
 use crate::core::guidance::SwayReference;
 use crate::core::observer::ObserverModel;
-use crate::core::trajectory::Preset;
 
 /// Which controllers are enabled, as checkboxes in their colours. Returns true on change.
 pub fn controllers_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
@@ -49,79 +46,51 @@ fn grid(ui: &mut Ui, id: &str, add: impl FnOnce(&mut Ui) -> bool) -> bool {
         .inner
 }
 
+/// Rows for each path, from the parameter table. Returns whether any changed.
+fn rows_ui(ui: &mut Ui, cfg: &mut Config, id: &str, paths: &[&str]) -> bool {
+    grid(ui, id, |ui| {
+        let mut c = false;
+        for path in paths {
+            c |= param_ui(ui, cfg, path);
+        }
+        c
+    })
+}
+
 /// All parameter sections. Returns true when anything changed.
 pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
-    // What each hover text gives as "scenario 1's value".
-    let def = Config::preset(Preset::Comb);
     let mut changed = false;
     egui::CollapsingHeader::new("Controller (Table 2)")
         .default_open(true)
         .show(ui, |ui| {
-            changed |= grid(ui, "table2", |ui| {
-                let p = &mut cfg.controllers;
-                let mut c = false;
-                c |= Param::new(
-                    "λ",
-                    "Weight on input changes, eqs 21–23 and 34 (Table 2: 0.56).",
-                    0.01..=10.0,
-                )
-                .log()
-                .hard(1e-6..=1e6)
-                .default_value(def.controllers.lambda)
-                .ui(ui, &mut p.lambda);
-                c |= Param::new(
-                    "μ",
-                    "Penalty of the PJM estimator, eqs 16–17 (Table 2: 1).",
-                    0.01..=100.0,
-                )
-                .log()
-                .hard(1e-6..=1e6)
-                .default_value(def.controllers.mu)
-                .ui(ui, &mut p.mu);
-                c |= Param::new(
-                    "ζ",
-                    "Step of the PJM estimator, eq 17, in (0, 2] (Table 2: 0.8).",
-                    0.01..=2.0,
-                )
-                .hard(1e-6..=2.0)
-                .default_value(def.controllers.zeta)
-                .ui(ui, &mut p.zeta);
-                c |= Param::new(
-                    "ρ",
-                    "Step factor of the control laws, eqs 24 and 34, in (0, 1] (Table 2: 1).",
-                    0.01..=1.0,
-                )
-                .hard(1e-6..=1.0)
-                .default_value(def.controllers.rho)
-                .ui(ui, &mut p.rho);
-                c
-            });
+            changed |= rows_ui(
+                ui,
+                cfg,
+                "table2",
+                &[
+                    "controllers.lambda",
+                    "controllers.mu",
+                    "controllers.zeta",
+                    "controllers.rho",
+                ],
+            );
         });
 
     egui::CollapsingHeader::new("MFAPC prediction (eqs 13–24)")
         .default_open(true)
         .show(ui, |ui| {
+            changed |= rows_ui(
+                ui,
+                cfg,
+                "mfapc",
+                &[
+                    "controllers.horizon_nu",
+                    "controllers.horizon_n",
+                    "controllers.ar_order",
+                    "controllers.delta",
+                ],
+            );
             let p = &mut cfg.controllers;
-            changed |= grid(ui, "mfapc", |ui| {
-                let mut c = false;
-                let mut nu = p.horizon_nu;
-                if int_param(ui, "N_u", "Control horizon N_u (eqs 15, 22): input moves optimised.", &mut nu, 1..=MAX_NU) {
-                    p.horizon_nu = nu;
-                    p.horizon_n = p.horizon_n.max(nu);
-                    c = true;
-                }
-                let mut n = p.horizon_n;
-                if int_param(ui, "N", "Prediction horizon N ≥ N_u (eqs 13–15), in samples.", &mut n, 1..=MAX_N) {
-                    p.horizon_n = n;
-                    p.horizon_nu = p.horizon_nu.min(n);
-                    c = true;
-                }
-                c |= int_param(ui, "n_p", "Order of the AR model that predicts future PJMs (eq 18; Remark 3: 2–7).", &mut p.ar_order, 1..=MAX_AR_ORDER);
-                c |= Param::new("δ", "Penalty of the AR coefficient update, eqs 19–20, in (0, 1].", 0.01..=1.0)
-                    .hard(1e-6..=1.0)
-                    .default_value(def.controllers.delta).ui(ui, &mut p.delta);
-                c
-            });
             changed |= ui
                 .checkbox(&mut p.ar_prediction, "AR prediction of Φ̂(k+1) … (eqs 18–20)")
                 .on_hover_text("Ablation: off holds Φ̂(k) over the control horizon.")
@@ -170,47 +139,23 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
         });
 
     egui::CollapsingHeader::new("PJM reset (§3.2)").show(ui, |ui| {
-        let p = &mut cfg.controllers;
         changed |= ui
-            .checkbox(&mut p.reset.enabled, "reset rules on")
+            .checkbox(&mut cfg.controllers.reset.enabled, "reset rules on")
             .on_hover_text("Ablation: off keeps every estimate and prediction as computed (a non-finite one is still put back).")
             .changed();
-        changed |= grid(ui, "reset", |ui| {
-            let mut c = false;
-            c |= Param::new(
-                "β₁",
-                "Lower bound on |φ_ii|; below it the element is reset to φ_ii(1).",
-                0.001..=1.0,
-            )
-            .log()
-            .hard(1e-9..=1e3)
-            .decimals(4)
-            .default_value(def.controllers.reset.beta1).ui(ui, &mut p.reset.beta1);
-            c |= Param::new("α", "|φ_ii| ≥ αβ₁ also resets (α ≥ 1).", 1.0..=1000.0)
-                .log()
-                .hard(1.0..=1e6)
-                .default_value(def.controllers.reset.alpha).ui(ui, &mut p.reset.alpha);
-            c |= Param::new(
-                "β₂",
-                "|φ_ij| ≥ β₂ (i ≠ j) resets the off-diagonal element.",
-                0.01..=5.0,
-            )
-            .log()
-            .hard(1e-9..=1e3)
-            .default_value(def.controllers.reset.beta2).ui(ui, &mut p.reset.beta2);
-            for i in 0..3 {
-                let label = ["φ₁₁(1)", "φ₂₂(1)", "φ₃₃(1)"][i];
-                c |= Param::new(
-                    label,
-                    "Initial PJM diagonal Φ̂(1) (normalised units), also the reset target.",
-                    0.01..=3.0,
-                )
-                .log()
-                .hard(1e-9..=1e3)
-                .default_value(def.controllers.phi_init[i][i]).ui(ui, &mut p.phi_init[i][i]);
-            }
-            c
-        });
+        changed |= rows_ui(
+            ui,
+            cfg,
+            "reset",
+            &[
+                "controllers.reset.beta1",
+                "controllers.reset.alpha",
+                "controllers.reset.beta2",
+                "controllers.phi_init[0][0]",
+                "controllers.phi_init[1][1]",
+                "controllers.phi_init[2][2]",
+            ],
+        );
         changed |= normalisation_ui(ui, cfg);
     });
 
@@ -218,30 +163,13 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
         .default_open(true)
         .show(ui, |ui| {
             let ts = cfg.simulation.sample_time;
-            let d = &mut cfg.delay;
-            changed |= grid(ui, "delay", |ui| {
-                let mut c = false;
-                c |= Param::new("d", "Measurement delay: the controllers see η, ν from d seconds ago (Table 2: 1.2 s). Non-multiples of T_s are interpolated.", 0.0..=5.0)
-                    .unit("s")
-                    .hard(0.0..=10.0)
-                    .decimals(2)
-                    .default_value(def.delay.seconds).ui(ui, &mut d.seconds);
-                c |= Param::new("band ±", "Uncertain delay: d varies uniformly within ± this band (seeded), redrawn every period.", 0.0..=2.0)
-                    .unit("s")
-                    .hard(0.0..=5.0)
-                    .decimals(2)
-                    .default_value(def.delay.jitter_seconds).ui(ui, &mut d.jitter_seconds);
-                c |= Param::new("period", "How long each drawn delay holds.", 0.1..=20.0)
-                    .unit("s")
-                    .hard(0.01..=1e4)
-                    .default_value(def.delay.jitter_period_s).ui(ui, &mut d.jitter_period_s);
-                c |= Param::new("input", "Actuation delay (rounded to whole samples).", 0.0..=3.0)
-                    .unit("s")
-                    .hard(0.0..=5.0)
-                    .decimals(2)
-                    .default_value(def.delay.input_seconds).ui(ui, &mut d.input_seconds);
-                c
-            });
+            changed |= rows_ui(
+                ui,
+                cfg,
+                "delay",
+                &["delay.seconds", "delay.jitter_seconds", "delay.jitter_period_s", "delay.input_seconds"],
+            );
+            let d = &cfg.delay;
             let n = (d.seconds / ts).round();
             if (n * ts - d.seconds).abs() > 1e-9 {
                 ui.label(style::warn_text(ui, format!("Note: d is not a whole number of samples: the plant's measurement is interpolated, but the observer assumes {n:.0} samples ({:.2} s) and compensates {:+.2} s too much.", n * ts, n * ts - d.seconds)).small());
@@ -251,20 +179,8 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
         });
 
     egui::CollapsingHeader::new("Ocean current").default_open(true).show(ui, |ui| {
+        changed |= rows_ui(ui, cfg, "current", &["current.speed", "current.direction_deg"]);
         let c = &mut cfg.current;
-        changed |= grid(ui, "current", |ui| {
-            let mut ch = false;
-            ch |= Param::new("speed", "Current speed (paper: 0.2 m/s).", 0.0..=1.0)
-                .unit("m/s")
-                .hard(0.0..=3.0)
-                .default_value(def.current.speed).ui(ui, &mut c.speed);
-            ch |= Param::new("direction", "Direction the current flows towards, from the x axis towards y (90° = along +y).", -180.0..=180.0)
-                .unit("°")
-                .hard(-360.0..=360.0)
-                .decimals(1)
-                .default_value(def.current.direction_deg).ui(ui, &mut c.direction_deg);
-            ch
-        });
         let mut varying = c.variation.is_some();
         if ui
             .checkbox(&mut varying, "varies (Gauss–Markov)")
@@ -274,48 +190,25 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             c.variation = varying.then(CurrentVariation::default);
             changed = true;
         }
-        if let Some(v) = &mut c.variation {
-            changed |= grid(ui, "variation", |ui| {
-                let mut ch = false;
-                ch |= Param::new("σ speed", "Stationary standard deviation of the speed.", 0.0..=0.3)
-                    .unit("m/s")
-                    .hard(0.0..=1.0)
-                    .default_value(CurrentVariation::default().speed_std).ui(ui, &mut v.speed_std);
-                ch |= Param::new("σ direction", "Stationary standard deviation of the direction.", 0.0..=90.0)
-                    .unit("°")
-                    .hard(0.0..=180.0)
-                    .decimals(1)
-                    .default_value(CurrentVariation::default().direction_std_deg).ui(ui, &mut v.direction_std_deg);
-                ch |= Param::new("T", "Correlation time.", 1.0..=600.0)
-                    .log()
-                    .unit("s")
-                    .hard(1e-3..=1e5)
-                    .decimals(1)
-                    .default_value(CurrentVariation::default().time_constant_s).ui(ui, &mut v.time_constant_s);
-                ch
-            });
-        }
+        changed |= rows_ui(
+            ui,
+            cfg,
+            "variation",
+            &[
+                "current.variation.speed_std",
+                "current.variation.direction_std_deg",
+                "current.variation.time_constant_s",
+            ],
+        );
     });
 
     egui::CollapsingHeader::new("Plant and observer").show(ui, |ui| {
-        changed |= grid(ui, "plant", |ui| {
-            let mut c = false;
-            c |= Param::new("added mass ×", "Plant uncertainty: the true added-mass coefficients are the T-SEA I values × this.", 0.3..=3.0)
-                .log()
-                .hard(0.1..=5.0)
-                .default_value(def.plant.added_mass_scale).ui(ui, &mut cfg.plant.added_mass_scale);
-            c |= Param::new("damping ×", "Plant uncertainty: the true damping coefficients are the T-SEA I values × this.", 0.3..=3.0)
-                .log()
-                .hard(0.1..=5.0)
-                .default_value(def.plant.damping_scale).ui(ui, &mut cfg.plant.damping_scale);
-            c |= Param::new("observer mismatch", "The observer's model has mass, I_z, added mass and damping × (1 + mismatch), thrust as commanded: an input gain 1/(1 + mismatch) off on every axis. It never knows the truth.", -0.5..=1.0)
-                .hard(-0.89..=5.0)
-                .default_value(def.observer.model_mismatch).ui(ui, &mut cfg.observer.model_mismatch);
-            c |= Param::new("observer pole", "Pole of the observer's estimation-error dynamics per sample (0 = deadbeat, near 1 = slow).", 0.0..=0.99)
-                .hard(0.0..=0.999)
-                .default_value(def.observer.pole).ui(ui, &mut cfg.observer.pole);
-            c
-        });
+        changed |= rows_ui(
+            ui,
+            cfg,
+            "plant",
+            &["plant.added_mass_scale", "plant.damping_scale", "observer.model_mismatch", "observer.pole"],
+        );
         let o = &mut cfg.observer;
         ui.label("Observer ablations");
         changed |= ui
@@ -341,142 +234,87 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                 o.assumed_delay_s = own.then_some(cfg.delay.seconds);
                 changed = true;
             }
-            if let Some(d) = &mut o.assumed_delay_s {
-                changed |= ui
-                    .add(egui::Slider::new(d, 0.0..=5.0).suffix(" s").step_by(0.1))
-                    .changed();
-            } else {
+            if o.assumed_delay_s.is_none() {
                 ui.weak("= the true delay");
             }
         });
+        changed |= rows_ui(ui, cfg, "assumed_delay", &["observer.assumed_delay_s"]);
     });
 
     egui::CollapsingHeader::new("Guidance (shared)").show(ui, |ui| {
+        changed |= rows_ui(
+            ui,
+            cfg,
+            "guidance",
+            &[
+                "guidance.position_gain",
+                "guidance.heading_gain",
+                "guidance.max_speed",
+                "guidance.max_yaw_rate_deg_s",
+                "guidance.surge_authority",
+            ],
+        );
         let g = &mut cfg.guidance;
-        changed |= grid(ui, "guidance", |ui| {
-            let mut c = false;
-            c |= Param::new(
-                "K_p",
-                "Position gain of the guidance law: 1 m of error asks for K_p m/s more.",
-                0.01..=1.0,
-            )
-            .log()
-            .unit("1/s")
-            .hard(1e-4..=10.0)
-            .default_value(def.guidance.position_gain).ui(ui, &mut g.position_gain);
-            c |= Param::new(
-                "K_ψ",
-                "Heading gain: yaw-rate reference per radian of heading error.",
-                0.05..=5.0,
-            )
-            .log()
-            .unit("1/s")
-            .hard(1e-4..=20.0)
-            .default_value(def.guidance.heading_gain).ui(ui, &mut g.heading_gain);
-            c |= Param::new("U_max", "Largest commanded speed over ground.", 0.1..=2.0)
-                .unit("m/s")
-                .hard(0.01..=5.0)
-                .default_value(def.guidance.max_speed).ui(ui, &mut g.max_speed);
-            c |= Param::new("r_max", "Largest commanded yaw rate.", 1.0..=30.0)
-                .unit("°/s")
-                .hard(0.01..=180.0)
-                .decimals(1)
-                .default_value(def.guidance.max_yaw_rate_deg_s).ui(ui, &mut g.max_yaw_rate_deg_s);
-            c |= Param::new(
-                "κ surge",
-                "Share of the last command's thrust headroom the surge reference may ask for to speed up or brake (a rate limit that the thruster can follow).",
-                0.05..=1.0,
-            )
-            .hard(1e-6..=1.0)
-            .default_value(def.guidance.surge_authority).ui(ui, &mut g.surge_authority);
+        ui.horizontal(|ui| {
             ui.label("sway");
-            ui.horizontal(|ui| {
-                c |= ui
-                    .radio_value(&mut g.sway_reference, SwayReference::Drift, "drift (crab by heading)")
-                    .on_hover_text("The sway the vehicle settles at with its sway thrust off: the path is held by heading. The 20 N sway thrust holds only 0.08 m/s through the water, less than the current.")
-                    .changed();
-                c |= ui
-                    .radio_value(&mut g.sway_reference, SwayReference::Track, "track (push towards the path)")
-                    .on_hover_text("Up to Δv_max more sway towards the path than the vehicle has: against a cross-current the sway thrusters sit at their limit.")
-                    .changed();
-            });
-            ui.end_row();
-            c |= Param::new(
-                "Δv_max",
-                "With sway 'track': largest sway-speed change the reference asks for.",
-                0.005..=0.5,
-            )
-            .log()
-            .unit("m/s")
-            .hard(1e-4..=5.0)
-            .default_value(def.guidance.max_sway_change).ui(ui, &mut g.max_sway_change);
-            c |= Param::new(
-                "T_β",
-                "Filter time of the drift angle the heading compensates (0 = off).",
-                0.0..=60.0,
-            )
-            .unit("s")
-            .hard(0.0..=1e4)
-            .decimals(1)
-            .default_value(def.guidance.drift_time_constant_s).ui(ui, &mut g.drift_time_constant_s);
-            c
+            changed |= ui
+                .radio_value(&mut g.sway_reference, SwayReference::Drift, "drift (crab by heading)")
+                .on_hover_text("The sway the vehicle settles at with its sway thrust off: the path is held by heading. The 20 N sway thrust holds only 0.08 m/s through the water, less than the current.")
+                .changed();
+            changed |= ui
+                .radio_value(&mut g.sway_reference, SwayReference::Track, "track (push towards the path)")
+                .on_hover_text("Up to Δv_max more sway towards the path than the vehicle has: against a cross-current the sway thrusters sit at their limit.")
+                .changed();
         });
+        changed |= rows_ui(
+            ui,
+            cfg,
+            "guidance2",
+            &["guidance.max_sway_change", "guidance.drift_time_constant_s"],
+        );
     });
 
     egui::CollapsingHeader::new("Classical references (PI, Smith-PI)").show(ui, |ui| {
         ui.small("Not in the paper. Gains from Skogestad's SIMC rule on the nominal model (the observer's), linearised at the path's mean speed; no tuning against the others. Switch them on under Controllers.");
-        changed |= grid(ui, "pi", |ui| {
-            Param::new(
-                "τ_c/θ",
-                "SIMC's closed-loop time constant as a multiple of the loop's dead time θ (1 = Skogestad's 'tight control'). Larger is slower and more robust.",
-                0.25..=10.0,
-            )
-            .log()
-            .hard(1e-3..=100.0)
-            .decimals(2)
-            .default_value(def.controllers.pi.tau_c_factor).ui(ui, &mut cfg.controllers.pi.tau_c_factor)
-        });
+        changed |= rows_ui(ui, cfg, "pi", &["controllers.pi.tau_c_factor"]);
     });
 
     egui::CollapsingHeader::new("Sensor faults (Remark 4)").show(ui, |ui| {
-        let s = &mut cfg.sensors;
-        changed |= grid(ui, "sensors", |ui| {
-            let mut c = false;
-            let names = ["σ x", "σ y", "σ ψ", "σ u", "σ v", "σ r"];
-            let units = ["m", "m", "°", "m/s", "m/s", "°/s"];
-            let tops = [2.0, 2.0, 10.0, 0.1, 0.1, 5.0];
-            for i in 0..6 {
-                c |= Param::new(names[i], "Standard deviation of white measurement noise (seeded, the same for every controller).", 0.0..=tops[i])
-                    .unit(units[i])
-                    .hard(0.0..=1e3)
-                    .default_value(def.sensors.noise_std[i]).ui(ui, &mut s.noise_std[i]);
-            }
-            c |= Param::new("dropout", "Probability that a sample is lost; the controller then sees the previous one again.", 0.0..=0.9)
-                .hard(0.0..=0.999)
-                .default_value(def.sensors.dropout_probability).ui(ui, &mut s.dropout_probability);
-            c |= Param::new("quantum x, y", "Quantisation step of the position measurement (0 = none).", 0.0..=2.0)
-                .unit("m")
-                .hard(0.0..=1e3)
-                .default_value(def.sensors.quantisation[0]).ui(ui, &mut s.quantisation[0]);
-            s.quantisation[1] = s.quantisation[0];
-            c
-        });
+        changed |= rows_ui(
+            ui,
+            cfg,
+            "sensors",
+            &[
+                "sensors.noise_std[0]",
+                "sensors.noise_std[1]",
+                "sensors.noise_std[2]",
+                "sensors.noise_std[3]",
+                "sensors.noise_std[4]",
+                "sensors.noise_std[5]",
+                "sensors.dropout_probability",
+                "sensors.quantisation[0]",
+            ],
+        );
+        // One row for x and y: a position sensor quantises both alike.
+        let q = &mut cfg.sensors.quantisation;
+        q[1] = q[0];
     });
 
     egui::CollapsingHeader::new("Simulation").show(ui, |ui| {
-        let sim = &mut cfg.simulation;
         changed |= grid(ui, "simulation", |ui| {
-            let mut c = false;
-            c |= Param::new("T_s", "Controller sample time; the plant is integrated with RK4 substeps inside each sample.", 0.02..=0.5)
-                .unit("s")
-                .hard(0.01..=1.0)
-                .default_value(def.simulation.sample_time).ui(ui, &mut sim.sample_time);
-            ui.label("seed").on_hover_text("Seed of every random process (current variation, delay jitter, sensor faults).");
+            let mut c = param_ui(ui, cfg, "simulation.sample_time");
+            ui.label("seed").on_hover_text(
+                "Seed of every random process (current variation, delay jitter, sensor faults).",
+            );
             ui.label("");
-            c |= ui.add(egui::DragValue::new(&mut sim.seed)).changed();
+            c |= ui
+                .add(egui::DragValue::new(&mut cfg.simulation.seed))
+                .changed();
             ui.end_row();
             c
         });
+        let end_time = cfg.trajectory.end_time();
+        let sim = &mut cfg.simulation;
         let mut fixed = sim.duration.is_some();
         ui.horizontal(|ui| {
             if ui
@@ -484,15 +322,11 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                 .on_hover_text("Off: run until the last waypoint's time.")
                 .changed()
             {
-                sim.duration = fixed.then_some(cfg.trajectory.end_time().max(1.0));
+                sim.duration = fixed.then_some(end_time.max(1.0));
                 changed = true;
             }
-            if let Some(d) = &mut sim.duration {
-                changed |= ui
-                    .add(egui::DragValue::new(d).range(1.0..=7200.0).suffix(" s"))
-                    .changed();
-            }
         });
+        changed |= rows_ui(ui, cfg, "duration", &["simulation.duration"]);
     });
     changed
 }
@@ -500,21 +334,14 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
 /// The output scale's rule, its c and a button that re-derives Φ̂(1) and the reset bounds from
 /// it. Returns whether anything changed.
 fn normalisation_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
-    let def = Config::preset(Preset::Comb);
     let mut changed = false;
-    let n = &mut cfg.controllers.normalisation;
-    if n.nu_scale.is_none() {
-        changed |= grid(ui, "normalisation", |ui| {
-            Param::new(
-                "c",
-                "Nominal one-sample Jacobian in controller units: ν_s,i = T_s τ_max,i / (c M_ii), the speed change full thrust gives in T_s / c. Default 0.1 = 1/N (README: Defaults and where they come from).",
-                0.01..=2.0,
-            )
-            .log()
-            .hard(1e-6..=10.0)
-            .decimals(3)
-            .default_value(def.controllers.normalisation.nominal_pjm).ui(ui, &mut n.nominal_pjm)
-        });
+    if cfg.controllers.normalisation.nu_scale.is_none() {
+        changed |= rows_ui(
+            ui,
+            cfg,
+            "normalisation",
+            &["controllers.normalisation.nominal_pjm"],
+        );
     }
     let c = cfg.controllers.normalisation.nominal_pjm;
     let p = &mut cfg.controllers;
