@@ -117,6 +117,57 @@ fn phi_off_diagonal(c: &Config) -> Bounds {
     Bounds::open(-b2, b2)
 }
 
+fn phi_diagonal_magnitudes(c: &Config) -> (f64, f64) {
+    let p = &c.controllers.phi_init;
+    let d = [p[0][0].abs(), p[1][1].abs(), p[2][2].abs()];
+    (d[0].min(d[1]).min(d[2]), d[0].max(d[1]).max(d[2]))
+}
+
+/// β₁ must stay below every |φ_ii(1)| and αβ₁ above: the reset band keeps Φ̂(1) inside.
+fn beta1_around_phi(c: &Config) -> Bounds {
+    let (lo, hi) = phi_diagonal_magnitudes(c);
+    Bounds::open(hi / c.controllers.reset.alpha, lo)
+}
+
+fn alpha_around_phi(c: &Config) -> Bounds {
+    let (_, hi) = phi_diagonal_magnitudes(c);
+    Bounds::open(hi / c.controllers.reset.beta1, f64::INFINITY)
+}
+
+fn beta2_above_phi(c: &Config) -> Bounds {
+    let p = &c.controllers.phi_init;
+    let mut most = 0.0f64;
+    for (i, row) in p.iter().enumerate() {
+        for (j, v) in row.iter().enumerate() {
+            if i != j {
+                most = most.max(v.abs());
+            }
+        }
+    }
+    Bounds::open(most, f64::INFINITY)
+}
+
+const BETA1: Dependency = Dependency {
+    rule: "max |φ_ii(1)| / α < β₁ < min |φ_ii(1)|, so that Φ̂(1) is not reset at once",
+    bounds: beta1_around_phi,
+    on_magnitude: false,
+    kept_by_set: false,
+};
+
+const ALPHA: Dependency = Dependency {
+    rule: "αβ₁ > max |φ_ii(1)|, so that Φ̂(1) is not reset at once",
+    bounds: alpha_around_phi,
+    on_magnitude: false,
+    kept_by_set: false,
+};
+
+const BETA2: Dependency = Dependency {
+    rule: "β₂ > max |φ_ij(1)| (i ≠ j), so that Φ̂(1) is not reset at once",
+    bounds: beta2_above_phi,
+    on_magnitude: false,
+    kept_by_set: false,
+};
+
 const PHI_DIAGONAL: Dependency = Dependency {
     rule: "β₁ < |φ_ii(1)| < αβ₁, else it is reset at once",
     bounds: phi_diagonal,
@@ -240,11 +291,14 @@ pub(super) fn entries() -> Vec<ParamSpec> {
         entry("controllers.delta", "δ", "δ", "", Bounds::open_min(0.0, 1.0), real!(c => c.controllers.delta))
             .slider(0.01, 1.0).eq("eqs 19–20").help("Penalty of the AR coefficient update; raising it makes the AR model adapt more slowly."),
         entry("controllers.reset.beta1", "β₁", "β₁", "", Bounds::open_min(0.0, 1e3), real!(c => c.controllers.reset.beta1))
-            .log(0.001, 1.0).decimals(4).eq("§3.2").help("Lower bound on |φ_ii|; below it the element is reset to φ_ii(1)."),
+            .log(0.001, 1.0).decimals(4).eq("§3.2").depends(BETA1)
+        .help("Lower bound on |φ_ii|; below it the element is reset to φ_ii(1)."),
         entry("controllers.reset.beta2", "β₂", "β₂", "", Bounds::open_min(0.0, 1e3), real!(c => c.controllers.reset.beta2))
-            .log(0.01, 5.0).eq("§3.2").help("|φ_ij| ≥ β₂ (i ≠ j) resets the off-diagonal element."),
+            .log(0.01, 5.0).eq("§3.2").depends(BETA2)
+        .help("|φ_ij| ≥ β₂ (i ≠ j) resets the off-diagonal element."),
         entry("controllers.reset.alpha", "α", "α", "", Bounds::closed(1.0, 1e6), real!(c => c.controllers.reset.alpha))
-            .log(1.0, 1000.0).eq("§3.2").help("|φ_ii| ≥ αβ₁ also resets; raising it lets the estimate grow further."),
+            .log(1.0, 1000.0).eq("§3.2").depends(ALPHA)
+        .help("|φ_ii| ≥ αβ₁ also resets; raising it lets the estimate grow further."),
         phi!(0, 0, "φ₁₁(1)"),
         phi!(0, 1, "φ₁₂(1)"),
         phi!(0, 2, "φ₁₃(1)"),
