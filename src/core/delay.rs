@@ -12,6 +12,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::plant::PlantState;
+use super::ring::Ring;
 use super::rng::Rng;
 use super::Vec3;
 
@@ -44,9 +45,8 @@ impl Default for DelayConfig {
 #[derive(Clone, Debug)]
 pub struct StateHistory {
     ts: f64,
-    buf: Vec<PlantState>,
-    /// Index in `buf` of sample k = `newest`.
-    head: usize,
+    /// The newest states, sample `newest` last.
+    buf: Ring<PlantState>,
     newest: usize,
     initial: PlantState,
 }
@@ -58,8 +58,7 @@ impl StateHistory {
         let cap = (max_delay / ts).ceil() as usize + 3;
         Self {
             ts,
-            buf: vec![initial; cap],
-            head: 0,
+            buf: Ring::new(cap, initial),
             newest: 0,
             initial,
         }
@@ -68,12 +67,10 @@ impl StateHistory {
     /// Records the state of sample `k` (call with k = 0, 1, 2, … in order).
     pub fn push(&mut self, k: usize, s: PlantState) {
         if k == 0 {
+            // A new run: forget the old one.
             self.buf.fill(self.initial);
-            self.head = 0;
-        } else {
-            self.head = ring_next(self.head, self.buf.len());
         }
-        self.buf[self.head] = s;
+        self.buf.push(s);
         self.newest = k;
     }
 
@@ -85,15 +82,8 @@ impl StateHistory {
     }
 
     fn get(&self, k: usize) -> PlantState {
-        let back = self.newest.saturating_sub(k).min(self.buf.len() - 1);
-        // back < len, so one conditional subtraction replaces the (slow) modulo.
-        let len = self.buf.len();
-        let idx = if self.head >= back {
-            self.head - back
-        } else {
-            self.head + len - back
-        };
-        self.buf[idx]
+        let back = self.newest.saturating_sub(k).min(self.buf.capacity() - 1);
+        self.buf.back(back)
     }
 
     /// The state `delay` seconds before sample `k` (the newest pushed), interpolated.
@@ -107,15 +97,6 @@ impl StateHistory {
         }
         let b = self.at_sample(k0 as isize + 1);
         interpolate(&a, &b, frac)
-    }
-}
-
-/// The ring-buffer index after `i` in a buffer of `len` entries, without a division.
-fn ring_next(i: usize, len: usize) -> usize {
-    if i + 1 >= len {
-        0
-    } else {
-        i + 1
     }
 }
 
@@ -170,29 +151,27 @@ impl DelayProcess {
 /// A fixed delay of whole samples for the commanded input.
 #[derive(Clone, Debug)]
 pub struct InputDelay {
-    buf: Vec<Vec3>,
-    head: usize,
+    /// The last `samples + 1` commands, zero before the first.
+    buf: Ring<Vec3>,
 }
 
 impl InputDelay {
     /// A delay of `samples` samples, holding zero input before the first command.
     pub fn new(samples: usize) -> Self {
         Self {
-            buf: vec![Vec3::zeros(); samples + 1],
-            head: 0,
+            buf: Ring::new(samples + 1, Vec3::zeros()),
         }
     }
 
     /// Number of samples of delay.
     pub fn samples(&self) -> usize {
-        self.buf.len() - 1
+        self.buf.capacity() - 1
     }
 
     /// Pushes the command of this sample and returns the one that acts now.
     pub fn push(&mut self, tau: Vec3) -> Vec3 {
-        self.buf[self.head] = tau;
-        self.head = ring_next(self.head, self.buf.len());
-        self.buf[self.head]
+        self.buf.push(tau);
+        self.buf.oldest()
     }
 }
 

@@ -7,6 +7,7 @@ use egui::{RichText, Ui};
 use crate::app::runner::{RunView, SAMPLES_PER_FRAME};
 use crate::app::style;
 use crate::core::config::{Config, ControllerKind};
+use crate::core::control::mfac::MfacTrace;
 use crate::core::control::mfapc::MfapcTrace;
 use crate::core::control::pi::{Pi, SimcTuning};
 use crate::core::control::smith::SmithPi;
@@ -67,7 +68,7 @@ impl Replay {
 struct Step {
     t: f64,
     trace: Option<MfapcTrace>,
-    mfac: Option<(Vec3, Vec3, Mat3, Mat3, u16, Vec3)>,
+    mfac: Option<MfacTrace>,
     pi: Option<PiStep>,
     x: Vec3,
     x_d: Vec3,
@@ -284,23 +285,21 @@ impl AnalysisPanel {
                 ui.heading("5. Applied input (eq 24, saturated)");
                 ui.label(format!("u(k) = u(k−1) + ρ gᵀΔU = {}", vec_text(&tr.u)));
             }
-            if let Some((dx, du_prev, before, after, mask, u)) = &step.mfac {
+            if let Some(tr) = &step.mfac {
                 ui.heading("1. PJM estimation (eqs 12, 17) and reset (§3.2)");
-                ui.label(format!("Δx̂(k) = {}    Δu(k−1) = {}", vec_text(dx), vec_text(du_prev)));
+                ui.label(format!("Δx̂(k) = {}    Δu(k−1) = {}", vec_text(&tr.dx), vec_text(&tr.du_prev)));
                 ui.columns(2, |c| {
                     c[0].label("Φ̂(k−1)");
-                    mat_ui(&mut c[0], before, 0);
+                    mat_ui(&mut c[0], &tr.update.phi_before, 0);
                     c[1].label("Φ̂(k) (resets highlighted)");
-                    mat_ui(&mut c[1], after, *mask);
+                    mat_ui(&mut c[1], &tr.phi, tr.update.reset);
                 });
-                let e = step.x_d - step.x;
-                let gain = cfg.controllers.rho / (cfg.controllers.lambda + after.norm_squared());
                 ui.heading("2. MFAC law (eq 34)");
                 ui.label(format!(
                     "Δu = ρΦ̂ᵀ(k)[x̄_d(k+1) − x̄(k)] / (λ + ‖Φ̂‖²_F) = {} (before saturation)",
-                    vec_text(&(after.transpose() * e * gain))
+                    vec_text(&tr.du)
                 ));
-                ui.label(format!("u(k) = {}", vec_text(u)));
+                ui.label(format!("u(k) = {}", vec_text(&tr.u)));
             }
             if let Some(p) = &step.pi {
                 pi_step_ui(ui, p, &step);
@@ -382,38 +381,7 @@ fn step_of(cfg: &Config, sim: &Simulation, kind: ControllerKind) -> Result<Step,
     let x = Vec3::new(b[3], b[4], b[5]).component_mul(&inv_nu);
     let x_d = Vec3::from(s.nu_ref[i]).component_mul(&inv_nu);
     let trace = lane.mfapc_trace().copied();
-    let mfac = match lane
-        .controller()
-        .as_any()
-        .downcast_ref::<crate::core::control::mfac::Mfac>()
-    {
-        Some(c) => {
-            let u = c.last_update();
-            let tau = Vec3::from(s.tau[i]).component_div(&cfg.tau_scale());
-            // Δu(k−1) is what the estimator used: the change applied at the previous sample.
-            let du_prev = if i >= 2 {
-                (Vec3::from(s.tau[i - 1]) - Vec3::from(s.tau[i - 2]))
-                    .component_div(&cfg.tau_scale())
-            } else {
-                Vec3::zeros()
-            };
-            let dx = if i >= 1 {
-                let p = &s.believed[i - 1];
-                x - Vec3::new(p[3], p[4], p[5]).component_mul(&inv_nu)
-            } else {
-                Vec3::zeros()
-            };
-            Some((
-                dx,
-                du_prev,
-                u.phi_before,
-                *c.estimator().phi(),
-                u.reset,
-                tau,
-            ))
-        }
-        None => None,
-    };
+    let mfac = lane.mfac_trace().copied();
     let any = lane.controller().as_any();
     let pi = match (any.downcast_ref::<Pi>(), any.downcast_ref::<SmithPi>()) {
         (Some(p), _) => Some(PiStep {

@@ -12,7 +12,7 @@
 use super::pjm::{PjmEstimator, PjmUpdate};
 use super::registry::{BuildContext, Controller, ControllerSpec, PjmView};
 use super::ControllerParams;
-use crate::core::Vec3;
+use crate::core::{Mat3, Vec3};
 
 /// MFAC in the controller list.
 pub const SPEC: ControllerSpec = ControllerSpec {
@@ -26,6 +26,28 @@ pub const SPEC: ControllerSpec = ControllerSpec {
     build: |ctx: &BuildContext| Box::new(Mfac::new(ctx.params, ctx.u_limit)),
 };
 
+/// Numbers of the last step, for the teaching view (normalised units; equation numbers in
+/// the field docs), as [`super::mfapc::MfapcTrace`] is for MFAPC.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MfacTrace {
+    /// Δx̄(k) = x̄(k) − x̄(k−1) (eq 12).
+    pub dx: Vec3,
+    /// Δū(k−1), the change applied at the previous sample (eq 17).
+    pub du_prev: Vec3,
+    /// Estimator update (eqs 12, 17, reset).
+    pub update: PjmUpdate,
+    /// Φ̂(k) after the reset rules: the PJM of the law.
+    pub phi: Mat3,
+    /// x̄_d(k+1) − x̄(k), the error the law acts on.
+    pub error: Vec3,
+    /// Step size ρ / (λ + ‖Φ̂(k)‖²_F) of eq 34.
+    pub gain: f64,
+    /// Δū(k) = gain · Φ̂ᵀ(k) [x̄_d(k+1) − x̄(k)] (eq 34), before saturation.
+    pub du: Vec3,
+    /// Applied input ū(k) = ū(k−1) + Δū(k), clamped to ±`u_limit`.
+    pub u: Vec3,
+}
+
 /// MFAC state.
 #[derive(Clone, Debug)]
 pub struct Mfac {
@@ -36,7 +58,7 @@ pub struct Mfac {
     u: Vec3,
     du_prev: Vec3,
     x_prev: Option<Vec3>,
-    last: PjmUpdate,
+    trace: MfacTrace,
 }
 
 impl Mfac {
@@ -56,7 +78,7 @@ impl Mfac {
             u: Vec3::zeros(),
             du_prev: Vec3::zeros(),
             x_prev: None,
-            last: PjmUpdate::default(),
+            trace: MfacTrace::default(),
         }
     }
 
@@ -67,7 +89,12 @@ impl Mfac {
 
     /// What the last estimator update did.
     pub fn last_update(&self) -> &PjmUpdate {
-        &self.last
+        &self.trace.update
+    }
+
+    /// Numbers of the last step.
+    pub fn trace(&self) -> &MfacTrace {
+        &self.trace
     }
 
     /// Δu(k−1) used by the next estimator update (the last applied change).
@@ -80,11 +107,18 @@ impl Mfac {
     pub fn step(&mut self, x: &Vec3, x_d_next: &Vec3) -> Vec3 {
         let dx = self.x_prev.map_or(Vec3::zeros(), |p| x - p);
         self.x_prev = Some(*x);
-        self.last = self.estimator.update(&dx, &self.du_prev);
+        // The step's numbers are written straight into the trace (no copy of it per step).
+        let tr = &mut self.trace;
+        tr.dx = dx;
+        tr.du_prev = self.du_prev;
+        tr.update = self.estimator.update(&dx, &self.du_prev);
         let phi = self.estimator.phi();
-        let gain = self.rho / (self.lambda + phi.norm_squared());
-        let du = phi.transpose() * (x_d_next - x) * gain;
-        let u_new = (self.u + du).zip_map(&self.u_limit, |v, lim| v.clamp(-lim, lim));
+        tr.phi = *phi;
+        tr.error = x_d_next - x;
+        tr.gain = self.rho / (self.lambda + phi.norm_squared());
+        tr.du = phi.transpose() * tr.error * tr.gain;
+        let u_new = (self.u + tr.du).zip_map(&self.u_limit, |v, lim| v.clamp(-lim, lim));
+        tr.u = u_new;
         self.du_prev = u_new - self.u;
         self.u = u_new;
         u_new
@@ -106,7 +140,7 @@ impl Controller for Mfac {
             phi,
             phi_pred: phi,
             f_d: *self.estimator.f_d(),
-            resets: self.last.reset,
+            resets: self.trace.update.reset,
         })
     }
 }
@@ -128,6 +162,26 @@ mod tests {
             y = phi * u;
         }
         assert!((y - target).norm() < 1e-6, "{y}");
+    }
+
+    #[test]
+    fn the_trace_holds_the_numbers_of_eq_34() {
+        let p = ControllerParams::default();
+        let mut c = Mfac::new(&p, Vec3::repeat(0.5));
+        let target = Vec3::new(0.4, -0.2, 0.1);
+        let mut x = Vec3::zeros();
+        for _ in 0..5 {
+            let u_prev = c.trace().u;
+            let u = c.step(&x, &target);
+            let tr = *c.trace();
+            assert_eq!(tr.phi, *c.estimator().phi());
+            assert_eq!(tr.gain, p.rho / (p.lambda + tr.phi.norm_squared()));
+            assert_eq!(tr.du, tr.phi.transpose() * (target - x) * tr.gain);
+            assert_eq!(tr.u, u);
+            assert_eq!(u, (u_prev + tr.du).map(|v| v.clamp(-0.5, 0.5)));
+            assert_eq!(c.last_du(), &(u - u_prev));
+            x += Vec3::new(0.05, 0.02, -0.01);
+        }
     }
 
     #[test]

@@ -1,0 +1,382 @@
+//! One controller's lane of a [`super::Simulation`]: its own copy of the true plant, its
+//! delay lines, observer and recordings, and what it does in one sample (steps 1–4 of the
+//! [`super`] docs).
+
+use super::super::config::{Config, ControllerKind};
+use super::super::control::mfac::{Mfac, MfacTrace};
+use super::super::control::mfapc::{Mfapc, MfapcTrace};
+use super::super::control::registry::Controller;
+use super::super::control::MAX_N;
+use super::super::delay::{InputDelay, StateHistory};
+use super::super::divergence::{check_divergence, Divergence};
+use super::super::guidance::Belief;
+use super::super::math;
+use super::super::metrics::{Metrics, MetricsAccumulator};
+use super::super::observer::AuvObserver;
+use super::super::plant::{CurrentSample, Plant, PlantState, VehicleParams};
+use super::super::series::{Series, StepRecord};
+use super::super::trajectory::{Reference, TrajectorySampler};
+use super::super::{Mat3, Vec3};
+
+/// One controller with its own plant copy.
+#[derive(Clone, Debug)]
+pub struct Lane {
+    pub(super) kind: ControllerKind,
+    pub(super) plant: Plant,
+    pub(super) state: PlantState,
+    pub(super) history: StateHistory,
+    pub(super) input_delay: InputDelay,
+    pub(super) controller: Box<dyn Controller>,
+    pub(super) observer: Option<AuvObserver>,
+    pub(super) last_measurement: PlantState,
+    pub(super) drift: f64,
+    /// The last commanded τ (N, N, N·m), for the guidance's sway reference.
+    pub(super) last_tau: Vec3,
+    /// The last surge reference u_d (m/s), the guidance's rate-limiter state.
+    pub(super) surge_ref: f64,
+    pub(super) refs: [Vec3; MAX_N],
+    pub(super) series: Series,
+    pub(super) metrics: MetricsAccumulator,
+    pub(super) diverged: Option<Divergence>,
+}
+
+/// What every lane shares and what stays fixed over a run.
+#[derive(Clone, Debug)]
+pub(super) struct Shared {
+    /// Sample time T_s in s.
+    pub ts: f64,
+    /// Input scale τ_s (N, N, N·m).
+    pub tau_scale: Vec3,
+    /// Actuator limits τ_max (N, N, N·m).
+    pub tau_max: Vec3,
+    /// 1 ⊘ ν_s (per m/s, m/s, rad/s).
+    pub inv_nu_scale: Vec3,
+    /// 1 ⊘ τ_max (per N, N, N·m).
+    pub inv_tau_max: Vec3,
+    /// The nominal vehicle, whose sway damping the guidance's sway reference uses.
+    pub guidance_vehicle: VehicleParams,
+    /// Longest controller horizon (≥ 1).
+    pub horizon: usize,
+    /// Preview samples the observer's estimate is ahead of the sample (the input delay).
+    pub observer_offset: usize,
+    /// Whether time series are recorded.
+    pub record: bool,
+    /// Whether the plant's true Jacobian is computed every sample.
+    pub true_pjm: bool,
+}
+
+/// What every lane shares at one sample k.
+pub(super) struct Sample<'a> {
+    /// Sample index k.
+    pub k: usize,
+    /// t = k T_s in s.
+    pub t: f64,
+    /// Measurement delay d(t) in s.
+    pub delay: f64,
+    /// Sensor noise on [x, y, ψ, u, v, r] (SI units) and packet loss, if configured.
+    pub faults: Option<([f64; 6], bool)>,
+    /// The ocean current over this sample.
+    pub current: CurrentSample,
+    /// References at t, t + T_s, … (at least 2 entries).
+    pub preview: &'a [Reference],
+    /// The reference path (for the metrics).
+    pub path: &'a TrajectorySampler,
+    /// Whether this is the last sample (the plant is not stepped past it).
+    pub last_step: bool,
+}
+
+impl Lane {
+    /// Which controller this is.
+    pub fn kind(&self) -> ControllerKind {
+        self.kind
+    }
+
+    /// The recorded time series (empty if recording is off).
+    pub fn series(&self) -> &Series {
+        &self.series
+    }
+
+    /// Metrics over the samples so far (up to divergence, if it diverged).
+    pub fn metrics(&self) -> Metrics {
+        self.metrics.finish()
+    }
+
+    /// Why the run stopped early, if it did.
+    pub fn diverged(&self) -> Option<&Divergence> {
+        self.diverged.as_ref()
+    }
+
+    /// True state now.
+    pub fn state(&self) -> &PlantState {
+        &self.state
+    }
+
+    /// The controller (downcast with [`Controller::as_any`] to see its internals).
+    pub fn controller(&self) -> &dyn Controller {
+        self.controller.as_ref()
+    }
+
+    /// The observer (FMFAPC only).
+    pub fn observer(&self) -> Option<&AuvObserver> {
+        self.observer.as_ref()
+    }
+
+    /// The last MFAPC step's numbers (MFAPC and FMFAPC).
+    pub fn mfapc_trace(&self) -> Option<&MfapcTrace> {
+        self.controller
+            .as_any()
+            .downcast_ref::<Mfapc>()
+            .map(|c| c.trace())
+    }
+
+    /// The last MFAC step's numbers (eqs 12, 17 and 34; MFAC only).
+    pub fn mfac_trace(&self) -> Option<&MfacTrace> {
+        self.controller
+            .as_any()
+            .downcast_ref::<Mfac>()
+            .map(|c| c.trace())
+    }
+
+    /// Processes sample `s` (steps 1–4 of the [`super`] docs) with the run's `cfg`.
+    pub(super) fn step(&mut self, cfg: &Config, sh: &Shared, s: &Sample) {
+        let (k, t, ts) = (s.k, s.t, sh.ts);
+        let guidance = &cfg.guidance;
+        self.history.push(k, self.state);
+        let mut meas = self.history.delayed(s.delay);
+        match &s.faults {
+            Some((_, true)) => meas = self.last_measurement,
+            Some((noise, false)) => apply_noise(&mut meas, noise, &cfg.sensors.quantisation),
+            None => {}
+        }
+        self.last_measurement = meas;
+
+        // What the controller believes, and the preview sample that belief is of.
+        let (believed, offset, weights) = match self.observer.as_mut() {
+            Some(obs) => {
+                let est = obs.step(&meas);
+                let believed = PlantState {
+                    eta: est.eta,
+                    nu: est.nu,
+                };
+                (believed, sh.observer_offset, Some(est.weights))
+            }
+            None => (meas, 0, None),
+        };
+        let (pose, vel) = (believed.eta, believed.nu);
+        let now = s.preview[offset];
+        let horizon = self.controller.horizon().clamp(1, sh.horizon.max(1));
+        guidance.update_drift(&mut self.drift, &vel, ts);
+        let belief = Belief {
+            pose,
+            nu: vel,
+            drift: self.drift,
+            surge_ref: self.surge_ref,
+            authority: guidance.authority(&sh.guidance_vehicle, &self.last_tau, ts),
+        };
+        let first = guidance.velocity_reference(&belief, 1, &now, &s.preview[offset + 1]);
+        self.refs[0] = first.nu_d.component_mul(&sh.inv_nu_scale);
+        let mut wanted = first.surge_wanted;
+        for i in 2..=horizon {
+            let ahead = &s.preview[offset + i];
+            let prev = &s.preview[offset + i - 1];
+            // The preview's feed-forward velocity is piecewise constant (one value per leg),
+            // so consecutive horizon steps mostly ask for the same: reuse that and only
+            // widen the surge limit, which grows with the steps ahead.
+            self.refs[i - 1] = if ahead.velocity == prev.velocity && ahead.heading == prev.heading {
+                let mut r = self.refs[i - 2];
+                r.x = belief.authority.limit_surge(wanted, belief.surge_ref, i) * sh.inv_nu_scale.x;
+                r
+            } else {
+                let out = guidance.velocity_reference(&belief, i, &now, ahead);
+                wanted = out.surge_wanted;
+                out.nu_d.component_mul(&sh.inv_nu_scale)
+            };
+        }
+        self.surge_ref = first.nu_d.x;
+        let x = vel.component_mul(&sh.inv_nu_scale);
+        let u_n = self.controller.step(&x, &self.refs[..horizon]);
+        let pjm = self.controller.pjm();
+        let tau_cmd = u_n
+            .component_mul(&sh.tau_scale)
+            .zip_map(&sh.tau_max, |v, lim| v.clamp(-lim, lim));
+        self.controller
+            .commanded(&tau_cmd.component_div(&sh.tau_scale));
+        self.last_tau = tau_cmd;
+        if let Some(obs) = self.observer.as_mut() {
+            obs.record_command(&tau_cmd);
+        }
+        let tau_applied = self.input_delay.push(tau_cmd);
+
+        let reference = s.preview[0];
+        let eta = self.state.eta;
+        let error = [
+            reference.position.x - eta.x,
+            reference.position.y - eta.y,
+            math::wrap_pi(reference.heading - eta.z),
+        ];
+        self.metrics.push(
+            &eta,
+            &reference.position,
+            reference.heading,
+            &tau_cmd.component_mul(&sh.inv_tau_max),
+            s.path,
+        );
+        let phi_true = sh.true_pjm.then(|| {
+            let j = true_pjm(
+                &self.plant,
+                &self.state,
+                &tau_applied,
+                &s.current,
+                ts,
+                &sh.tau_scale,
+                &sh.inv_nu_scale,
+            );
+            if let Some(v) = &pjm {
+                self.metrics.push_pjm(t, &v.phi, &j);
+            }
+            j
+        });
+        if sh.record {
+            self.series.push(&StepRecord {
+                t,
+                state: self.state,
+                reference,
+                nu_ref: first.nu_d,
+                tau: tau_cmd,
+                pjm,
+                believed,
+                measured: meas,
+                error,
+                weights,
+                phi_true,
+            });
+        }
+        if !s.last_step {
+            self.state = self.plant.step(&self.state, &tau_applied, &s.current, ts);
+            // preview[1] is the reference at t + T_s (the preview has at least 2 entries).
+            let phi = pjm.map_or(Mat3::zeros(), |v| v.phi);
+            self.diverged = check_divergence(&self.state, &tau_cmd, &phi, t + ts, &s.preview[1]);
+        }
+    }
+}
+
+/// The true plant's one-sample Jacobian ∂x̄(k+1)/∂ū(k) at state `s` and input `tau`, in the
+/// controllers' normalised units (x̄ = ν ⊘ ν_s, ū = τ ⊘ τ_s): forward differences of one
+/// plant step, with perturbations of 10⁻⁴ of each input scale. This is the Φ(k) of the data
+/// model (eq 11) that the estimator (eq 17) tries to learn.
+pub fn true_pjm(
+    plant: &Plant,
+    s: &PlantState,
+    tau: &Vec3,
+    current: &CurrentSample,
+    ts: f64,
+    tau_scale: &Vec3,
+    inv_nu_scale: &Vec3,
+) -> Mat3 {
+    let base = plant.step(s, tau, current, ts).nu;
+    let mut j = Mat3::zeros();
+    for c in 0..3 {
+        let h = 1e-4 * tau_scale[c];
+        let mut t = *tau;
+        t[c] += h;
+        let d = (plant.step(s, &t, current, ts).nu - base) / h;
+        for r in 0..3 {
+            // ∂ν_r/∂τ_c · τ_s,c / ν_s,r
+            j[(r, c)] = d[r] * tau_scale[c] * inv_nu_scale[r];
+        }
+    }
+    j
+}
+
+/// Adds sensor noise to `meas` and rounds to the quantisation steps (yaw and yaw rate steps
+/// are configured in degrees).
+fn apply_noise(meas: &mut PlantState, noise: &[f64; 6], quantisation: &[f64; 6]) {
+    for i in 0..6 {
+        let deg = i == 2 || i == 5;
+        let q = if deg {
+            math::to_rad(quantisation[i])
+        } else {
+            quantisation[i]
+        };
+        let v = if i < 3 {
+            &mut meas.eta[i]
+        } else {
+            &mut meas.nu[i - 3]
+        };
+        *v += noise[i];
+        if q > 0.0 {
+            *v = q * libm::round(*v / q);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::rng::Rng;
+
+    /// On a slowly varying plant (no delay, no current, small persistently exciting input
+    /// changes around a steady cruise) the estimator of eq 17 learns the plant's true
+    /// one-sample Jacobian: compare Φ̂ with finite differences of the plant itself.
+    #[test]
+    fn estimated_pjm_agrees_with_the_true_jacobian_on_a_slowly_varying_plant() {
+        use crate::core::control::pjm::PjmEstimator;
+        use crate::core::control::ResetParams;
+        let v = VehicleParams::t_sea_i();
+        let plant = Plant::new(v);
+        let ts = 0.1;
+        let tau_s = v.tau_max_vec();
+        // Per-sample normalisation: the true Φ is of order one on every axis.
+        let nu_s = tau_s.component_div(&v.mass_diag()) * ts;
+        let inv_nu = nu_s.map(|x| 1.0 / x);
+        let reset = ResetParams {
+            beta1: 1e-3,
+            beta2: 10.0,
+            alpha: 1e4,
+            enabled: true,
+        };
+        let mut est = PjmEstimator::new(
+            1.0,
+            0.8,
+            reset,
+            crate::core::control::pjm::EstimatorDisturbance::Trend,
+            Mat3::identity() * 0.5,
+        );
+        let mut rng = Rng::new(5);
+        let still = CurrentSample::default();
+        let mut s = PlantState {
+            nu: Vec3::new(0.6, 0.0, 0.0),
+            ..Default::default()
+        };
+        let cruise = Vec3::new(-v.x_u * 0.6 - v.x_uu * 0.36, 0.0, 0.0);
+        let mut u = cruise.component_div(&tau_s);
+        let (mut x_prev, mut du_prev) = (s.nu.component_mul(&inv_nu), Vec3::zeros());
+        let mut truth = Mat3::zeros();
+        for k in 0..6000 {
+            let x = s.nu.component_mul(&inv_nu);
+            est.update(&(x - x_prev), &du_prev);
+            // Small zero-mean random input changes, pulled back towards the cruise input.
+            let du = Vec3::new(rng.normal(), rng.normal(), rng.normal()) * 0.02
+                + (cruise.component_div(&tau_s) - u) * 0.05;
+            u += du;
+            let tau = u.component_mul(&tau_s);
+            if k == 5999 {
+                truth = true_pjm(&plant, &s, &tau, &still, ts, &tau_s, &inv_nu);
+            }
+            x_prev = x;
+            du_prev = du;
+            s = plant.step(&s, &tau, &still, ts);
+        }
+        let phi = est.phi();
+        for i in 0..3 {
+            let rel = (phi[(i, i)] - truth[(i, i)]).abs() / truth[(i, i)];
+            assert!(
+                rel < 0.15,
+                "diagonal {i}: estimated {} vs true {}",
+                phi[(i, i)],
+                truth[(i, i)]
+            );
+        }
+        assert!((truth - Mat3::from_diagonal(&truth.diagonal())).abs().max() < 0.2);
+    }
+}
