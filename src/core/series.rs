@@ -108,8 +108,8 @@ impl Series {
     }
 
     /// Appends one sample. The optional parts go only to their vectors, which therefore stay
-    /// empty for a lane that never has them (within [`Series::prepare`]'s capacity, so no
-    /// allocation).
+    /// empty for a lane that never has them (within the capacity reserved when the
+    /// simulation was built, so no allocation).
     pub fn push(&mut self, r: &StepRecord) {
         let st = &r.state;
         self.t.push(r.t);

@@ -111,7 +111,7 @@ impl Lane {
         &self.state
     }
 
-    /// The controller (downcast with [`Controller::as_any`] to see its internals).
+    /// The controller (downcast with [`as_any`](super::super::control::registry::ControllerBase::as_any) to see its internals).
     pub fn controller(&self) -> &dyn Controller {
         self.controller.as_ref()
     }
