@@ -2,7 +2,7 @@
 //!
 //! The paper writes its references as piecewise-linear functions of time in which a
 //! coordinate that does not change on a leg is written "0" (e.g. scenario 1,
-//! `x_d = 0` for 160 s < t ≤ 200 s, while the vehicle goes from [60, 20] to [60, 40]). Read
+//! `x_d = 0` for 160 s < t ≤ 200 s, while the vehicle goes from (60, 20) to (60, 40)). Read
 //! literally that would send the vehicle back to the origin; we read it as *held*, which is
 //! what the listed inflection points say. With that reading the paper's formulas are exactly
 //! the waypoint lists of [`Trajectory::comb`] and [`Trajectory::hexagon`].
@@ -83,8 +83,8 @@ pub enum Preset {
 }
 
 impl Trajectory {
-    /// Scenario 1 (§4.2.1): (0,0) → [20,20] at 70 s → [60,20] at 160 s → [60,40] at 200 s →
-    /// [20,40] at 290 s → [20,60] at 330 s → [60,60] at 420 s.
+    /// Scenario 1 (§4.2.1): (0,0) → (20, 20) at 70 s → (60, 20) at 160 s → (60, 40) at 200 s →
+    /// (20, 40) at 290 s → (20, 60) at 330 s → (60, 60) at 420 s.
     pub fn comb() -> Self {
         Self {
             waypoints: vec![
@@ -99,8 +99,8 @@ impl Trajectory {
         }
     }
 
-    /// Scenario 2 (§4.2.2): (0,0) → [105,60] at 160 s → [105,100] at 210 s → [70,120] at
-    /// 260 s → [35,100] at 310 s → [35,60] at 360 s → [70,40] at 410 s.
+    /// Scenario 2 (§4.2.2): (0,0) → (105, 60) at 160 s → (105, 100) at 210 s → (70, 120) at
+    /// 260 s → (35, 100) at 310 s → (35, 60) at 360 s → (70, 40) at 410 s.
     pub fn hexagon() -> Self {
         Self {
             waypoints: vec![

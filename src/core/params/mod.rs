@@ -409,7 +409,7 @@ pub struct ParamRow {
     pub integer: bool,
     /// See [`ParamSpec::equation`].
     pub equation: &'static str,
-    /// See [`ParamSpec::help`].
+    /// One line: what it is and what raising it does.
     pub help: &'static str,
 }
 
