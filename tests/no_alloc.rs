@@ -1,5 +1,7 @@
 //! The simulation step allocates nothing: buffers are sized when the simulation is built.
 //! A counting global allocator watches every allocation made while stepping.
+// A global allocator is unsafe to implement; this test is the one place that does.
+#![allow(unsafe_code)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
