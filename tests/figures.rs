@@ -1,4 +1,5 @@
-//! The SVG figures (`auvlab::figures`) and the `figures` subcommand: well-formed XML, finite
+//! The SVG figures (`auvlab::figures`) and the `figures` subcommand: well-formed XML (parsed
+//! by roxmltree), finite
 //! numbers, one line per controller in its colour, axes that cover the data, robustness to
 //! diverged, short and non-finite series, and decimation that keeps the peaks.
 
@@ -10,178 +11,54 @@ use auvlab::core::sim::{RunResult, Series, Simulation};
 use auvlab::core::trajectory::Preset;
 use auvlab::figures::{self, decimate, MAX_POINTS};
 use proptest::prelude::*;
+use roxmltree::{Document, Node};
 
 // ---------------------------------------------------------------------------------------
-// Helpers: a tiny XML well-formedness checker and attribute scraping.
+// Helpers: parsing with roxmltree (a strict XML 1.0 parser) and reading the tree.
 // ---------------------------------------------------------------------------------------
 
-/// Checks text content or an attribute value: no raw `<`, every `&` starts a known entity.
-fn check_text(s: &str) -> Result<(), String> {
-    if s.contains('<') {
-        return Err(format!("raw '<' in text {s:?}"));
-    }
-    let mut rest = s;
-    while let Some(i) = rest.find('&') {
-        rest = &rest[i + 1..];
-        let end = rest
-            .find(';')
-            .ok_or_else(|| format!("unterminated entity in {s:?}"))?;
-        let name = &rest[..end];
-        let ok = matches!(name, "amp" | "lt" | "gt" | "quot" | "apos")
-            || name
-                .strip_prefix("#x")
-                .is_some_and(|h| !h.is_empty() && h.chars().all(|c| c.is_ascii_hexdigit()))
-            || name
-                .strip_prefix('#')
-                .is_some_and(|d| !d.is_empty() && d.chars().all(|c| c.is_ascii_digit()));
-        if !ok {
-            return Err(format!("unknown entity &{name}; in {s:?}"));
-        }
-        rest = &rest[end + 1..];
-    }
-    Ok(())
+const SVG_NS: &str = "http://www.w3.org/2000/svg";
+
+/// The elements named `tag` at or below `node`, in document order.
+fn elements<'a, 'i>(node: Node<'a, 'i>, tag: &str) -> Vec<Node<'a, 'i>> {
+    node.descendants().filter(|n| n.has_tag_name(tag)).collect()
 }
 
-fn is_name_char(c: char) -> bool {
-    c.is_alphanumeric() || matches!(c, '-' | '_' | ':' | '.')
-}
-
-/// A small but strict check of XML well-formedness: an optional declaration, exactly one
-/// root element, balanced and properly nested tags, quoted and unique attributes, valid
-/// entities, no stray `<` or `&`.
-fn check_xml(doc: &str) -> Result<(), String> {
-    let mut rest = doc;
-    if let Some(r) = rest.strip_prefix("<?xml") {
-        let end = r.find("?>").ok_or("unterminated XML declaration")?;
-        rest = &r[end + 2..];
-    }
-    let mut stack: Vec<String> = Vec::new();
-    let mut roots = 0;
-    loop {
-        let Some(i) = rest.find('<') else {
-            if !stack.is_empty() || !rest.trim().is_empty() {
-                return Err(format!("unclosed elements {stack:?} or trailing text"));
-            }
-            break;
-        };
-        let text = &rest[..i];
-        if stack.is_empty() && !text.trim().is_empty() {
-            return Err(format!("text outside the root: {text:?}"));
-        }
-        check_text(text)?;
-        rest = &rest[i + 1..];
-        if let Some(r) = rest.strip_prefix("!--") {
-            let end = r.find("-->").ok_or("unterminated comment")?;
-            rest = &r[end + 3..];
-            continue;
-        }
-        if let Some(r) = rest.strip_prefix('/') {
-            let end = r.find('>').ok_or("unterminated end tag")?;
-            let name = r[..end].trim();
-            match stack.pop() {
-                Some(open) if open == name => {}
-                other => return Err(format!("</{name}> closes {other:?}")),
-            }
-            rest = &r[end + 1..];
-            continue;
-        }
-        let name_len = rest
-            .find(|c: char| !is_name_char(c))
-            .ok_or("unterminated tag")?;
-        let name = &rest[..name_len];
-        if name.is_empty() || name.starts_with(|c: char| c.is_ascii_digit() || c == '-') {
-            return Err(format!(
-                "bad tag name near {:?}",
-                &rest[..rest.len().min(40)]
-            ));
-        }
-        if stack.is_empty() {
-            roots += 1;
-        }
-        rest = &rest[name_len..];
-        let mut attrs: Vec<&str> = Vec::new();
-        loop {
-            let t = rest.trim_start();
-            if t.len() == rest.len() && !t.starts_with('>') && !t.starts_with("/>") {
-                return Err(format!("<{name}>: attributes must be separated by space"));
-            }
-            rest = t;
-            if let Some(r) = rest.strip_prefix("/>") {
-                rest = r;
-                break;
-            }
-            if let Some(r) = rest.strip_prefix('>') {
-                stack.push(name.to_string());
-                rest = r;
-                break;
-            }
-            let eq = rest
-                .find('=')
-                .ok_or_else(|| format!("<{name}>: attribute without ="))?;
-            let attr = rest[..eq].trim();
-            if attr.is_empty() || !attr.chars().all(is_name_char) {
-                return Err(format!("<{name}>: bad attribute name {attr:?}"));
-            }
-            if attrs.contains(&attr) {
-                return Err(format!("<{name}>: attribute {attr} twice"));
-            }
-            attrs.push(attr);
-            let r = rest[eq + 1..].trim_start();
-            let quote = r
-                .chars()
-                .next()
-                .filter(|c| *c == '"' || *c == '\'')
-                .ok_or_else(|| format!("<{name}>: unquoted {attr}"))?;
-            let r = &r[1..];
-            let end = r
-                .find(quote)
-                .ok_or_else(|| format!("<{name}>: unterminated {attr}"))?;
-            check_text(&r[..end])?;
-            rest = &r[end + 1..];
-        }
-    }
-    if roots != 1 {
-        return Err(format!("{roots} root elements"));
-    }
-    Ok(())
-}
-
-/// The start tags `<tag ...>` (or `/>`) in `doc`, without the brackets.
-fn elements<'a>(doc: &'a str, tag: &str) -> Vec<&'a str> {
-    let open = format!("<{tag} ");
-    doc.match_indices(&open)
-        .map(|(i, _)| {
-            let s = &doc[i + 1..];
-            &s[..s.find('>').unwrap()]
-        })
+/// The elements of SVG class `class` at or below `node`.
+fn of_class<'a, 'i>(node: Node<'a, 'i>, class: &str) -> Vec<Node<'a, 'i>> {
+    node.descendants()
+        .filter(|n| n.attribute("class") == Some(class))
         .collect()
 }
 
-fn attr<'a>(el: &'a str, name: &str) -> Option<&'a str> {
-    let key = format!(" {name}=\"");
-    let i = el.find(&key)? + key.len();
-    let s = &el[i..];
-    Some(&s[..s.find('"')?])
+/// The text content of an element (its character data, entities decoded).
+fn text_of(n: Node) -> String {
+    n.descendants()
+        .filter(|c| c.is_text())
+        .filter_map(|c| c.text())
+        .collect()
+}
+
+/// Whether a `<text>` element at or below `node` says exactly `s`.
+fn has_text(node: Node, s: &str) -> bool {
+    elements(node, "text").into_iter().any(|t| text_of(t) == s)
 }
 
 /// Text contents of `<text class="{class}" ...>...</text>`, with their x and y.
-fn texts(doc: &str, class: &str) -> Vec<(f64, f64, String)> {
-    let open = format!("<text class=\"{class}\"");
-    doc.match_indices(&open)
-        .map(|(i, _)| {
-            let s = &doc[i..];
-            let gt = s.find('>').unwrap();
-            let el = &s[..gt];
-            let body = &s[gt + 1..s.find("</text>").unwrap()];
-            let num = |n| attr(el, n).unwrap().parse::<f64>().unwrap();
-            (num("x"), num("y"), body.to_string())
+fn texts(node: Node, class: &str) -> Vec<(f64, f64, String)> {
+    of_class(node, class)
+        .into_iter()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| {
+            let num = |a| n.attribute(a).unwrap().parse::<f64>().unwrap();
+            (num("x"), num("y"), text_of(n))
         })
         .collect()
 }
 
 /// Tick label values (typographic minus accepted).
-fn tick_values(doc: &str, class: &str) -> Vec<f64> {
-    texts(doc, class)
+fn tick_values(node: Node, class: &str) -> Vec<f64> {
+    texts(node, class)
         .into_iter()
         .map(|(_, _, t)| {
             t.replace('−', "-")
@@ -192,23 +69,22 @@ fn tick_values(doc: &str, class: &str) -> Vec<f64> {
 }
 
 /// Every number in geometry attributes and path data is finite and plausible.
-fn check_numbers(doc: &str) -> Result<(), String> {
-    for tag in ["line", "rect", "circle", "text", "path", "svg"] {
-        for el in elements(doc, tag) {
-            for a in [
-                "x", "y", "x1", "y1", "x2", "y2", "cx", "cy", "r", "width", "height",
-            ] {
-                if let Some(v) = attr(el, a) {
-                    let v: f64 = v.parse().map_err(|e| format!("<{tag} {a}={v:?}>: {e}"))?;
-                    if !v.is_finite() || v.abs() > 1e6 {
-                        return Err(format!("<{tag} {a}={v}>"));
-                    }
+fn check_numbers(doc: &Document) -> Result<(), String> {
+    for el in doc.descendants().filter(|n| n.is_element()) {
+        let tag = el.tag_name().name();
+        for a in [
+            "x", "y", "x1", "y1", "x2", "y2", "cx", "cy", "r", "width", "height",
+        ] {
+            if let Some(v) = el.attribute(a) {
+                let v: f64 = v.parse().map_err(|e| format!("<{tag} {a}={v:?}>: {e}"))?;
+                if !v.is_finite() || v.abs() > 1e6 {
+                    return Err(format!("<{tag} {a}={v}>"));
                 }
             }
         }
     }
-    for el in elements(doc, "path") {
-        let d = attr(el, "d").ok_or("path without d")?;
+    for el in elements(doc.root(), "path") {
+        let d = el.attribute("d").ok_or("path without d")?;
         if d.is_empty() || !d.starts_with('M') {
             return Err(format!("path data {d:?}"));
         }
@@ -233,36 +109,49 @@ fn check_numbers(doc: &str) -> Result<(), String> {
     Ok(())
 }
 
-fn check_svg(name: &str, svg: &str) {
+/// Parses a figure and checks it: an XML declaration, well-formed XML (roxmltree: one root,
+/// balanced and properly nested tags, quoted and unique attributes, known entities, no stray
+/// `<` or `&`), an SVG 1.1 root in the SVG namespace with a title, finite numbers.
+fn check_svg<'i>(name: &str, svg: &'i str) -> Document<'i> {
     assert!(svg.starts_with("<?xml"), "{name}: no XML declaration");
+    let doc = Document::parse(svg).unwrap_or_else(|e| panic!("{name}: not well-formed: {e}"));
+    let root = doc.root_element();
     assert!(
-        svg.contains("<svg xmlns=\"http://www.w3.org/2000/svg\""),
-        "{name}"
+        root.has_tag_name((SVG_NS, "svg")),
+        "{name}: root {:?}",
+        root.tag_name()
     );
-    if let Err(e) = check_xml(svg) {
-        panic!("{name}: not well-formed: {e}");
-    }
-    if let Err(e) = check_numbers(svg) {
+    assert_eq!(root.attribute("version"), Some("1.1"), "{name}");
+    assert!(
+        root.first_element_child()
+            .is_some_and(|t| t.has_tag_name("title")),
+        "{name}: no title first"
+    );
+    if let Err(e) = check_numbers(&doc) {
         panic!("{name}: bad number: {e}");
     }
+    doc
 }
 
-/// The panels of a figure, each as its own text.
-fn panels(svg: &str) -> Vec<&str> {
-    svg.split("<g class=\"panel\">").skip(1).collect()
-}
-
-/// Series paths of a panel: (label, stroke, dashed, d).
-fn series(panel: &str) -> Vec<(String, String, bool, String)> {
-    elements(panel, "path")
+/// The panels of a figure.
+fn panels<'a, 'i>(doc: &'a Document<'i>) -> Vec<Node<'a, 'i>> {
+    of_class(doc.root(), "panel")
         .into_iter()
-        .filter(|el| attr(el, "class") == Some("series"))
+        .filter(|n| n.has_tag_name("g"))
+        .collect()
+}
+
+/// Series paths at or below `node`: (label, stroke, dashed, d).
+fn series(node: Node) -> Vec<(String, String, bool, String)> {
+    of_class(node, "series")
+        .into_iter()
+        .filter(|el| el.has_tag_name("path"))
         .map(|el| {
             (
-                attr(el, "data-label").unwrap().to_string(),
-                attr(el, "stroke").unwrap().to_string(),
-                attr(el, "stroke-dasharray").is_some(),
-                attr(el, "d").unwrap().to_string(),
+                el.attribute("data-label").unwrap().to_string(),
+                el.attribute("stroke").unwrap().to_string(),
+                el.attribute("stroke-dasharray").is_some(),
+                el.attribute("d").unwrap().to_string(),
             )
         })
         .collect()
@@ -321,13 +210,34 @@ fn every_figure_of_both_presets_is_well_formed_xml_with_finite_numbers() {
 
 #[test]
 fn the_checker_rejects_broken_xml() {
-    assert!(check_xml("<svg><g></svg>").is_err());
-    assert!(check_xml("<svg a=\"1\" a=\"2\"/>").is_err());
-    assert!(check_xml("<svg><text>a & b</text></svg>").is_err());
-    assert!(check_xml("<svg/><svg/>").is_err());
-    assert!(check_xml("<svg x=1/>").is_err());
-    assert!(check_xml("<?xml version=\"1.0\"?>\n<svg><t a=\"&lt;\">&amp;</t></svg>\n").is_ok());
-    assert!(check_numbers("<svg><path d=\"M1 2LNaN 3\"/></svg>").is_err());
+    let parse = |s| Document::parse(s);
+    assert!(parse("<svg><g></svg>").is_err());
+    assert!(parse("<svg a=\"1\" a=\"2\"/>").is_err());
+    assert!(parse("<svg><text>a & b</text></svg>").is_err());
+    assert!(parse("<svg><text>a < b</text></svg>").is_err());
+    assert!(parse("<svg><text>&nbsp;</text></svg>").is_err());
+    assert!(parse("<svg/><svg/>").is_err());
+    assert!(parse("<svg x=1/>").is_err());
+    assert!(parse("<?xml version=\"1.0\"?>\n<svg><t a=\"&lt;\">&amp;</t></svg>\n").is_ok());
+    let numbers = |d: &str| check_numbers(&Document::parse(d).unwrap());
+    assert!(numbers("<svg><path d=\"M1 2LNaN 3\"/></svg>").is_err());
+    assert!(numbers("<svg><line x1=\"inf\"/></svg>").is_err());
+    assert!(numbers("<svg><path d=\"M1 2L3 4h0\"/></svg>").is_ok());
+    // The structure checks fail too.
+    let caught = |svg: &'static str| {
+        std::panic::catch_unwind(|| {
+            check_svg("broken", svg);
+        })
+        .is_err()
+    };
+    assert!(caught(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\"><title/></svg>"
+    ));
+    assert!(caught(
+        "<?xml version=\"1.0\"?><svg version=\"1.1\"><title/></svg>"
+    ));
+    assert!(caught("<?xml version=\"1.0\"?><svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\"><g/></svg>"));
+    assert!(!caught("<?xml version=\"1.0\"?><svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\"><title/></svg>"));
 }
 
 #[test]
@@ -342,7 +252,8 @@ fn each_panel_has_one_line_per_controller_in_its_colour_and_a_dashed_reference()
         (figures::errors_svg(r), 3, false),
     ];
     for (i, (svg, n_panels, with_ref)) in expect.iter().enumerate() {
-        let ps = panels(svg);
+        let doc = check_svg(&format!("figure {i}"), svg);
+        let ps = panels(&doc);
         assert_eq!(ps.len(), *n_panels, "figure {i}");
         for p in ps {
             let lines = series(p);
@@ -367,10 +278,18 @@ fn each_panel_has_one_line_per_controller_in_its_colour_and_a_dashed_reference()
             }
         }
         // One legend, naming every controller once.
-        let legend = &svg[svg.find("class=\"legend\"").unwrap()..];
-        let legend = &legend[..legend.find("</g>").unwrap()];
+        let legends = of_class(doc.root(), "legend");
+        assert_eq!(legends.len(), 1, "figure {i}: legends");
+        let names: Vec<String> = elements(legends[0], "text")
+            .into_iter()
+            .map(text_of)
+            .collect();
         for (kind, _) in COLOURS {
-            assert_eq!(legend.matches(&format!(">{}<", kind.name())).count(), 1);
+            assert_eq!(
+                names.iter().filter(|n| *n == kind.name()).count(),
+                1,
+                "figure {i}: {kind} in {names:?}"
+            );
         }
     }
 }
@@ -379,8 +298,10 @@ fn each_panel_has_one_line_per_controller_in_its_colour_and_a_dashed_reference()
 fn path_axes_cover_the_waypoints_and_every_vehicle() {
     for (preset, r) in presets() {
         let svg = figures::paths_svg(r);
-        let xs = tick_values(&svg, "xtick");
-        let ys = tick_values(&svg, "ytick");
+        let doc = check_svg("paths", &svg);
+        let root = doc.root();
+        let xs = tick_values(root, "xtick");
+        let ys = tick_values(root, "ytick");
         let (x_hi, y_hi) = match preset {
             Preset::Comb => (60.0, 60.0),
             Preset::Hexagon => (100.0, 120.0),
@@ -397,14 +318,14 @@ fn path_axes_cover_the_waypoints_and_every_vehicle() {
         );
         // The frame (ticks' pixel span) contains every vehicle position: check through the
         // tick positions' linear map that the data extremes land inside the plot rectangle.
-        let frame = elements(&svg, "rect")
+        let frame = elements(root, "rect")
             .into_iter()
-            .find(|el| attr(el, "fill") == Some("none"))
+            .find(|el| el.attribute("fill") == Some("none"))
             .unwrap();
-        let f = |n| attr(frame, n).unwrap().parse::<f64>().unwrap();
+        let f = |n| frame.attribute(n).unwrap().parse::<f64>().unwrap();
         let (fx, fy, fw, fh) = (f("x"), f("y"), f("width"), f("height"));
-        let xt = texts(&svg, "xtick");
-        let yt = texts(&svg, "ytick");
+        let xt = texts(root, "xtick");
+        let yt = texts(root, "ytick");
         let val = |s: &str| s.replace('−', "-").parse::<f64>().unwrap();
         let (x0, x1) = (&xt[0], &xt[xt.len() - 1]);
         let (y0, y1) = (&yt[0], &yt[yt.len() - 1]);
@@ -432,10 +353,10 @@ fn path_axes_cover_the_waypoints_and_every_vehicle() {
         let sy = (y0.1 - y1.1) / (val(&y1.2) - val(&y0.2));
         assert!((sx - sy).abs() < 1e-3 * sx, "{preset:?}: {sx} vs {sy} px/m");
         // Waypoints and final poses are marked.
-        let markers = elements(&svg, "rect")
+        let markers = elements(root, "rect")
             .into_iter()
-            .chain(elements(&svg, "path"))
-            .filter(|el| attr(el, "class") == Some("marker"))
+            .chain(elements(root, "path"))
+            .filter(|el| el.attribute("class") == Some("marker"))
             .count();
         assert_eq!(
             markers,
@@ -454,20 +375,22 @@ fn time_plots_span_the_run_and_yaw_is_in_degrees() {
         figures::errors_svg(r),
         figures::pjm_svg(r),
     ] {
-        for p in panels(&svg) {
+        let doc = check_svg("time plot", &svg);
+        for p in panels(&doc) {
             let t = tick_values(p, "xtick");
             assert_eq!(t.first(), Some(&0.0), "{t:?}");
             assert!(
                 *t.last().unwrap() >= 400.0 && *t.last().unwrap() <= 420.0,
                 "{t:?}"
             );
-            assert!(p.contains(">t (s)</text>"));
+            assert!(has_text(p, "t (s)"));
         }
     }
     let outputs = figures::outputs_svg(r);
+    let outputs = check_svg("outputs", &outputs);
     let ps = panels(&outputs);
-    assert!(ps[0].contains(">x (m)</text>") && ps[1].contains(">y (m)</text>"));
-    assert!(ps[2].contains(">ψ (°)</text>"));
+    assert!(has_text(ps[0], "x (m)") && has_text(ps[1], "y (m)"));
+    assert!(has_text(ps[2], "ψ (°)"));
     // The comb's path heading reaches 180°: in radians the ticks would stop near 3.
     let yaw_ticks = tick_values(ps[2], "ytick");
     assert!(
@@ -475,13 +398,14 @@ fn time_plots_span_the_run_and_yaw_is_in_degrees() {
         "yaw ticks {yaw_ticks:?}"
     );
     let inputs = figures::inputs_svg(r);
+    let inputs = check_svg("inputs", &inputs);
     for unit in ["F_u (N)", "F_v (N)", "M_r (N·m)"] {
-        assert!(inputs.contains(&format!(">{unit}</text>")), "{unit}");
+        assert!(has_text(inputs.root(), unit), "{unit}");
     }
     // Input ticks cover the recorded commands.
     let ps = panels(&inputs);
     for (i, p) in ps.iter().enumerate() {
-        let ticks = tick_values(p, "ytick");
+        let ticks = tick_values(*p, "ytick");
         let step = ticks[1] - ticks[0];
         let lane = &r.lanes[0].series.tau;
         let (lo, hi) = lane
@@ -562,16 +486,20 @@ fn diverged_short_and_nan_series_do_not_break_the_figures() {
     truncate(&mut fmfapc.series, 1);
 
     for (name, svg) in figures::figure_set(&r) {
-        check_svg(&name, &svg);
+        let doc = check_svg(&name, &svg);
+        let legend = of_class(doc.root(), "legend")[0];
         assert!(
-            svg.contains("MFAC (diverged at t = 9.9 s)"),
+            has_text(legend, "MFAC (diverged at t = 9.9 s)"),
             "{name}: no divergence in the legend"
         );
+        assert!(svg.contains("&lt;finite&gt;"), "{name}: reason not escaped");
         assert!(
-            svg.contains("&lt;finite&gt;"),
-            "{name}: reason not escaped/shown"
+            elements(doc.root(), "text")
+                .into_iter()
+                .any(|t| text_of(t).ends_with("= NaN (|u| ≤ 5 & <finite>)")),
+            "{name}: reason not shown"
         );
-        for p in panels(&svg) {
+        for p in panels(&doc) {
             let lines = series(p);
             let mfapc = lines.iter().find(|l| l.0 == "MFAPC").unwrap();
             // Three holes (300 and 301 are adjacent): the line restarts after each.
@@ -586,15 +514,16 @@ fn diverged_short_and_nan_series_do_not_break_the_figures() {
                 // The divergence instant is marked in every time plot.
                 let rule = elements(p, "line")
                     .into_iter()
-                    .find(|el| attr(el, "class") == Some("rule"))
+                    .find(|el| el.attribute("class") == Some("rule"))
                     .unwrap_or_else(|| panic!("{name}: no divergence rule"));
-                assert_eq!(attr(rule, "stroke"), Some("#d62728"));
+                assert_eq!(rule.attribute("stroke"), Some("#d62728"));
             }
         }
     }
     // The axis range ignores the absurd 1e300 and still covers the data.
     let svg = figures::outputs_svg(&r);
-    let ticks = tick_values(panels(&svg)[0], "ytick");
+    let doc = check_svg("outputs", &svg);
+    let ticks = tick_values(panels(&doc)[0], "ytick");
     assert!(*ticks.last().unwrap() < 1000.0, "{ticks:?}");
 }
 
@@ -609,8 +538,8 @@ fn a_run_without_samples_or_controllers_still_gives_valid_figures() {
     }
     r.lanes.clear();
     for (name, svg) in figures::figure_set(&r) {
-        check_svg(&format!("no lanes/{name}"), &svg);
-        assert!(series(&svg).iter().all(|l| l.0 == "reference"));
+        let doc = check_svg(&format!("no lanes/{name}"), &svg);
+        assert!(series(doc.root()).iter().all(|l| l.0 == "reference"));
     }
 }
 
@@ -619,10 +548,17 @@ fn text_from_the_config_is_escaped() {
     let mut r = presets()[0].1.clone();
     r.config.name = "a <b> & \"c\" 'd' \u{1}".into();
     for (name, svg) in figures::figure_set(&r) {
-        check_svg(&name, &svg);
+        let doc = check_svg(&name, &svg);
         assert!(
             svg.contains("a &lt;b&gt; &amp; &quot;c&quot; &apos;d&apos;"),
             "{name}"
+        );
+        // It reads back as written, the control character as a space.
+        let title = doc.root_element().first_element_child().unwrap();
+        assert!(
+            text_of(title).starts_with("a <b> & \"c\" 'd'  : "),
+            "{name}: {:?}",
+            text_of(title)
         );
     }
     assert_eq!(figures::escape_xml("<&>\"'"), "&lt;&amp;&gt;&quot;&apos;");
