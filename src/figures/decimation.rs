@@ -57,11 +57,23 @@ pub fn decimate(points: &[[f64; 2]], max_points: usize) -> Vec<[f64; 2]> {
 /// being the most points one bucket can keep (6 or 4 for [`Keep::Outline`], 2 for
 /// [`Keep::YRange`]); with no breaks the result has at most `max(max_points, k)` points.
 pub fn decimate_keeping(points: &[[f64; 2]], max_points: usize, keep: Keep) -> Vec<[f64; 2]> {
-    let n = points.len();
-    let plottable_count = points.iter().filter(|p| plottable(p)).count();
+    decimate_by(points.len(), |i| points[i], max_points, keep)
+}
+
+/// [`decimate_keeping`] of the `n` points `point(0)`, …, `point(n − 1)`, without collecting
+/// them first: the dashboard thins the samples up to its playback cursor every frame.
+/// `point` is called several times per index and must give the same point each time.
+pub fn decimate_by(
+    n: usize,
+    point: impl Fn(usize) -> [f64; 2],
+    max_points: usize,
+    keep: Keep,
+) -> Vec<[f64; 2]> {
+    let ok = |i: usize| plottable(&point(i));
+    let plottable_count = (0..n).filter(|&i| ok(i)).count();
     let thin = plottable_count > max_points;
     let per_bucket = match keep {
-        Keep::Outline if x_never_decreases(points) => 4,
+        Keep::Outline if x_never_decreases(n, &point) => 4,
         Keep::Outline => 6,
         Keep::YRange => 2,
     };
@@ -76,35 +88,33 @@ pub fn decimate_keeping(points: &[[f64; 2]], max_points: usize, keep: Keep) -> V
         let (start, end) = (b * n / buckets, (b + 1) * n / buckets);
         let mut i = start;
         while i < end {
-            if !plottable(&points[i]) {
+            if !ok(i) {
                 need_break = !out.is_empty();
                 i += 1;
                 continue;
             }
             let run_start = i;
-            while i < end && plottable(&points[i]) {
+            while i < end && ok(i) {
                 i += 1;
             }
             if need_break {
                 out.push(BREAK);
                 need_break = false;
             }
-            let run = &points[run_start..i];
+            let run = run_start..i;
             if !thin {
-                out.extend_from_slice(run);
+                out.extend(run.map(&point));
                 continue;
             }
             // Index of the first smallest (or largest) coordinate in the run.
             let arg = |coord: usize, want_max: bool| {
-                let mut best = 0;
-                for (j, p) in run.iter().enumerate() {
-                    let better = if want_max {
-                        p[coord] > run[best][coord]
-                    } else {
-                        p[coord] < run[best][coord]
-                    };
+                let mut best = run.start;
+                let mut best_v = point(best)[coord];
+                for j in run.clone() {
+                    let v = point(j)[coord];
+                    let better = if want_max { v > best_v } else { v < best_v };
                     if better {
-                        best = j;
+                        (best, best_v) = (j, v);
                     }
                 }
                 best
@@ -113,8 +123,8 @@ pub fn decimate_keeping(points: &[[f64; 2]], max_points: usize, keep: Keep) -> V
             let count = match keep {
                 Keep::Outline => {
                     kept = [
-                        0,
-                        run.len() - 1,
+                        run.start,
+                        run.end - 1,
                         arg(0, false),
                         arg(0, true),
                         arg(1, false),
@@ -132,7 +142,7 @@ pub fn decimate_keeping(points: &[[f64; 2]], max_points: usize, keep: Keep) -> V
             let mut last = usize::MAX;
             for &k in kept.iter() {
                 if k != last {
-                    out.push(run[k]);
+                    out.push(point(k));
                     last = k;
                 }
             }
@@ -141,10 +151,10 @@ pub fn decimate_keeping(points: &[[f64; 2]], max_points: usize, keep: Keep) -> V
     out
 }
 
-/// Whether x never decreases over the plottable points.
-fn x_never_decreases(points: &[[f64; 2]]) -> bool {
+/// Whether x never decreases over the plottable points among the first `n`.
+fn x_never_decreases(n: usize, point: impl Fn(usize) -> [f64; 2]) -> bool {
     let mut last = f64::NEG_INFINITY;
-    points.iter().filter(|p| plottable(p)).all(|p| {
+    (0..n).map(point).filter(plottable).all(|p| {
         let ok = p[0] >= last;
         last = p[0];
         ok

@@ -12,7 +12,7 @@
 //!
 //! Long lines are thinned by [`decimate`] (`decimation.rs`), which keeps every bucket's
 //! minimum and maximum so peaks survive; the dashboard's time plots use the same decimator
-//! ([`decimate_keeping`] with [`Keep::YRange`]).
+//! ([`decimate_by`] with [`Keep::YRange`]).
 //!
 //! Colours are fixed per controller ([`controller_colour`], from its
 //! [`crate::core::control::registry::ControllerSpec`], the palette the dashboard uses too):
@@ -37,7 +37,7 @@ mod panel;
 mod svg;
 
 pub use axis::nice_ticks;
-pub use decimation::{decimate, decimate_keeping, Keep, BREAK};
+pub use decimation::{decimate, decimate_by, decimate_keeping, Keep, BREAK};
 pub use svg::{escape_xml, Figure, Line, LineStyle, Marker, MarkerShape, Panel, Rule, MAX_POINTS};
 
 use crate::core::config::{Config, ControllerKind};

@@ -200,7 +200,7 @@ pub struct Figure {
     pub width: f64,
     /// Height of each plot area in px (equal-aspect panels compute their own).
     pub plot_height: f64,
-    /// Most points per line (see [`decimate`]).
+    /// Most points per line (see [`decimate`](super::decimate)).
     pub max_points: usize,
 }
 

@@ -8,45 +8,17 @@ use crate::app::runner::RunView;
 use crate::app::style;
 use crate::core::config::ControllerKind;
 use crate::core::sim::{LaneResult, RunResult};
+use crate::figures::{decimate_by, Keep};
 
-/// Most points drawn per curve; longer series are reduced to the min and max of each bucket,
-/// so peaks and resets stay visible.
+/// Most points drawn per curve; longer series are reduced to the min and max of each bucket
+/// (the decimator of the SVG figures, [`Keep::YRange`]), so peaks and resets stay visible.
 pub const MAX_POINTS: usize = 2000;
 
-/// Points (t, f(i)) for samples 0..=last, reduced to at most [`MAX_POINTS`].
+/// Points (t, f(i)) for samples 0..=last, reduced to at most [`MAX_POINTS`]. A sample with
+/// a non-finite or huge (≥ 1e150) coordinate breaks the curve ([`crate::figures::BREAK`]).
 pub fn decimated(t: &[f64], last: usize, f: impl Fn(usize) -> f64) -> Vec<[f64; 2]> {
     let n = (last + 1).min(t.len());
-    if n <= MAX_POINTS {
-        return (0..n).map(|i| [t[i], f(i)]).collect();
-    }
-    let buckets = MAX_POINTS / 2;
-    let mut out = Vec::with_capacity(MAX_POINTS + 2);
-    for b in 0..buckets {
-        let (lo, hi) = (
-            b * n / buckets,
-            ((b + 1) * n / buckets).max(b * n / buckets + 1),
-        );
-        let (mut imin, mut imax) = (lo, lo);
-        for i in lo..hi.min(n) {
-            let v = f(i);
-            if v < f(imin) || f(imin).is_nan() {
-                imin = i;
-            }
-            if v > f(imax) || f(imax).is_nan() {
-                imax = i;
-            }
-        }
-        let (a, c) = if imin <= imax {
-            (imin, imax)
-        } else {
-            (imax, imin)
-        };
-        out.push([t[a], f(a)]);
-        if c != a {
-            out.push([t[c], f(c)]);
-        }
-    }
-    out
+    decimate_by(n, |i| [t[i], f(i)], MAX_POINTS, Keep::YRange)
 }
 
 /// One curve of a time plot.
@@ -115,8 +87,16 @@ pub fn legend_row_ui(ui: &mut Ui, curves: &[Curve]) {
     });
 }
 
-/// The value of a curve at time `t`: its point nearest in t, if `t` lies within its span.
+/// The value of a curve at time `t`: its point nearest in t, if `t` lies within the span of
+/// one of its unbroken runs (a decimated curve is sorted in t between its breaks).
 fn value_at(points: &[[f64; 2]], t: f64) -> Option<f64> {
+    points
+        .split(|p| p[0].is_nan())
+        .find_map(|run| value_in_run(run, t))
+}
+
+/// [`value_at`] for one unbroken run, sorted in t.
+fn value_in_run(points: &[[f64; 2]], t: f64) -> Option<f64> {
     let (first, last) = (points.first()?, points.last()?);
     if t < first[0] || t > last[0] {
         return None;
