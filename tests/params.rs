@@ -58,10 +58,7 @@ fn every_number_in_a_config_has_one_entry_and_every_entry_a_number() {
         let spec = params::find(p).unwrap_or_else(|| panic!("{p} has no entry in core::params"));
         // The entry reads the same value the file holds.
         let in_file = json
-            .pointer(&format!(
-                "/{}",
-                p.replace('.', "/").replace('[', "/").replace(']', "")
-            ))
+            .pointer(&format!("/{}", p.replace(['.', '['], "/").replace(']', "")))
             .and_then(Value::as_f64)
             .unwrap();
         assert_eq!(spec.get(&cfg), Some(in_file), "{p}");
