@@ -820,7 +820,7 @@ fn a_parameters_hover_text_gives_its_range_and_default() {
         "λ's hover text gives scenario 1's value"
     );
     assert!(h
-        .query_by_label_contains("Accepts 0.000001 to 1000000; the slider spans 0.01 to 10.")
+        .query_by_label_contains("Accepts a number in (0, 1000000]; the slider spans 0.01 to 10.")
         .is_some());
 }
 
