@@ -427,7 +427,10 @@ const EXPORT_CSV_ITEM = { x: 182, y: 85 };
 async function csvDownload(page) {
   try {
     await page.mouse.click(FILE_MENU.x, FILE_MENU.y);
-    await page.waitForTimeout(500);
+    // A loaded machine needs more than half a second to paint the open menu (seen in CI-like
+    // runs at 38 ms per simulation); the screenshot shows what the next click will hit.
+    await page.waitForTimeout(1500);
+    await page.screenshot({ path: join(outDir, "file-menu.png") });
     const [download] = await Promise.all([
       page.waitForEvent("download", { timeout: 15000 }),
       page.mouse.click(EXPORT_CSV_ITEM.x, EXPORT_CSV_ITEM.y),
