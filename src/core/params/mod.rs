@@ -255,7 +255,9 @@ impl ParamSpec {
 
     /// Scenario 1's value (the paper's Table 2 and our documented defaults).
     pub fn default_value(&self) -> Option<f64> {
-        self.get(&Config::default())
+        // Built once: dashboard rows ask for it in their hover text every frame.
+        static SCENARIO_ONE: OnceLock<Config> = OnceLock::new();
+        self.get(SCENARIO_ONE.get_or_init(Config::default))
     }
 
     /// The bounds that hold in `cfg`: the static ones, tightened by the dependency.
