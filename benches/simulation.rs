@@ -69,7 +69,8 @@ fn main() {
             },
         );
     }
-    // A 1,000-run sweep of scenario 1 (three controllers per run) on every core.
+    // A 1,000-run sweep of scenario 1 (three controllers per run) on every core, through the
+    // executor the CLI and the dashboard use (rayon's global pool).
     if !quick {
         let base = Config::preset(Preset::Comb);
         let spec = SweepSpec {
@@ -101,7 +102,7 @@ fn main() {
             "Sweep of 1000 comb runs (3 controllers each)",
             secs[2],
             secs[0],
-            std::thread::available_parallelism().map_or(1, |n| n.get())
+            rayon::current_num_threads()
         );
         // `auvlab ablation --runs 20`: every variant on both scenarios.
         use auvlab::core::ablation;
@@ -123,7 +124,7 @@ fn main() {
             "Ablation study, 20 runs (12 variants, 2 scen.)",
             secs[2],
             secs[0],
-            std::thread::available_parallelism().map_or(1, |n| n.get())
+            rayon::current_num_threads()
         );
     }
     let mut one = Config::preset(Preset::Comb);

@@ -531,49 +531,36 @@ fn parse_range(text: &str) -> Result<(f64, f64), String> {
     ))
 }
 
-/// Runs `n` independent jobs on `threads` workers (default: all cores), with a progress line
-/// on standard error; results are in job order whatever thread ran them.
+/// Runs `n` independent jobs on `threads` workers (default: all cores) through
+/// [`crate::parallel`], with a progress line on standard error; results are in job order
+/// whatever thread ran them, and the first error in job order is the one reported.
 pub fn run_parallel<T: Send>(
     n: usize,
     threads: Option<usize>,
     job: impl Fn(usize) -> Result<T, ConfigError> + Sync,
 ) -> Result<Vec<T>, String> {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    use std::sync::Mutex;
-    let workers = threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .clamp(1, 256);
-    let next = AtomicUsize::new(0);
-    let done = AtomicUsize::new(0);
-    let slots: Vec<Mutex<Option<Result<T, ConfigError>>>> =
-        (0..n).map(|_| Mutex::new(None)).collect();
-    let progress = std::io::IsTerminal::is_terminal(&std::io::stderr());
-    std::thread::scope(|s| {
-        for _ in 0..workers {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                if i >= n {
-                    break;
-                }
-                let r = job(i);
-                if let Ok(mut slot) = slots[i].lock() {
-                    *slot = Some(r);
-                }
-                let d = done.fetch_add(1, Ordering::Relaxed) + 1;
-                if progress && (d.is_multiple_of(10) || d == n) {
-                    eprint!("\r{d}/{n} runs ({:.0} %)", 100.0 * d as f64 / n as f64);
-                }
-            });
-        }
-    });
-    if progress {
+    let show = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let progress = crate::parallel::Progress::default();
+    let results = crate::parallel::run_indexed(
+        n,
+        threads,
+        &progress,
+        |d| {
+            if show && (d.is_multiple_of(10) || d == n) {
+                eprint!("\r{d}/{n} runs ({:.0} %)", 100.0 * d as f64 / n as f64);
+            }
+        },
+        job,
+    );
+    if show {
         eprintln!();
     }
-    slots
+    results
         .into_iter()
-        .map(|m| match m.into_inner() {
-            Ok(Some(r)) => r.map_err(|e| e.to_string()),
-            _ => Err("a worker thread failed".to_string()),
+        .map(|r| match r {
+            Some(r) => r.map_err(|e| e.to_string()),
+            // Nothing cancels a command-line batch.
+            None => Err("a run was skipped".to_string()),
         })
         .collect()
 }

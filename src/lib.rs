@@ -12,10 +12,13 @@
 //! * [`lessons`] are the guided lessons (data in `assets/lessons/`), answered from each run.
 //! * `app` is the egui/eframe dashboard (feature `gui`), a thin layer over the core.
 //! * `cli` is the command line (native only); `web` the browser entry and JS API (wasm32).
+//! * [`parallel`] runs batches of independent runs on every core (natively), for the CLI and the
+//!   dashboard.
 
 pub mod core;
 pub mod figures;
 pub mod lessons;
+pub mod parallel;
 pub mod report;
 
 #[cfg(feature = "gui")]

@@ -4,7 +4,9 @@
 
 use std::sync::{Arc, Mutex};
 
-use crate::app::Notice;
+#[cfg(target_arch = "wasm32")]
+use crate::app::{state, style};
+use crate::app::{AuvLabApp, Notice};
 
 /// Something that finished outside the frame loop.
 #[derive(Debug)]
@@ -256,6 +258,53 @@ pub fn page_hash() -> Option<String> {
 pub fn set_page_hash(hash: &str) {
     if let Some(h) = web_sys::window().and_then(|w| w.history().ok()) {
         let _ = h.replace_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some(hash));
+    }
+}
+
+/// The app's side of the inbox and the link.
+impl AuvLabApp {
+    /// Takes this frame's dropped files and finished dialogs.
+    pub(super) fn handle_io(&mut self, ctx: &egui::Context) {
+        handle_drops(ctx, &self.inbox);
+        for e in self.inbox.drain() {
+            match e {
+                IoEvent::Imported { name, text } => self.import_config(&name, &text),
+                IoEvent::Notice(n) => self.notify(n),
+                IoEvent::Screenshot(img) => match encode_png(&img) {
+                    Ok(png) => save_dialog(ctx, &self.inbox, "auvlab-screenshot.png", png),
+                    Err(e) => self.notify(Notice::error(format!(
+                        "Could not encode the screenshot: {e}"
+                    ))),
+                },
+            }
+        }
+    }
+
+    /// Puts the finished run's config in the page's link (that of the editor may be invalid
+    /// by now), so that the address bar always opens what is shown.
+    #[cfg(target_arch = "wasm32")]
+    pub(super) fn update_hash(&mut self, ctx: &egui::Context) {
+        let Some(v) = &self.runner.view else {
+            return;
+        };
+        // While a lesson's own scenario is shown, the link opens the lesson.
+        let hash = match self.lessons.current() {
+            Some(l) if self.lessons.shows_lesson_run(&v.result) => format!("#lesson={}", l.id),
+            _ => state::config_to_hash(&v.result.config),
+        };
+        let hash = format!(
+            "{hash}{}{}",
+            state::pins_to_hash(&self.state.pins),
+            if style::presenting(ctx) {
+                "&present"
+            } else {
+                ""
+            }
+        );
+        if hash != self.last_hash {
+            set_page_hash(&hash);
+            self.last_hash = hash;
+        }
     }
 }
 

@@ -1,0 +1,302 @@
+//! The sweep view: two axes, a metric, and one heat map per controller with a colour bar.
+
+use egui::{Color32, Ui};
+use egui_plot::{Plot, Polygon};
+
+use super::{BatchPanel, Finished, Kind, MAX_GUI_RUNS};
+use crate::app::style;
+use crate::core::batch::{Axis, SweepMetric, SweepParam};
+use crate::core::config::{Config, ControllerKind};
+use crate::core::control::CONTROLLER_COUNT;
+
+impl BatchPanel {
+    /// The sweep view.
+    pub fn sweep_ui(&mut self, ui: &mut Ui, base: &Config) {
+        ui.small("Runs the current configuration over a grid of two parameters, three controllers per run, metrics only.");
+        axis_ui(ui, "sweep_x", &mut self.sweep.x);
+        axis_ui(ui, "sweep_y", &mut self.sweep.y);
+        ui.horizontal(|ui| {
+            ui.label("metric");
+            egui::ComboBox::from_id_salt("sweep_metric")
+                .selected_text(self.metric.key())
+                .show_ui(ui, |ui| {
+                    for m in SweepMetric::ALL {
+                        ui.selectable_value(&mut self.metric, m, m.key());
+                    }
+                });
+            let runs = self.sweep.runs();
+            let can = self.job.is_none() && runs <= MAX_GUI_RUNS;
+            if ui
+                .add_enabled(can, egui::Button::new(format!("Run sweep ({runs} runs)")))
+                .clicked()
+            {
+                match self.sweep.validate(base) {
+                    Ok(()) => self.start(Kind::Sweep(self.sweep.clone()), base, runs),
+                    Err(e) => self.message = Some(format!("Cannot run this sweep: {e}")),
+                }
+            }
+            if runs > MAX_GUI_RUNS {
+                ui.label(style::warn_text(
+                    ui,
+                    format!("at most {MAX_GUI_RUNS} runs here; use `auvlab sweep` for more"),
+                ));
+            }
+        });
+        self.progress_ui(ui);
+        let Some(Finished {
+            spec,
+            enabled,
+            runs: results,
+        }) = &self.sweep_result
+        else {
+            return;
+        };
+        let metric = self.metric;
+        let values: Vec<[Option<f64>; CONTROLLER_COUNT]> = results
+            .iter()
+            .map(|r| match r {
+                Some(r) => r.metrics.map(|m| m.map(|m| metric.of(&m))),
+                None => [None; CONTROLLER_COUNT],
+            })
+            .collect();
+        let finite = values
+            .iter()
+            .flatten()
+            .flatten()
+            .copied()
+            .filter(|v| v.is_finite());
+        let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+        if !lo.is_finite() {
+            ui.label("No finished runs.");
+            return;
+        }
+        colour_bar_ui(ui, metric, lo, hi);
+        let h = (ui.available_height() - 10.0).max(150.0);
+        // The paper's three always have a column (saying when they were off); the classical
+        // references only when they ran.
+        let shown: Vec<ControllerKind> = ControllerKind::ALL
+            .into_iter()
+            .filter(|k| enabled[k.index()] || k.spec().from_paper)
+            .collect();
+        ui.columns(shown.len(), |cols| {
+            for (col, &kind) in cols.iter_mut().zip(&shown) {
+                let k = kind.index();
+                col.horizontal(|ui| style::controller_label(ui, kind));
+                if !enabled[k] {
+                    col.label("switched off: not run");
+                    continue;
+                }
+                let cells: Vec<(String, Color32, Vec<[f64; 2]>)> = values
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| {
+                        let (ix, iy) = spec.cell(i);
+                        let (x, y) = (spec.x.value(ix), spec.y.value(iy));
+                        let ((x0, x1), (y0, y1)) =
+                            (cell_extent(&spec.x, ix), cell_extent(&spec.y, iy));
+                        let rect = vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]];
+                        match v[k] {
+                            Some(val) => (
+                                format!(
+                                    "{} = {x:.3}, {} = {y:.3}: {} = {val:.3} {}",
+                                    spec.x.param.label(),
+                                    spec.y.param.label(),
+                                    metric.key(),
+                                    metric.unit()
+                                ),
+                                colormap(if hi > lo { (val - lo) / (hi - lo) } else { 0.5 }),
+                                rect,
+                            ),
+                            None => (
+                                "diverged or failed".to_string(),
+                                Color32::from_gray(90),
+                                rect,
+                            ),
+                        }
+                    })
+                    .collect();
+                let resp = Plot::new(format!("heat{k}"))
+                    .height(h)
+                    .x_axis_label(spec.x.param.label())
+                    .y_axis_label(spec.y.param.label())
+                    // The cell readout below replaces egui_plot's coordinates.
+                    .label_formatter(|_| None)
+                    .show(col, move |p| {
+                        let at = p
+                            .response()
+                            .hovered()
+                            .then(|| p.pointer_coordinate())
+                            .flatten();
+                        let mut hovered = None;
+                        for (name, c, rect) in cells {
+                            if let Some(at) = at {
+                                let (x0, y0, x1, y1) =
+                                    (rect[0][0], rect[0][1], rect[2][0], rect[2][1]);
+                                if (x0..=x1).contains(&at.x) && (y0..=y1).contains(&at.y) {
+                                    hovered = Some(format!("{} {name}", kind.name()));
+                                }
+                            }
+                            p.polygon(
+                                Polygon::new(name, rect)
+                                    .fill_color(c)
+                                    .stroke(egui::Stroke::new(0.5, c)),
+                            );
+                        }
+                        hovered
+                    });
+                if let Some(text) = resp.inner {
+                    resp.response.on_hover_text_at_pointer(text);
+                }
+            }
+        });
+    }
+}
+
+fn axis_ui(ui: &mut Ui, id: &str, a: &mut Axis) {
+    ui.horizontal(|ui| {
+        let before = a.param;
+        egui::ComboBox::from_id_salt(id)
+            .selected_text(a.param.label())
+            .show_ui(ui, |ui| {
+                for p in SweepParam::ALL {
+                    ui.selectable_value(&mut a.param, p, p.label());
+                }
+            });
+        if a.param != before {
+            (a.from, a.to) = a.param.default_range();
+        }
+        ui.label("from");
+        ui.add(egui::DragValue::new(&mut a.from).speed(0.01));
+        ui.label("to");
+        ui.add(egui::DragValue::new(&mut a.to).speed(0.01));
+        ui.label("steps");
+        ui.add(egui::DragValue::new(&mut a.steps).range(1..=60));
+    });
+}
+
+/// The extent (low, high) of cell `i` of axis `a` on the heat map: halfway to the values
+/// beside it. From the values themselves, so that the rounded values of an integer axis give
+/// cells that neither overlap nor leave gaps.
+fn cell_extent(a: &Axis, i: usize) -> (f64, f64) {
+    let v = a.value(i);
+    let prev = (i > 0).then(|| a.value(i - 1));
+    let next = (i + 1 < a.steps).then(|| a.value(i + 1));
+    // The outer edge of an end cell mirrors its inner edge (half a unit if that is empty).
+    let mirror = |inner: f64, away: f64| {
+        if inner != v {
+            2.0 * v - inner
+        } else {
+            v + away * 0.5
+        }
+    };
+    let (lo, hi) = match (prev, next) {
+        (Some(p), Some(n)) => ((p + v) / 2.0, (v + n) / 2.0),
+        (Some(p), None) => {
+            let lo = (p + v) / 2.0;
+            (lo, mirror(lo, if p <= v { 1.0 } else { -1.0 }))
+        }
+        (None, Some(n)) => {
+            let hi = (v + n) / 2.0;
+            (mirror(hi, if n >= v { -1.0 } else { 1.0 }), hi)
+        }
+        (None, None) => (v - 0.5, v + 0.5),
+    };
+    (lo.min(hi), lo.max(hi))
+}
+
+/// Viridis-like colour for t in [0, 1].
+fn colormap(t: f64) -> Color32 {
+    let stops = [
+        (68, 1, 84),
+        (59, 82, 139),
+        (33, 145, 140),
+        (94, 201, 98),
+        (253, 231, 37),
+    ];
+    let t = t.clamp(0.0, 1.0) * (stops.len() - 1) as f64;
+    let i = (t.floor() as usize).min(stops.len() - 2);
+    let f = t - i as f64;
+    let mix = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * f).round() as u8;
+    let (a, b) = (stops[i], stops[i + 1]);
+    Color32::from_rgb(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// The colour bar of the heat maps: the metric and its unit, the colours from `lo` to `hi` with
+/// five ticks under them.
+fn colour_bar_ui(ui: &mut Ui, metric: SweepMetric, lo: f64, hi: f64) {
+    ui.horizontal(|ui| {
+        ui.label(format!("{} ({})", metric.key(), metric.unit()));
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(260.0, 30.0), egui::Sense::hover());
+        let bar =
+            egui::Rect::from_min_size(rect.min + egui::vec2(10.0, 0.0), egui::vec2(240.0, 12.0));
+        let steps = 48;
+        for i in 0..steps {
+            let w = bar.width() / steps as f32;
+            let r = egui::Rect::from_min_size(
+                bar.min + egui::vec2(w * i as f32, 0.0),
+                egui::vec2(w + 0.5, bar.height()),
+            );
+            ui.painter()
+                .rect_filled(r, 0.0, colormap((i as f64 + 0.5) / steps as f64));
+        }
+        let text = ui.visuals().text_color();
+        for j in 0..=4 {
+            let f = j as f64 / 4.0;
+            let x = bar.left() + bar.width() * f as f32;
+            ui.painter().line_segment(
+                [
+                    egui::pos2(x, bar.bottom()),
+                    egui::pos2(x, bar.bottom() + 3.0),
+                ],
+                egui::Stroke::new(1.0, text),
+            );
+            ui.painter().text(
+                egui::pos2(x, bar.bottom() + 4.0),
+                egui::Align2::CENTER_TOP,
+                crate::app::panels::plots::readout(lo + f * (hi - lo)),
+                egui::FontId::proportional(11.0),
+                text,
+            );
+        }
+        ui.label("grey: diverged or failed. Hover a cell for its parameters and value.");
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn integer_axis_cells_tile_without_overlap() {
+        let a = Axis {
+            param: SweepParam::HorizonNu,
+            from: 1.0,
+            to: 5.0,
+            steps: 7,
+        };
+        let cells: Vec<(f64, f64)> = (0..a.steps).map(|i| cell_extent(&a, i)).collect();
+        for (i, (lo, hi)) in cells.iter().enumerate() {
+            let v = a.value(i);
+            assert!(
+                *lo <= v && v <= *hi && lo < hi,
+                "cell {i}: {lo}..{hi} for {v}"
+            );
+        }
+        for w in cells.windows(2) {
+            assert_eq!(w[0].1, w[1].0, "{cells:?}");
+        }
+        // An evenly spaced real axis keeps its cells of one step.
+        let b = Axis {
+            param: SweepParam::Lambda,
+            from: 0.5,
+            to: 2.5,
+            steps: 5,
+        };
+        assert_eq!(cell_extent(&b, 0), (0.25, 0.75));
+        assert_eq!(cell_extent(&b, 4), (2.25, 2.75));
+        let one = Axis { steps: 1, ..b };
+        assert_eq!(cell_extent(&one, 0), (0.0, 1.0));
+    }
+}
