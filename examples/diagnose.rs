@@ -25,7 +25,7 @@ fn with_scale(cfg: &Config, c: f64) -> Config {
 
 fn report(label: &str, cfg: &Config) {
     let mut cfg = cfg.clone();
-    cfg.simulation.true_pjm = true;
+    cfg.recording.true_pjm = true;
     let r = match Simulation::new(&cfg) {
         Ok(s) => s.run(),
         Err(e) => {

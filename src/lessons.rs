@@ -12,7 +12,7 @@
 //!   "text": "A few sentences, with the equation numbers.",
 //!   "preset": "comb",
 //!   "changes": {"controllers.enabled": {"mfac": true, "mfapc": false, "fmfapc": false},
-//!               "simulation.true_pjm": true},
+//!               "recording.true_pjm": true},
 //!   "tab": "inputs",
 //!   "look_at": "Which tab and curves to look at.",
 //!   "question": "One question.",

@@ -349,11 +349,11 @@ pub fn metrics_value(r: &RunResult) -> Value {
 }
 
 /// Time series of every controller as CSV, one row per controller and sample; with
-/// `simulation.true_pjm` the plant's one-sample Jacobian follows as `phi_true11` … `phi_true33`.
+/// `recording.true_pjm` the plant's one-sample Jacobian follows as `phi_true11` … `phi_true33`.
 /// A controller without a PJM estimate (the PI references) leaves the `phi`, `fd` and
 /// `resets` cells empty.
 pub fn series_csv(r: &RunResult) -> String {
-    let with_truth = r.config.simulation.true_pjm;
+    let with_truth = r.config.recording.true_pjm;
     let mut s = String::from(
         "controller,t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,x_ref_m,y_ref_m,psi_ref_rad,\
          u_ref_mps,v_ref_mps,r_ref_radps,F_u_N,F_v_N,M_r_Nm,\

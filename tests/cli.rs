@@ -52,7 +52,7 @@ fn config_then_run_gives_metrics_for_every_controller() {
     );
 }
 
-/// Issue 11: with `simulation.true_pjm` the metrics say how saturated the inputs were and how
+/// Issue 11: with `recording.true_pjm` the metrics say how saturated the inputs were and how
 /// far the estimate was from the plant's Jacobian; the CSV carries that Jacobian; and
 /// `reproduce --runs N` adds the spread over a neighbourhood.
 #[test]
@@ -62,7 +62,7 @@ fn issue_11_run_reports_saturation_and_pjm_error_and_reproduce_its_spread() {
     let (_, cfg, _) = auvlab(&["config", "--preset", "comb"]);
     let mut v: serde_json::Value = serde_json::from_str(&cfg).unwrap();
     v["simulation"]["duration"] = serde_json::json!(40.0);
-    v["simulation"]["true_pjm"] = serde_json::json!(true);
+    v["recording"]["true_pjm"] = serde_json::json!(true);
     let path = dir.join("comb.json");
     std::fs::write(&path, v.to_string()).unwrap();
     let (code, out, err) = auvlab(&["run", "--config", path.to_str().unwrap()]);
@@ -93,7 +93,7 @@ fn issue_11_run_reports_saturation_and_pjm_error_and_reproduce_its_spread() {
     let row: Vec<&str> = csv.lines().nth(5).unwrap().split(',').collect();
     assert_eq!(row.len(), header.len());
     // Without the option the keys are absent rather than made up.
-    v["simulation"]["true_pjm"] = serde_json::json!(false);
+    v["recording"]["true_pjm"] = serde_json::json!(false);
     std::fs::write(&path, v.to_string()).unwrap();
     let (_, out, _) = auvlab(&["run", "--config", path.to_str().unwrap()]);
     let m: serde_json::Value = serde_json::from_str(&out).unwrap();

@@ -265,7 +265,7 @@ fn editing_a_preset_offers_to_bring_back_the_replaced_custom_scenario() {
     assert_eq!(app.state.scenario, Scenario::Comb);
     // The preset as the dashboard shows it: with the true Jacobian recorded (a view option).
     let mut shown = Config::preset(Preset::Comb);
-    shown.simulation.true_pjm = true;
+    shown.recording.true_pjm = true;
     assert_eq!(app.state.config, shown);
     assert_eq!(app.state.custom, Some(my_custom()));
     assert!(app.undo_offered().is_none());
@@ -290,7 +290,7 @@ fn the_true_jacobian_option_keeps_the_preset_and_its_paper_values() {
     h.state_mut().tab = Tab::Pjm;
     h.run_steps(2);
     let app = h.state();
-    assert!(app.state.config.simulation.true_pjm, "on by default");
+    assert!(app.state.config.recording.true_pjm, "on by default");
     let first = &app.runner.view.as_ref().unwrap().result;
     assert!(first
         .lanes
@@ -301,13 +301,13 @@ fn the_true_jacobian_option_keeps_the_preset_and_its_paper_values() {
         h.run_steps(3);
         let app = h.state();
         assert_eq!(app.state.scenario, Scenario::Comb);
-        assert_eq!(app.state.config.simulation.true_pjm, on);
+        assert_eq!(app.state.config.recording.true_pjm, on);
         assert!(
             app.state.custom.is_none(),
             "a view option made a custom scenario"
         );
         let shown = &app.runner.view.as_ref().unwrap().result.config;
-        assert_eq!(shown.simulation.true_pjm, on, "not re-run with the option");
+        assert_eq!(shown.recording.true_pjm, on, "not re-run with the option");
         assert!(h.query_all_by_label_contains("paper (Table 3)").count() >= 1);
     }
 }

@@ -9,7 +9,7 @@ use auvlab::core::trajectory::Preset;
 
 /// Every lane's metrics, with the true Jacobian recorded (for the PJM metrics).
 fn metrics(mut cfg: Config) -> Vec<(ControllerKind, Metrics)> {
-    cfg.simulation.true_pjm = true;
+    cfg.recording.true_pjm = true;
     let r = Simulation::with_recording(&cfg, false).unwrap().run();
     r.lanes
         .iter()

@@ -349,7 +349,7 @@ impl AuvLabApp {
             Tab::Inputs => panels::plots::inputs_ui(ui, &view, cursor, &pins),
             Tab::Errors => panels::plots::errors_ui(ui, &view, cursor, &pins),
             Tab::Pjm => {
-                let mut t = self.state.config.simulation.true_pjm;
+                let mut t = self.state.config.recording.true_pjm;
                 if panels::plots::pjm_ui(ui, &view, cursor, &mut self.show_predicted, &mut t, &pins)
                 {
                     scenario::set_true_pjm(&mut self.state, t);

@@ -22,7 +22,7 @@ pub struct Undo {
 /// `cfg` with the shown config's recording options, which are view choices that follow the
 /// user from scenario to scenario rather than part of a scenario.
 pub fn with_view_options(state: &Persisted, mut cfg: Config) -> Config {
-    cfg.simulation.true_pjm = state.config.simulation.true_pjm;
+    cfg.recording.clone_from(&state.config.recording);
     cfg
 }
 
@@ -56,10 +56,10 @@ pub fn config_edited(state: &mut Persisted) -> Option<Undo> {
 /// Turns the recording of the true Jacobian on or off: a view option, so a preset stays that
 /// preset (and keeps the paper's values beside the metrics).
 pub fn set_true_pjm(state: &mut Persisted, on: bool) {
-    state.config.simulation.true_pjm = on;
+    state.config.recording.true_pjm = on;
     if state.scenario == Scenario::Custom {
         if let Some(c) = &mut state.custom {
-            c.simulation.true_pjm = on;
+            c.recording.true_pjm = on;
         }
     }
 }
@@ -194,11 +194,11 @@ mod tests {
         // the view options of the moment.
         select(&mut s, Scenario::Hexagon);
         assert!(same_scenario(&s.config, &Config::preset(Preset::Hexagon)));
-        assert!(s.config.simulation.true_pjm, "the view option followed");
+        assert!(s.config.recording.true_pjm, "the view option followed");
         set_true_pjm(&mut s, false);
         select(&mut s, Scenario::Custom);
         assert_eq!(s.config.controllers.mu, 0.5);
-        assert!(!s.config.simulation.true_pjm);
+        assert!(!s.config.recording.true_pjm);
     }
 
     #[test]

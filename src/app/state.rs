@@ -125,10 +125,7 @@ impl Default for Persisted {
             // The PJM tab shows the plant's true Jacobian beside the estimate from the start:
             // an estimate far from the truth should be seen, not looked for.
             config: Config {
-                simulation: crate::core::config::SimulationConfig {
-                    true_pjm: true,
-                    ..Default::default()
-                },
+                recording: crate::core::config::RecordingConfig { true_pjm: true },
                 ..Config::preset(Preset::Comb)
             },
             custom: None,
@@ -207,12 +204,9 @@ impl Scenario {
 }
 
 /// Whether `a` and `b` describe the same scenario: equal but for the label and the
-/// recording options (`simulation.true_pjm` only adds a trace to the plots).
+/// recording options (`recording.true_pjm` only adds a trace to the plots).
 pub fn same_scenario(a: &Config, b: &Config) -> bool {
-    let mut b = b.clone();
-    b.name.clone_from(&a.name);
-    b.simulation.true_pjm = a.simulation.true_pjm;
-    *a == b
+    a.same_physics(b)
 }
 
 /// The paper preset that `cfg` is (by [`same_scenario`]), if any.
@@ -309,7 +303,7 @@ pub fn pin_label(pin: &Config, live: &Config) -> String {
                     } else {
                         format!("{at}.{k}")
                     };
-                    if path == "name" || path == "simulation.true_pjm" {
+                    if path == "name" || path == "recording" {
                         continue;
                     }
                     if path == "trajectory" {
@@ -463,7 +457,7 @@ mod tests {
         assert_eq!(p, stored);
         // A link to the other preset shows it and keeps the custom scenario.
         let mut comb = Config::preset(Preset::Comb);
-        comb.simulation.true_pjm = true;
+        comb.recording.true_pjm = true;
         assert_eq!(p.adopt_link(comb), LinkOutcome::Preset(Scenario::Comb));
         assert_eq!(p.custom.as_ref(), Some(&mine));
         // A link to the custom scenario itself replaces nothing.

@@ -18,7 +18,7 @@
 //! * `input_reversals_per_min` [u, v, r]: how often a command swings from below −5 % to above
 //!   +5 % of its limit or back (a thrust limit cycle shows as tens per minute, a braking
 //!   manoeuvre as one or two per corner);
-//! * with `simulation.true_pjm`, after the first [`PJM_SETTLE_S`] s: `pjm_rel_error`, the
+//! * with `recording.true_pjm`, after the first [`PJM_SETTLE_S`] s: `pjm_rel_error`, the
 //!   median of ‖Φ̂ − Φ‖_F / ‖Φ‖_F against the plant's one-sample Jacobian Φ, and
 //!   `pjm_within_factor2` [u, v, r], the share of samples whose φ̂_ii lies within a factor 2
 //!   of φ_ii.
@@ -69,11 +69,11 @@ pub struct Metrics {
     #[serde(default)]
     pub input_reversals_per_min: [f64; 3],
     /// Median over the samples after [`PJM_SETTLE_S`] of ‖Φ̂ − Φ‖_F / ‖Φ‖_F against the
-    /// plant's true one-sample Jacobian; `null` unless `simulation.true_pjm` is on.
+    /// plant's true one-sample Jacobian; `null` unless `recording.true_pjm` is on.
     #[serde(default)]
     pub pjm_rel_error: Option<f64>,
     /// Share (0–1) of the samples after [`PJM_SETTLE_S`] with φ̂_ii within a factor 2 of the
-    /// true φ_ii, for i = u, v, r; `null` unless `simulation.true_pjm` is on.
+    /// true φ_ii, for i = u, v, r; `null` unless `recording.true_pjm` is on.
     #[serde(default)]
     pub pjm_within_factor2: Option<[f64; 3]>,
     /// Number of samples N.

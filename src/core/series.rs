@@ -44,7 +44,7 @@ pub struct Series {
     /// Observer rule weights h_i (FMFAPC only; empty otherwise).
     pub weights: Vec<[f64; AUV_RULES]>,
     /// The plant's true one-sample Jacobian ∂x̄(k+1)/∂ū(k), row-major, normalised units
-    /// (only with `simulation.true_pjm`; empty otherwise).
+    /// (only with `recording.true_pjm`; empty otherwise).
     pub phi_true: Vec<[f64; 9]>,
 }
 

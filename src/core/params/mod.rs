@@ -8,6 +8,7 @@
 //! `simulation.seed` (identifiers) and the trajectory's waypoints (data, validated by
 //! [`crate::core::trajectory::Trajectory::validate`]).
 
+mod rules;
 mod table;
 
 use std::sync::OnceLock;

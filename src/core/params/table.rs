@@ -5,6 +5,7 @@
 //! run's work; slider spans are what a student usefully explores and lie inside them (a test
 //! checks it).
 
+use super::rules::{n_at_least_nu, ALPHA, BETA1, BETA2, PHI_DIAGONAL, PHI_OFF_DIAGONAL};
 use super::{Access, Bounds, Dependency, ParamSpec, Scale, Slider};
 use crate::core::config::Config;
 use crate::core::control::{MAX_AR_ORDER, MAX_N, MAX_NU};
@@ -105,83 +106,6 @@ impl ParamSpec {
 
 const ANY: Bounds = Bounds::open(f64::NEG_INFINITY, f64::INFINITY);
 
-/// The diagonal of Φ̂(1) must lie strictly inside the reset band, else eq 16's reset fires on
-/// the first sample (§3.2).
-fn phi_diagonal(c: &Config) -> Bounds {
-    let r = &c.controllers.reset;
-    Bounds::open(r.beta1, r.alpha * r.beta1)
-}
-
-fn phi_off_diagonal(c: &Config) -> Bounds {
-    let b2 = c.controllers.reset.beta2;
-    Bounds::open(-b2, b2)
-}
-
-fn phi_diagonal_magnitudes(c: &Config) -> (f64, f64) {
-    let p = &c.controllers.phi_init;
-    let d = [p[0][0].abs(), p[1][1].abs(), p[2][2].abs()];
-    (d[0].min(d[1]).min(d[2]), d[0].max(d[1]).max(d[2]))
-}
-
-/// β₁ must stay below every |φ_ii(1)| and αβ₁ above: the reset band keeps Φ̂(1) inside.
-fn beta1_around_phi(c: &Config) -> Bounds {
-    let (lo, hi) = phi_diagonal_magnitudes(c);
-    Bounds::open(hi / c.controllers.reset.alpha, lo)
-}
-
-fn alpha_around_phi(c: &Config) -> Bounds {
-    let (_, hi) = phi_diagonal_magnitudes(c);
-    Bounds::open(hi / c.controllers.reset.beta1, f64::INFINITY)
-}
-
-fn beta2_above_phi(c: &Config) -> Bounds {
-    let p = &c.controllers.phi_init;
-    let mut most = 0.0f64;
-    for (i, row) in p.iter().enumerate() {
-        for (j, v) in row.iter().enumerate() {
-            if i != j {
-                most = most.max(v.abs());
-            }
-        }
-    }
-    Bounds::open(most, f64::INFINITY)
-}
-
-const BETA1: Dependency = Dependency {
-    rule: "max |φ_ii(1)| / α < β₁ < min |φ_ii(1)|, so that Φ̂(1) is not reset at once",
-    bounds: beta1_around_phi,
-    on_magnitude: false,
-    kept_by_set: false,
-};
-
-const ALPHA: Dependency = Dependency {
-    rule: "αβ₁ > max |φ_ii(1)|, so that Φ̂(1) is not reset at once",
-    bounds: alpha_around_phi,
-    on_magnitude: false,
-    kept_by_set: false,
-};
-
-const BETA2: Dependency = Dependency {
-    rule: "β₂ > max |φ_ij(1)| (i ≠ j), so that Φ̂(1) is not reset at once",
-    bounds: beta2_above_phi,
-    on_magnitude: false,
-    kept_by_set: false,
-};
-
-const PHI_DIAGONAL: Dependency = Dependency {
-    rule: "β₁ < |φ_ii(1)| < αβ₁, else it is reset at once",
-    bounds: phi_diagonal,
-    on_magnitude: true,
-    kept_by_set: false,
-};
-
-const PHI_OFF_DIAGONAL: Dependency = Dependency {
-    rule: "|φ_ij(1)| < β₂, else it is reset at once",
-    bounds: phi_off_diagonal,
-    on_magnitude: false,
-    kept_by_set: false,
-};
-
 macro_rules! phi {
     ($i:literal, $j:literal, $symbol:literal) => {{
         let e = entry(
@@ -231,10 +155,6 @@ macro_rules! coefficient {
         .eq("eqs 2–3")
         .help($what)
     };
-}
-
-fn n_at_least_nu(c: &Config) -> Bounds {
-    Bounds::closed(c.controllers.horizon_nu as f64, MAX_N as f64)
 }
 
 /// Every entry. Help texts say what raising a value does where that is not plain.

@@ -184,13 +184,13 @@ impl Simulation {
                         steps + 1,
                         spec.uses_observer,
                         with_pjm,
-                        cfg.simulation.true_pjm,
+                        cfg.recording.true_pjm,
                     );
                     s
                 } else {
                     Series::default()
                 },
-                metrics: MetricsAccumulator::new(ts, cfg.simulation.true_pjm, steps + 1),
+                metrics: MetricsAccumulator::new(ts, cfg.recording.true_pjm, steps + 1),
                 diverged: None,
             });
         }
@@ -208,7 +208,7 @@ impl Simulation {
                 horizon,
                 observer_offset: n_in,
                 record,
-                true_pjm: cfg.simulation.true_pjm,
+                true_pjm: cfg.recording.true_pjm,
             },
             steps,
             k: 0,
@@ -382,7 +382,7 @@ mod tests {
             .controllers
             .enabled
             .set(ControllerKind::Mfapc, false);
-        hexagon.simulation.true_pjm = true;
+        hexagon.recording.true_pjm = true;
         hexagon.simulation.duration = Some(60.0);
         let first = Simulation::new(&comb).unwrap().run();
         // A shorter run of another scenario with one controller fewer, into comb's buffers,

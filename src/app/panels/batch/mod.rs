@@ -1,5 +1,5 @@
 //! Sensitivity sweeps (heat maps) and Monte Carlo studies (box plots) over the current
-//! config: the panel's state and its progress line here, the job runner in [`job`], the two
+//! config: the panel's state and its progress line here, the job runner in `job`, the two
 //! views in `sweep` and `montecarlo`. Runs go to rayon's pool on the desktop; in the browser
 //! they are stepped a bounded number of samples per frame, so the window never freezes.
 //! Progress is shown and a run can be cancelled (keeping what is done).

@@ -1,7 +1,7 @@
 //! The run configuration: everything a simulation needs, as one JSON document.
 //!
 //! Top-level keys: `schema_version`, `name`, `trajectory`, `current`, `delay`,
-//! `controllers`, `guidance`, `observer`, `plant`, `sensors`, `simulation`. Missing keys take
+//! `controllers`, `guidance`, `observer`, `plant`, `sensors`, `simulation`, `recording`. Missing keys take
 //! their defaults (the paper's Table 2 where it gives a value); unknown keys are rejected.
 //! [`Config::validate`] checks every value and names the field, the value and the allowed
 //! range of each problem.
@@ -14,7 +14,6 @@ use super::delay::DelayConfig;
 use super::error::{ConfigError, FieldError};
 use super::guidance::GuidanceConfig;
 use super::observer::ObserverConfig;
-use super::plant::VehicleParams;
 use super::trajectory::{Preset, Trajectory};
 use super::Vec3;
 
@@ -26,89 +25,30 @@ pub const MAX_SAMPLES: usize = 200_000;
 pub const MAX_CONFIG_BYTES: usize = 1 << 20;
 
 pub use super::control::ControllerKind;
+pub use sections::{PlantConfig, RecordingConfig, SensorConfig, SimulationConfig};
 
-/// The true plant (config key `plant`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct PlantConfig {
-    /// The vehicle's nominal parameters. Default T-SEA I ([`VehicleParams::t_sea_i`]).
-    pub vehicle: VehicleParams,
-    /// Plant uncertainty: the true plant's added-mass coefficients are the nominal ones × this
-    /// factor, in [0.1, 5]. Default 1.
-    pub added_mass_scale: f64,
-    /// Plant uncertainty: the true plant's damping coefficients are the nominal ones × this
-    /// factor, in [0.1, 5]. Default 1.
-    pub damping_scale: f64,
-}
+mod sections;
 
-impl Default for PlantConfig {
-    fn default() -> Self {
-        Self {
-            vehicle: VehicleParams::t_sea_i(),
-            added_mass_scale: 1.0,
-            damping_scale: 1.0,
-        }
+/// The text of a config that still has `simulation.true_pjm` (before the `recording`
+/// section existed) with the value moved to `recording.true_pjm`; `None` if there is nothing
+/// to move (then the text is parsed as it is, and its errors keep their line numbers).
+fn migrate_true_pjm(text: &str) -> Option<String> {
+    if !text.contains("true_pjm") {
+        return None;
     }
-}
-
-impl PlantConfig {
-    /// Parameters of the true plant (nominal × uncertainty).
-    pub fn true_vehicle(&self) -> VehicleParams {
-        self.vehicle
-            .scaled(self.added_mass_scale, self.damping_scale)
-    }
-}
-
-/// Measurement faults (config key `sensors`; the paper's Remark 4). All off by default.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct SensorConfig {
-    /// Standard deviation of white measurement noise on [x, y, ψ, u, v, r] in
-    /// m, m, deg, m/s, m/s, deg/s (≥ 0). Default all 0.
-    pub noise_std: [f64; 6],
-    /// Probability in [0, 1) that a sample is lost; the controller then sees the last
-    /// received value again. Default 0.
-    pub dropout_probability: f64,
-    /// Quantisation step of [x, y, ψ, u, v, r] in the units of `noise_std` (≥ 0, 0 = none).
-    /// Default all 0.
-    pub quantisation: [f64; 6],
-}
-
-impl SensorConfig {
-    /// Whether any fault is switched on.
-    pub fn any(&self) -> bool {
-        self.noise_std.iter().any(|v| *v > 0.0)
-            || self.dropout_probability > 0.0
-            || self.quantisation.iter().any(|v| *v > 0.0)
-    }
-}
-
-/// Time settings (config key `simulation`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct SimulationConfig {
-    /// Controller sample time T_s in s, in [0.01, 1]. Default 0.1 (the plant is integrated with
-    /// RK4 substeps inside each sample, see [`crate::core::plant`]).
-    pub sample_time: f64,
-    /// Run length in s (> 0); `null` = the time of the last waypoint. Default `null`.
-    pub duration: Option<f64>,
-    /// Seed of every random process (current variation, delay jitter, sensor faults).
-    /// Default 1.
-    pub seed: u64,
-    /// Also record the plant's true one-sample Jacobian ∂ν(k+1)/∂τ(k) in the controllers'
-    /// normalised units, beside Φ̂ (costs three extra plant steps per sample). Default false.
-    pub true_pjm: bool,
-}
-
-impl Default for SimulationConfig {
-    fn default() -> Self {
-        Self {
-            sample_time: 0.1,
-            duration: None,
-            seed: 1,
-            true_pjm: false,
-        }
-    }
+    let mut v: serde_json::Value = serde_json::from_str(text).ok()?;
+    let old = v
+        .get_mut("simulation")?
+        .as_object_mut()?
+        .remove("true_pjm")?;
+    let root = v.as_object_mut()?;
+    let recording = root
+        .entry("recording")
+        .or_insert_with(|| serde_json::json!({}))
+        .as_object_mut()?;
+    // A file with both keys keeps the new one.
+    recording.entry("true_pjm").or_insert(old);
+    Some(v.to_string())
 }
 
 /// A complete run configuration. Defaults are scenario 1 of the paper.
@@ -137,6 +77,8 @@ pub struct Config {
     pub sensors: SensorConfig,
     /// Sample time, duration and seed.
     pub simulation: SimulationConfig,
+    /// What is recorded beside the simulation (view options, not physics).
+    pub recording: RecordingConfig,
 }
 
 impl Default for Config {
@@ -179,7 +121,17 @@ impl Config {
             plant: PlantConfig::default(),
             sensors: SensorConfig::default(),
             simulation: SimulationConfig::default(),
+            recording: RecordingConfig::default(),
         }
+    }
+
+    /// Whether `self` and `other` simulate the same thing: equal but for the label and the
+    /// recording options.
+    pub fn same_physics(&self, other: &Config) -> bool {
+        let mut other = other.clone();
+        other.name.clone_from(&self.name);
+        other.recording.clone_from(&self.recording);
+        *self == other
     }
 
     /// Parses and validates a JSON config (at most [`MAX_CONFIG_BYTES`]).
@@ -206,6 +158,8 @@ impl Config {
                 });
             }
         }
+        let migrated = migrate_true_pjm(text);
+        let text = migrated.as_deref().unwrap_or(text);
         // The path of a misplaced value is part of the message ("controllers.lambda: invalid
         // type: string …"), which serde_json alone reports only as a line and column.
         let mut de = serde_json::Deserializer::from_str(text);
@@ -387,149 +341,4 @@ impl Config {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_delay_between_samples_is_warned_about_and_a_whole_one_is_not() {
-        let mut cfg = Config::default();
-        assert!(cfg.warnings().is_empty(), "{:?}", cfg.warnings());
-        cfg.delay.seconds = 1.25;
-        let w = cfg.warnings();
-        assert!(w.len() == 1 && w[0].contains("assumes 13 samples"), "{w:?}");
-    }
-
-    #[test]
-    fn presets_validate_and_round_trip_through_json() {
-        for p in [Preset::Comb, Preset::Hexagon] {
-            let c = Config::preset(p);
-            c.validate().unwrap();
-            let back = Config::from_json(&c.to_json()).unwrap();
-            assert_eq!(back, c);
-        }
-    }
-
-    #[test]
-    fn defaults_are_table_2() {
-        let c = Config::default();
-        let p = &c.controllers;
-        assert_eq!((p.mu, p.zeta, p.rho, p.lambda), (1.0, 0.8, 1.0, 0.56));
-        assert_eq!(c.delay.seconds, 1.2);
-        assert_eq!(c.current.speed, 0.2);
-    }
-
-    #[test]
-    fn a_partial_file_takes_defaults_and_unknown_fields_are_rejected() {
-        let c = Config::from_json(r#"{"delay": {"seconds": 0.5}}"#).unwrap();
-        assert_eq!(c.delay.seconds, 0.5);
-        assert_eq!(c.trajectory, Trajectory::comb());
-        let err = Config::from_json(r#"{"delay": {"secnds": 0.5}}"#)
-            .unwrap_err()
-            .to_string();
-        assert!(err.contains("secnds"), "{err}");
-        let err = Config::from_json(r#"{"colour": 1}"#)
-            .unwrap_err()
-            .to_string();
-        assert!(err.contains("colour"), "{err}");
-    }
-
-    #[test]
-    fn wrong_version_and_broken_text_are_reported() {
-        let err = Config::from_json(r#"{"schema_version": 7}"#)
-            .unwrap_err()
-            .to_string();
-        assert!(err.contains("schema_version 7"), "{err}");
-        assert!(Config::from_json("{")
-            .unwrap_err()
-            .to_string()
-            .contains("not valid"));
-        let huge = " ".repeat(MAX_CONFIG_BYTES + 1);
-        assert!(Config::from_json(&huge)
-            .unwrap_err()
-            .to_string()
-            .contains("bytes"));
-    }
-
-    /// Each invalid field is rejected with a message naming it, its value and the range.
-    #[test]
-    fn every_out_of_range_field_is_named() {
-        type Edit = fn(&mut Config);
-        let cases: Vec<(&str, Edit)> = vec![
-            ("controllers.zeta", |c| c.controllers.zeta = 2.5),
-            ("controllers.zeta", |c| c.controllers.zeta = 0.0),
-            ("controllers.mu", |c| c.controllers.mu = -1.0),
-            ("controllers.lambda", |c| c.controllers.lambda = f64::NAN),
-            ("controllers.rho", |c| c.controllers.rho = 1.5),
-            ("controllers.delta", |c| c.controllers.delta = 0.0),
-            ("controllers.horizon_nu", |c| c.controllers.horizon_nu = 0),
-            ("controllers.horizon_n", |c| {
-                c.controllers.horizon_nu = 4;
-                c.controllers.horizon_n = 3
-            }),
-            ("controllers.ar_order", |c| c.controllers.ar_order = 9),
-            ("controllers.reset.alpha", |c| {
-                c.controllers.reset.alpha = 0.5
-            }),
-            ("controllers.phi_init[1][1]", |c| {
-                c.controllers.phi_init[1][1] = 0.01
-            }),
-            ("controllers.phi_init[0][2]", |c| {
-                c.controllers.phi_init[0][2] = 0.9
-            }),
-            ("current.speed", |c| c.current.speed = -0.1),
-            ("delay.seconds", |c| c.delay.seconds = f64::INFINITY),
-            ("delay.jitter_period_s", |c| c.delay.jitter_period_s = 0.0),
-            ("guidance.position_gain", |c| c.guidance.position_gain = 0.0),
-            ("guidance.max_sway_change", |c| {
-                c.guidance.max_sway_change = -0.01
-            }),
-            ("guidance.surge_authority", |c| {
-                c.guidance.surge_authority = 0.0
-            }),
-            ("controllers.normalisation.nominal_pjm", |c| {
-                c.controllers.normalisation.nominal_pjm = -1.0
-            }),
-            ("guidance.drift_time_constant_s", |c| {
-                c.guidance.drift_time_constant_s = -1.0
-            }),
-            ("observer.pole", |c| c.observer.pole = 1.0),
-            ("observer.assumed_delay_s", |c| {
-                c.observer.assumed_delay_s = Some(-0.5)
-            }),
-            ("observer.model_mismatch", |c| {
-                c.observer.model_mismatch = -1.0
-            }),
-            ("plant.damping_scale", |c| c.plant.damping_scale = 0.0),
-            ("plant.vehicle.mass", |c| c.plant.vehicle.mass = 0.0),
-            ("plant.vehicle.y_vv", |c| c.plant.vehicle.y_vv = 5.0),
-            ("plant.vehicle.tau_max[2]", |c| {
-                c.plant.vehicle.tau_max[2] = 0.0
-            }),
-            ("sensors.dropout_probability", |c| {
-                c.sensors.dropout_probability = 1.0
-            }),
-            ("sensors.noise_std[3]", |c| c.sensors.noise_std[3] = -1.0),
-            ("simulation.sample_time", |c| c.simulation.sample_time = 0.0),
-            ("simulation.duration", |c| {
-                c.simulation.duration = Some(-3.0)
-            }),
-            ("simulation.duration", |c| {
-                c.simulation.sample_time = 0.01;
-                c.simulation.duration = Some(7000.0)
-            }),
-            ("trajectory.waypoints", |c| {
-                c.trajectory.waypoints.truncate(1)
-            }),
-        ];
-        for (field, edit) in cases {
-            let mut c = Config::default();
-            edit(&mut c);
-            let msg = match c.validate() {
-                Err(e) => e.to_string(),
-                Ok(()) => panic!("{field}: accepted"),
-            };
-            assert!(msg.contains(field), "{field}: {msg}");
-            assert!(msg.contains("must be"), "{field}: {msg}");
-        }
-    }
-}
+mod tests;

@@ -1,0 +1,246 @@
+//! The command line's arguments (clap's derive): subcommands, their options and formats.
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use crate::core::batch::SweepParam;
+use crate::core::trajectory::Preset;
+
+/// Interactive laboratory for data-driven AUV trajectory tracking (Wu et al., JMSE 2023,
+/// doi 10.3390/jmse11010207). Without a subcommand, opens the dashboard.
+#[derive(Parser, Debug)]
+#[command(name = "auvlab", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do; none opens the desktop app.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// Output format of `run`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum RunFormat {
+    /// Metrics per controller as JSON.
+    Json,
+    /// Time series of every controller as CSV.
+    Csv,
+}
+
+/// Output format of `reproduce`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum TableFormat {
+    /// Tables 3 and 4 as text, ours beside the paper's.
+    Text,
+    /// `{"comb": {"FMFAPC": {...}, ...}, "hexagon": {...}}`.
+    Json,
+}
+
+/// Output format of `lessons`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LessonsFormat {
+    /// Number, title and question, one lesson per line.
+    Text,
+    /// `[{"id", "title", "question", "config"}, …]`.
+    Json,
+}
+
+/// Output format of `params`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ParamsFormat {
+    /// Path, symbol, unit, valid range and default, one parameter per line.
+    Text,
+    /// `[{"path", "symbol", "unit", "min", "max", "default", "equation", "help", …}, …]`.
+    Json,
+    /// The Markdown table of the README's parameter list.
+    Md,
+}
+
+/// The help of a sweep axis argument, with the keys of the sweepable parameters.
+fn axis_help(which: &str) -> String {
+    let keys: Vec<String> = SweepParam::ALL
+        .iter()
+        .map(|p| format!("{} ({})", p.key(), p.spec().symbol))
+        .collect();
+    format!(
+        "{which} as PARAM=FROM:TO:STEPS; PARAM is a key or config path: {}",
+        keys.join(", ")
+    )
+}
+
+/// Output format of `ablation`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum AblationFormat {
+    /// A Markdown table (as in the README).
+    Md,
+    /// `{"runs": n, "variants": [{"name", "description", "comb": {"mad_x": {...}, ...}, "hexagon": {...}}, ...]}`.
+    Json,
+}
+
+/// Output format of `sweep` and `montecarlo`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum BatchFormat {
+    /// One row per run (and per controller).
+    Csv,
+    /// Everything as JSON.
+    Json,
+}
+
+/// A paper scenario.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PresetArg {
+    /// Scenario 1, comb-shaped path (§4.2.1).
+    Comb,
+    /// Scenario 2, hexagon (§4.2.2).
+    Hexagon,
+}
+
+impl From<PresetArg> for Preset {
+    fn from(p: PresetArg) -> Self {
+        match p {
+            PresetArg::Comb => Preset::Comb,
+            PresetArg::Hexagon => Preset::Hexagon,
+        }
+    }
+}
+
+/// Subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Print the analogues of the paper's Tables 3 and 4 (both scenarios, Table 2 parameters).
+    Reproduce {
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = TableFormat::Text)]
+        format: TableFormat,
+        /// Also run a seeded neighbourhood of each scenario (λ and guidance gains ±10 %,
+        /// current direction ±15°, speed ±25 %) of this many runs, Table 2 included, and
+        /// report mean, standard deviation and 95 % confidence interval per metric.
+        #[arg(long, default_value_t = 1)]
+        runs: usize,
+        /// Seed of the neighbourhood.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Where FMFAPC's gain comes from: the full method, each ablation, MFAPC, MFAC, PI and
+    /// Smith-PI, each alone on both paper scenarios over a seeded neighbourhood; mean and 95 %
+    /// CI of MAD_x, MAD_y, MAD_yaw and control effort.
+    Ablation {
+        /// Runs per variant and scenario: Table 2 plus a seeded neighbourhood (λ and guidance
+        /// gains ±10 %, current direction ±15°, speed ±25 %).
+        #[arg(long, default_value_t = 20)]
+        runs: usize,
+        /// Seed of the neighbourhood.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = AblationFormat::Md)]
+        format: AblationFormat,
+        /// Write here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// The guided lessons (assets/lessons/): `--format json` gives
+    /// `[{"id", "title", "question", "config"}, …]` with each lesson's full config.
+    Lessons {
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = LessonsFormat::Text)]
+        format: LessonsFormat,
+    },
+    /// Every number of a config with its symbol, unit, valid range, default, equation and
+    /// help (the parameter table, src/core/params): `--format json` gives
+    /// `[{"path", "symbol", "unit", "min", "max", "default", "equation", "help"}, …]`.
+    Params {
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = ParamsFormat::Text)]
+        format: ParamsFormat,
+    },
+    /// Run one config file (the same JSON the app imports and exports).
+    Run {
+        /// Path of the config JSON.
+        #[arg(long)]
+        config: PathBuf,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = RunFormat::Json)]
+        format: RunFormat,
+        /// Write here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Print a complete default config of a paper scenario, to edit and `run`.
+    Config {
+        /// Which scenario.
+        #[arg(long, value_enum, default_value_t = PresetArg::Comb)]
+        preset: PresetArg,
+    },
+    /// Two-parameter sensitivity sweep on all cores: a grid of runs, one metric per
+    /// controller and cell. Example: `auvlab sweep --x delay=0:2:11 --y lambda=0.1:2:10`.
+    Sweep {
+        /// Base config (default: scenario 1).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Scenario when no config is given.
+        #[arg(long, value_enum, default_value_t = PresetArg::Comb)]
+        preset: PresetArg,
+        /// x axis (help from the parameter table).
+        #[arg(long, help = axis_help("x axis"))]
+        x: String,
+        /// y axis (help from the parameter table).
+        #[arg(long, help = axis_help("y axis"))]
+        y: String,
+        /// Metric: mad_x, mad_y, mad_yaw_deg, rmse_position, cross_track_mean, control_effort.
+        #[arg(long, default_value = "mad_x")]
+        metric: String,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = BatchFormat::Csv)]
+        format: BatchFormat,
+        /// Write here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Monte Carlo study on all cores: seeded runs with a random current and delay jitter;
+    /// prints mean and spread of each metric per controller.
+    Montecarlo {
+        /// Base config (default: scenario 1).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Scenario when no config is given.
+        #[arg(long, value_enum, default_value_t = PresetArg::Comb)]
+        preset: PresetArg,
+        /// Number of runs.
+        #[arg(long, default_value_t = 100)]
+        runs: usize,
+        /// Current speed range FROM:TO in m/s.
+        #[arg(long, default_value = "0:0.3")]
+        current_speed: String,
+        /// Delay jitter band ± in s.
+        #[arg(long, default_value_t = 0.2)]
+        delay_jitter: f64,
+        /// Seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = BatchFormat::Csv)]
+        format: BatchFormat,
+        /// Write here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Run both paper scenarios and write the analogues of Figures 1–4 as SVG files:
+    /// `OUT/comb/*.svg` and `OUT/hexagon/*.svg` (paths, outputs, inputs, pjm, errors).
+    Figures {
+        /// Directory to write into (created if missing; existing files are replaced).
+        #[arg(long)]
+        out: PathBuf,
+    },
+}

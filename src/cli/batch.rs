@@ -1,0 +1,176 @@
+//! Batches on the command line: sweep axes, the executor with a progress line, and the
+//! sweep and Monte Carlo reports.
+
+use anyhow::{anyhow, bail};
+
+use super::BatchFormat;
+use crate::core::batch::{
+    Axis, MonteCarloSpec, RunMetrics, Spread, SweepMetric, SweepParam, SweepSpec,
+};
+use crate::core::config::{Config, ControllerKind};
+use crate::core::error::ConfigError;
+
+/// Parses `PARAM=FROM:TO:STEPS`.
+pub fn parse_axis(text: &str) -> anyhow::Result<Axis> {
+    let err = || anyhow!("axis {text:?} is not PARAM=FROM:TO:STEPS, e.g. lambda=0.1:2:10");
+    let (name, range) = text.split_once('=').ok_or_else(err)?;
+    let param = SweepParam::from_key(name.trim()).ok_or_else(|| {
+        let keys: Vec<&str> = SweepParam::ALL.iter().map(|p| p.key()).collect();
+        anyhow!(
+            "unknown sweep parameter {name:?}; use one of {}",
+            keys.join(", ")
+        )
+    })?;
+    let parts: Vec<&str> = range.split(':').collect();
+    let [from, to, steps] = parts.as_slice() else {
+        bail!(err());
+    };
+    let num = |s: &str| s.trim().parse::<f64>().map_err(|_| err());
+    let steps = steps.trim().parse::<usize>().map_err(|_| err())?;
+    Ok(Axis {
+        param,
+        from: num(from)?,
+        to: num(to)?,
+        steps,
+    })
+}
+
+/// Parses `FROM:TO`.
+pub(super) fn parse_range(text: &str) -> anyhow::Result<(f64, f64)> {
+    let err = || anyhow!("range {text:?} is not FROM:TO");
+    let (a, b) = text.split_once(':').ok_or_else(err)?;
+    Ok((
+        a.trim().parse().map_err(|_| err())?,
+        b.trim().parse().map_err(|_| err())?,
+    ))
+}
+
+/// Runs `n` independent jobs on `threads` workers (default: all cores) through
+/// [`crate::parallel`], with a progress line on standard error; results are in job order
+/// whatever thread ran them, and the first error in job order is the one reported.
+pub fn run_parallel<T: Send>(
+    n: usize,
+    threads: Option<usize>,
+    job: impl Fn(usize) -> Result<T, ConfigError> + Sync,
+) -> anyhow::Result<Vec<T>> {
+    let show = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let progress = crate::parallel::Progress::default();
+    let results = crate::parallel::run_indexed(
+        n,
+        threads,
+        &progress,
+        |d| {
+            if show && (d.is_multiple_of(10) || d == n) {
+                eprint!("\r{d}/{n} runs ({:.0} %)", 100.0 * d as f64 / n as f64);
+            }
+        },
+        job,
+    );
+    if show {
+        eprintln!();
+    }
+    results
+        .into_iter()
+        .map(|r| match r {
+            Some(r) => Ok(r?),
+            // Nothing cancels a command-line batch.
+            None => bail!("a run was skipped"),
+        })
+        .collect()
+}
+
+/// The controllers a batch runs (switched-off ones are left out of its reports rather than
+/// counted as diverged), with their index in [`RunMetrics::metrics`].
+pub(super) fn running(base: &Config) -> Vec<(usize, ControllerKind)> {
+    ControllerKind::ALL
+        .into_iter()
+        .enumerate()
+        .filter(|&(_, kind)| base.controllers.enabled.includes(kind))
+        .collect()
+}
+
+/// The CSV of a sweep: one row per cell, one column per controller that ran.
+pub(super) fn sweep_csv(
+    spec: &SweepSpec,
+    metric: SweepMetric,
+    kinds: &[(usize, ControllerKind)],
+    results: &[RunMetrics],
+) -> String {
+    let mut s = format!("{},{}", spec.x.param.key(), spec.y.param.key());
+    for (_, kind) in kinds {
+        s.push_str(&format!(",{}_{}", kind.name(), metric.key()));
+    }
+    s.push('\n');
+    for (i, r) in results.iter().enumerate() {
+        let (ix, iy) = spec.cell(i);
+        s.push_str(&format!("{},{}", spec.x.value(ix), spec.y.value(iy)));
+        for &(k, _) in kinds {
+            let v =
+                r.metrics[k].map_or_else(|| "diverged".to_string(), |m| metric.of(&m).to_string());
+            s.push(',');
+            s.push_str(&v);
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// The report of a Monte Carlo study: every run (CSV) or each controller's spread (JSON).
+pub(super) fn montecarlo_report(
+    spec: &MonteCarloSpec,
+    base: &Config,
+    results: &[RunMetrics],
+    format: BatchFormat,
+) -> String {
+    let kinds = running(base);
+    match format {
+        BatchFormat::Csv => {
+            let mut s = String::from("run,current_speed,current_direction_deg,controller,diverged");
+            for m in SweepMetric::ALL {
+                s.push(',');
+                s.push_str(m.key());
+            }
+            s.push('\n');
+            for (i, r) in results.iter().enumerate() {
+                let c = spec.config(base, i);
+                for &(k, kind) in &kinds {
+                    s.push_str(&format!(
+                        "{i},{},{},{},{}",
+                        c.current.speed,
+                        c.current.direction_deg,
+                        kind.name(),
+                        r.metrics[k].is_none()
+                    ));
+                    for m in SweepMetric::ALL {
+                        s.push(',');
+                        if let Some(x) = r.metrics[k] {
+                            s.push_str(&m.of(&x).to_string());
+                        }
+                    }
+                    s.push('\n');
+                }
+            }
+            s
+        }
+        BatchFormat::Json => {
+            let mut top = serde_json::Map::new();
+            for &(k, kind) in &kinds {
+                let mut per = serde_json::Map::new();
+                for m in SweepMetric::ALL {
+                    let vals: Vec<f64> = results
+                        .iter()
+                        .filter_map(|r| r.metrics[k].map(|x| m.of(&x)))
+                        .collect();
+                    per.insert(
+                        m.key().into(),
+                        serde_json::to_value(Spread::of(&vals)).unwrap_or_default(),
+                    );
+                }
+                let diverged = results.iter().filter(|r| r.metrics[k].is_none()).count();
+                per.insert("diverged_runs".into(), diverged.into());
+                top.insert(kind.name().into(), per.into());
+            }
+            serde_json::to_string_pretty(&top).unwrap_or_default()
+        }
+    }
+}

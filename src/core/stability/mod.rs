@@ -1,0 +1,165 @@
+//! Numerical checks of the paper's stability conditions for the current parameters.
+//!
+//! * **Theorem 1** (MFAPC convergence, Appendix A) rests on Assumption 3 (β₁ ≤ |φ_ii| ≤ αβ₁,
+//!   |φ_ij| ≤ β₂, β₂ > β₁(2α+1)(m−1), α ≥ 1, invariant signs) and on λ > λ_min from eq A14.
+//!   We check the assumption's inequalities on the parameters, the PJMs a run actually
+//!   estimated, and a sufficient λ_min: eq A14 asks
+//!   N(α²β₁² + (m−1)β₂²)/(λ + ‖Ξ̂₁‖²) < 1, which holds for every Ξ̂₁ when
+//!   λ > λ_min = N(α²β₁² + (m−1)β₂²).
+//! * **Theorem 2** (observer, Appendix B): with A_d = 0 (our plant delays the measurement,
+//!   not the state) the error dynamics of eq 28 are e(k+1) = Σ_i Σ_j h_i h_j (Φ_i − G_i C_j) e.
+//!   We check that every rule pair's matrix is stable (spectral radius < 1, necessary) and
+//!   that one quadratic Lyapunov function V = eᵀPe, P solving the Stein equation of rule 1,
+//!   decreases for every pair and every symmetrised pair (the structure of eqs A24–A25,
+//!   sufficient for any weights). The LMIs (30)–(33) themselves need a semidefinite solver,
+//!   which this tool does not have.
+//!
+//! Each check reports pass or fail with its numbers and says what it does not cover.
+
+use serde::{Deserialize, Serialize};
+
+mod poles;
+mod theorem1;
+mod theorem2;
+
+pub use poles::{loop_damping, nominal_axis_poles, AxisPole};
+pub use theorem1::theorem1;
+pub use theorem2::theorem2;
+
+/// One checked condition.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Check {
+    /// What is checked, with the paper's reference.
+    pub name: String,
+    /// Whether it holds.
+    pub passed: bool,
+    /// The numbers behind the verdict.
+    pub detail: String,
+    /// What a pass does not prove.
+    pub caveat: String,
+}
+
+/// A bound as people write it: β₁ = c/10 reads 0.01, not 0.010000000000000002.
+pub(super) fn short(v: f64) -> String {
+    format!("{}", (v * 1e6).round() / 1e6)
+}
+
+/// A [`Check`] from borrowed text.
+pub(super) fn check(name: &str, passed: bool, detail: String, caveat: &str) -> Check {
+    Check {
+        name: name.to_string(),
+        passed,
+        detail,
+        caveat: caveat.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::config::Config;
+    use crate::core::sim::Simulation;
+
+    #[test]
+    fn default_observer_passes_and_lambda_min_is_reported() {
+        let cfg = Config::default();
+        let t2 = theorem2(&cfg);
+        assert!(t2[0].passed, "{t2:#?}");
+        let frozen = t2
+            .iter()
+            .find(|c| c.name.contains("frozen premise"))
+            .unwrap();
+        assert!(frozen.passed, "{frozen:?}");
+        // An observer with poles outside the unit circle is caught.
+        let mut bad = cfg.clone();
+        bad.observer.pole = 0.0;
+        bad.observer.premise_max = [3.0, 3.0, 3.0];
+        let t2 = theorem2(&bad);
+        assert!(
+            !t2[0].passed
+                || !t2
+                    .iter()
+                    .find(|c| c.name.contains("frozen premise"))
+                    .unwrap()
+                    .passed,
+            "{t2:#?}"
+        );
+        // Theorem 1's sufficient λ bound is far above Table 2's λ: reported, not hidden.
+        let t1 = theorem1(&cfg, None);
+        let lam = t1.iter().find(|c| c.name.starts_with("λ > λ_min")).unwrap();
+        assert!(!lam.passed && lam.detail.contains("λ_min"));
+        let mut looser = cfg.clone();
+        looser.controllers.lambda = 1000.0;
+        assert!(
+            theorem1(&looser, None)
+                .iter()
+                .find(|c| c.name.starts_with("λ > λ_min"))
+                .unwrap()
+                .passed
+        );
+    }
+
+    #[test]
+    fn run_checks_report_the_observed_pjm_range() {
+        let mut cfg = Config::default();
+        cfg.simulation.duration = Some(30.0);
+        cfg.recording.true_pjm = true;
+        let r = Simulation::new(&cfg).unwrap().run();
+        let t1 = theorem1(&cfg, r.lanes.first());
+        assert!(t1
+            .iter()
+            .any(|c| c.name.contains("over the run") && c.detail.contains("resets")));
+        let truth = t1
+            .iter()
+            .find(|c| c.name.contains("true Jacobian"))
+            .unwrap();
+        assert!(truth.passed, "{truth:?}");
+    }
+
+    #[test]
+    fn nominal_loops_of_the_defaults_have_the_documented_poles() {
+        let cfg = Config::default();
+        let poles = nominal_axis_poles(&cfg);
+        for (mfac, mfapc) in poles {
+            // Eq 23 with F_N accumulated at c = 0.1: real, stable poles on every axis.
+            assert!(mfapc.modulus < 0.95 && mfapc.damping > 0.9, "{mfapc:?}");
+            // Eq 34: |z|² = a (the damping is the plant's own).
+            assert!(mfac.modulus < 1.0, "{mfac:?}");
+        }
+        // Surge: MFAC's pole is the lightly damped √a the module docs of `control` describe.
+        assert!(poles[0].0.damping < 0.1, "{:?}", poles[0].0);
+        let checks = loop_damping(&cfg);
+        assert!(!checks[0].passed && checks[1].passed, "{checks:#?}");
+        // At c = 1 (Φ = I) the predictive loop rings on the surge axis.
+        let mut c1 = cfg.clone();
+        c1.controllers.normalisation.nominal_pjm = 1.0;
+        c1.controllers.phi_init = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let p1 = nominal_axis_poles(&c1);
+        assert!(
+            p1[0].1.damping < 0.3 && p1[0].1.angle > 0.0,
+            "{:?}",
+            p1[0].1
+        );
+    }
+
+    /// Regression (issue 11): under the old scaling (ν_s = the full-effort speeds) the surge
+    /// Jacobian was 0.0045, below β₁, and the check only looked at signs.
+    #[test]
+    fn issue_11_a_plant_outside_assumption_3_is_reported_plainly() {
+        let mut cfg = Config::default();
+        cfg.simulation.duration = Some(10.0);
+        cfg.recording.true_pjm = true;
+        cfg.controllers.normalisation.nu_scale =
+            Some(cfg.plant.vehicle.full_effort_speeds().into());
+        let r = Simulation::new(&cfg).unwrap().run();
+        let t1 = theorem1(&cfg, r.lanes.first());
+        let truth = t1
+            .iter()
+            .find(|c| c.name.contains("true Jacobian"))
+            .unwrap();
+        assert!(
+            !truth.passed && truth.detail.contains("OUTSIDE"),
+            "{truth:?}"
+        );
+    }
+}
