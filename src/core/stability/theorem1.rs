@@ -2,7 +2,14 @@
 //! and on the PJMs of a run.
 
 use super::super::config::Config;
+use super::super::params;
 use super::super::sim::LaneResult;
+
+/// The symbol of the parameter at `path`, as the parameter table writes it (the conditions'
+/// names keep the paper's notation, which the table follows).
+fn sym(path: &str) -> &'static str {
+    params::spec(path).symbol
+}
 use super::{check, short, Check};
 
 /// Theorem 1's conditions for the parameters of `cfg`; with `lane`, also on the PJMs that run
@@ -16,14 +23,15 @@ pub fn theorem1(cfg: &Config, lane: Option<&LaneResult>) -> Vec<Check> {
         check(
             "α ≥ 1 (Assumption 3)",
             r.alpha >= 1.0,
-            format!("α = {}", r.alpha),
+            format!("{} = {}", sym("controllers.reset.alpha"), r.alpha),
             "",
         ),
         check(
             "β₂ > β₁(2α+1)(m−1) (Assumption 3, as printed)",
             r.beta2 > r.beta1 * (2.0 * r.alpha + 1.0) * (m - 1.0),
             format!(
-                "β₂ = {} vs β₁(2α+1)(m−1) = {:.4}",
+                "{} = {} vs β₁(2α+1)(m−1) = {:.4}",
+                sym("controllers.reset.beta2"),
                 r.beta2,
                 r.beta1 * (2.0 * r.alpha + 1.0) * (m - 1.0)
             ),
@@ -34,7 +42,11 @@ pub fn theorem1(cfg: &Config, lane: Option<&LaneResult>) -> Vec<Check> {
     out.push(check(
         "λ > λ_min (eq A14, sufficient form)",
         p.lambda > lambda_min,
-        format!("λ = {} vs λ_min = N(α²β₁² + (m−1)β₂²) = {lambda_min:.3}", p.lambda),
+        format!(
+            "{} = {} vs λ_min = N(α²β₁² + (m−1)β₂²) = {lambda_min:.3}",
+            sym("controllers.lambda"),
+            p.lambda
+        ),
         "Sufficient for every Ξ̂₁; with the ‖Ξ̂₁‖² of an actual run a smaller λ can satisfy eq A14. The proof also assumes a constant reference.",
     ));
     if let Some(l) = lane {

@@ -161,9 +161,14 @@ fn axis_ui(ui: &mut Ui, id: &str, a: &mut Axis) {
             .selected_text(a.param.label())
             .show_ui(ui, |ui| {
                 for p in SweepParam::ALL {
-                    ui.selectable_value(&mut a.param, p, p.label());
+                    // The symbol names the axis as in the paper; the table's help says what it is.
+                    let spec = p.spec();
+                    ui.selectable_value(&mut a.param, p, p.label())
+                        .on_hover_text(format!("{}: {}", spec.path, spec.help));
                 }
-            });
+            })
+            .response
+            .on_hover_text(format!("{}: {}", a.param.spec().path, a.param.spec().help));
         if a.param != before {
             (a.from, a.to) = a.param.default_range();
         }
