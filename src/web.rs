@@ -10,6 +10,11 @@
 //! ```
 //!
 //! The metrics JSON is the same as `auvlab run --format json` prints natively.
+//!
+//! After each frame that shows a new result, `window.auvlabShown` is
+//! `{generation, at}`: the count of results shown so far and `performance.now()` (ms) at the
+//! end of that frame's UI pass (the GPU paint follows). The browser test times a slider drag
+//! from its `pointermove` event to this.
 
 use wasm_bindgen::prelude::*;
 
@@ -89,4 +94,18 @@ pub fn preset_config(name: &str) -> Result<String, JsValue> {
         }
     };
     Ok(Config::preset(preset).to_json())
+}
+
+/// Publishes `window.auvlabShown = {generation, at}` (see the module docs); called by the
+/// dashboard at the end of a frame that shows result number `generation`.
+pub fn publish_shown(generation: u64) {
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    let at = window.performance().map_or(f64::NAN, |p| p.now());
+    let info = js_sys::Object::new();
+    // Setting plain data properties on fresh objects cannot fail.
+    let _ = js_sys::Reflect::set(&info, &"generation".into(), &(generation as f64).into());
+    let _ = js_sys::Reflect::set(&info, &"at".into(), &at.into());
+    let _ = js_sys::Reflect::set(&window, &"auvlabShown".into(), &info);
 }

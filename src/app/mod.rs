@@ -64,6 +64,9 @@ pub struct AuvLabApp {
     inbox: Inbox,
     #[cfg(target_arch = "wasm32")]
     last_hash: String,
+    /// The last result generation published to the page (`window.auvlabShown`).
+    #[cfg(target_arch = "wasm32")]
+    published_generation: u64,
 }
 
 impl Default for AuvLabApp {
@@ -168,6 +171,8 @@ impl AuvLabApp {
             inbox: Inbox::default(),
             #[cfg(target_arch = "wasm32")]
             last_hash: String::new(),
+            #[cfg(target_arch = "wasm32")]
+            published_generation: 0,
         };
         app.rerun();
         app
@@ -440,6 +445,11 @@ impl AuvLabApp {
             });
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui));
         self.notices_ui(&ctx);
+        #[cfg(target_arch = "wasm32")]
+        if self.runner.generation != self.published_generation {
+            self.published_generation = self.runner.generation;
+            crate::web::publish_shown(self.published_generation);
+        }
     }
 }
 

@@ -13,6 +13,8 @@
 //     native CLI (`auvlab run --config comb.json --format json`, the file given by
 //     --native-metrics or $AUVLAB_NATIVE_METRICS), to 1e-9 absolute/relative;
 //   * simulate("{") does not throw an Error about the config, or the page dies afterwards.
+//   * dragging the λ slider does not show a new result (the drag-to-frame time is printed, a
+//     figure for the README, not a pass mark);
 // Without native metrics the cross-check is skipped with a notice (the rest still runs).
 // --url tests a page that is already served instead, e.g. `trunk serve`'s http://127.0.0.1:8080/
 // (a dev build from dist/ needs `trunk serve`: its live-reload script wants Trunk's websocket).
@@ -338,7 +340,21 @@ async function run(context, url, args) {
   // 4. File → Export results (CSV) downloads at the first click, with no dialog in between.
   await csvDownload(page);
 
-  // 5. A link to a lesson opens it (screenshot for a look: tests/browser/out/lesson-1.png).
+  // 5. Dragging λ re-simulates: the time from each pointermove to the end of the frame that
+  // shows its result, on both paper scenarios (a figure, printed; issue 16 asks for ≤ 16 ms).
+  await dragTiming(page, "comb");
+  try {
+    const hexagon = await page.evaluate(() => window.wasmBindings.preset_config("hexagon"));
+    await page.goto(url + "#cfg=" + Buffer.from(hexagon).toString("base64url"), { waitUntil: "load", timeout: LOAD_TIMEOUT_MS });
+    await page.reload({ waitUntil: "load", timeout: LOAD_TIMEOUT_MS });
+    await page.waitForFunction(() => !document.getElementById("loading"), null, { timeout: LOAD_TIMEOUT_MS });
+    await page.waitForTimeout(SETTLE_MS);
+    await dragTiming(page, "hexagon");
+  } catch (e) {
+    fail(`opening the hexagon for the drag timing failed: ${e.message}`);
+  }
+
+  // 6. A link to a lesson opens it (screenshot for a look: tests/browser/out/lesson-1.png).
   try {
     await page.goto(url + "#lesson=1", { waitUntil: "load", timeout: LOAD_TIMEOUT_MS });
     await page.reload({ waitUntil: "load", timeout: LOAD_TIMEOUT_MS });
@@ -354,6 +370,74 @@ async function run(context, url, args) {
 
   for (const e of errors) fail(e);
   if (errors.length === 0) ok("no console errors, page errors or failed requests");
+}
+
+// Where the λ slider's handle is drawn at λ = 0.56 (see tests/browser/out/page.png).
+const LAMBDA_HANDLE = { x: 128, y: 293 };
+const DRAGS = 20;
+
+// Presses the λ handle, then moves it 4 px right and left DRAGS times, each time waiting for
+// the app's window.auvlabShown (src/web.rs) to count a new result; prints the median time from
+// the pointermove event to the end of the frame that shows its result.
+async function dragTiming(page, scenario) {
+  try {
+    await page.evaluate(() => {
+      window.__moves = [];
+      document
+        .getElementById("auvlab_canvas")
+        .addEventListener("pointermove", (e) => window.__moves.push(e.timeStamp), { capture: true });
+      // Time the app's own work per frame (eframe runs each frame in a requestAnimationFrame
+      // callback), to tell it apart from the browser's painting between frames.
+      window.__frames = [];
+      const raf = window.requestAnimationFrame.bind(window);
+      window.requestAnimationFrame = (cb) =>
+        raf((t) => {
+          const start = performance.now();
+          cb(t);
+          window.__frames.push([start, performance.now() - start]);
+        });
+    });
+    const shown = () => page.evaluate(() => window.auvlabShown?.generation ?? -1);
+    let x = LAMBDA_HANDLE.x;
+    await page.mouse.move(x, LAMBDA_HANDLE.y);
+    await page.mouse.down();
+    // The press itself may set λ to the value under the pointer: let that run finish.
+    await page.waitForTimeout(1000);
+    const ms = [];
+    const frames = [];
+    const busy = [];
+    for (let i = 0; i < DRAGS; i++) {
+      const before = await shown();
+      await page.evaluate(() => { window.__moves.length = 0; });
+      x += i % 2 === 0 ? 4 : -4;
+      await page.mouse.move(x, LAMBDA_HANDLE.y);
+      await page.waitForFunction((g) => (window.auvlabShown?.generation ?? -1) > g, before, { timeout: 15000, polling: "raf" });
+      const t = await page.evaluate(() => {
+        const move = window.__moves[0];
+        const at = window.auvlabShown.at;
+        const during = window.__frames.filter(([start]) => start >= move && start <= at);
+        return { at, move, frames: during.length, busy: during.reduce((sum, f) => sum + f[1], 0) };
+      });
+      if (typeof t.move !== "number") throw new Error("the page saw no pointermove event");
+      ms.push(t.at - t.move);
+      frames.push(t.frames);
+      busy.push(t.busy);
+      await page.waitForTimeout(50);
+    }
+    await page.mouse.up();
+    await page.screenshot({ path: join(outDir, `drag-${scenario}.png`) });
+    const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+    console.log(
+      `  drag λ to frame (${scenario}, three controllers): median ${median(ms).toFixed(1)} ms of ${DRAGS} ` +
+        `(min ${Math.min(...ms).toFixed(1)}, max ${Math.max(...ms).toFixed(1)}); in between a median of ` +
+        `${median(frames)} frames taking ${median(busy).toFixed(1)} ms of the app's own work, the rest is ` +
+        `the browser painting (screenshot drag-${scenario}.png)`,
+    );
+    ok(`dragging λ re-simulated and showed the ${scenario} result ${DRAGS} times`);
+  } catch (e) {
+    await page.mouse.up().catch(() => {});
+    fail(`dragging λ on the ${scenario} did not show new results: ${e.message}`);
+  }
 }
 
 async function crossCheck(page, args) {
