@@ -143,6 +143,10 @@ impl Controller for Mfac {
             resets: self.trace.update.reset,
         })
     }
+
+    fn pjm_phi(&self) -> Option<Mat3> {
+        Some(*self.estimator.phi())
+    }
 }
 
 #[cfg(test)]

@@ -288,6 +288,10 @@ impl Controller for Mfapc {
             resets: tr.update.reset,
         })
     }
+
+    fn pjm_phi(&self) -> Option<Mat3> {
+        Some(self.trace.phis[0])
+    }
 }
 
 #[cfg(test)]

@@ -75,6 +75,12 @@ pub trait Controller: ControllerBase + std::fmt::Debug + Send + Sync {
         None
     }
 
+    /// Φ̂(k) alone (the `phi` of [`Controller::pjm`]): all a lane needs each sample when it
+    /// records neither series nor PJM metrics, without assembling the whole view.
+    fn pjm_phi(&self) -> Option<Mat3> {
+        self.pjm().map(|v| v.phi)
+    }
+
     /// Told, after [`Controller::step`], the input ū(k) the lane commands (normalised, after
     /// the actuator clamp): for controllers that keep a model of the plant.
     fn commanded(&mut self, _u: &Vec3) {}

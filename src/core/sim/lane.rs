@@ -195,7 +195,19 @@ impl Lane {
         self.surge_ref = first.nu_d.x;
         let x = vel.component_mul(&sh.inv_nu_scale);
         let u_n = self.controller.step(&x, &self.refs[..horizon]);
-        let pjm = self.controller.pjm();
+        // The full view only when something records it; the divergence check needs Φ̂ alone.
+        let full_view = sh.record || sh.true_pjm;
+        let pjm = if full_view {
+            self.controller.pjm()
+        } else {
+            None
+        };
+        let phi = if full_view {
+            pjm.map(|v| v.phi)
+        } else {
+            self.controller.pjm_phi()
+        }
+        .unwrap_or_else(Mat3::zeros);
         let tau_cmd = u_n
             .component_mul(&sh.tau_scale)
             .zip_map(&sh.tau_max, |v, lim| v.clamp(-lim, lim));
@@ -254,7 +266,6 @@ impl Lane {
         if !s.last_step {
             self.state = self.plant.step(&self.state, &tau_applied, &s.current, ts);
             // preview[1] is the reference at t + T_s (the preview has at least 2 entries).
-            let phi = pjm.map_or(Mat3::zeros(), |v| v.phi);
             self.diverged = check_divergence(&self.state, &tau_cmd, &phi, t + ts, &s.preview[1]);
         }
     }
