@@ -29,13 +29,32 @@ pub use sections::{PlantConfig, RecordingConfig, SensorConfig, SimulationConfig}
 
 mod sections;
 
+/// Why a document did not deserialise: the path of the field (serde_path_to_error's) and the
+/// message.
+struct ParseFailure {
+    path: String,
+    message: String,
+}
+
+/// Deserialises a config document, with the path of a misplaced value ("controllers.lambda:
+/// invalid type: string …"), which serde_json alone reports only as a line and column.
+fn parse_document(text: &str) -> Result<Config, ParseFailure> {
+    let mut de = serde_json::Deserializer::from_str(text);
+    let cfg: Config = serde_path_to_error::deserialize(&mut de).map_err(|e| ParseFailure {
+        path: e.path().to_string(),
+        message: e.into_inner().to_string(),
+    })?;
+    de.end().map_err(|e| ParseFailure {
+        path: String::new(),
+        message: e.to_string(),
+    })?;
+    Ok(cfg)
+}
+
 /// The text of a config that still has `simulation.true_pjm` (before the `recording`
 /// section existed) with the value moved to `recording.true_pjm`; `None` if there is nothing
-/// to move (then the text is parsed as it is, and its errors keep their line numbers).
+/// to move.
 fn migrate_true_pjm(text: &str) -> Option<String> {
-    if !text.contains("true_pjm") {
-        return None;
-    }
     let mut v: serde_json::Value = serde_json::from_str(text).ok()?;
     let old = v
         .get_mut("simulation")?
@@ -158,22 +177,24 @@ impl Config {
                 });
             }
         }
-        let migrated = migrate_true_pjm(text);
-        let text = migrated.as_deref().unwrap_or(text);
-        // The path of a misplaced value is part of the message ("controllers.lambda: invalid
-        // type: string …"), which serde_json alone reports only as a line and column.
-        let mut de = serde_json::Deserializer::from_str(text);
-        let cfg: Config = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-            let path = e.path().to_string();
-            let inner = e.into_inner();
+        let cfg = match parse_document(text) {
+            // Only an old file pays for the migration's second parse.
+            Err(f) if f.path == "simulation.true_pjm" && f.message.starts_with("unknown field") => {
+                match migrate_true_pjm(text) {
+                    Some(migrated) => parse_document(&migrated),
+                    None => Err(f),
+                }
+            }
+            parsed => parsed,
+        }
+        .map_err(|ParseFailure { path, message }| {
             // "?" and "." are serde_path_to_error's names for "no field" (the document).
             ConfigError::Parse(if matches!(path.as_str(), "." | "?" | "") {
-                inner.to_string()
+                message
             } else {
-                format!("{path}: {inner}")
+                format!("{path}: {message}")
             })
         })?;
-        de.end().map_err(|e| ConfigError::Parse(e.to_string()))?;
         cfg.validate()?;
         Ok(cfg)
     }
