@@ -154,6 +154,12 @@ impl BatchPanel {
     }
 }
 
+/// What a sweep axis is: its config path and the parameter table's help.
+fn axis_help_ui(ui: &mut Ui, p: SweepParam) {
+    let spec = p.spec();
+    ui.label(format!("{}: {}", spec.path, spec.help));
+}
+
 fn axis_ui(ui: &mut Ui, id: &str, a: &mut Axis) {
     ui.horizontal(|ui| {
         let before = a.param;
@@ -162,13 +168,12 @@ fn axis_ui(ui: &mut Ui, id: &str, a: &mut Axis) {
             .show_ui(ui, |ui| {
                 for p in SweepParam::ALL {
                     // The symbol names the axis as in the paper; the table's help says what it is.
-                    let spec = p.spec();
                     ui.selectable_value(&mut a.param, p, p.label())
-                        .on_hover_text(format!("{}: {}", spec.path, spec.help));
+                        .on_hover_ui(|ui| axis_help_ui(ui, p));
                 }
             })
             .response
-            .on_hover_text(format!("{}: {}", a.param.spec().path, a.param.spec().help));
+            .on_hover_ui(|ui| axis_help_ui(ui, a.param));
         if a.param != before {
             (a.from, a.to) = a.param.default_range();
         }
