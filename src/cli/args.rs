@@ -180,12 +180,9 @@ pub enum Command {
     /// Two-parameter sensitivity sweep on all cores: a grid of runs, one metric per
     /// controller and cell. Example: `auvlab sweep --x delay=0:2:11 --y lambda=0.1:2:10`.
     Sweep {
-        /// Base config (default: scenario 1).
-        #[arg(long)]
-        config: Option<PathBuf>,
-        /// Scenario when no config is given.
-        #[arg(long, value_enum, default_value_t = PresetArg::Comb)]
-        preset: PresetArg,
+        /// Where the batch starts from.
+        #[command(flatten)]
+        base: BatchBase,
         /// x axis (help from the parameter table).
         #[arg(long, help = axis_help("x axis"))]
         x: String,
@@ -195,25 +192,16 @@ pub enum Command {
         /// Metric: mad_x, mad_y, mad_yaw_deg, rmse_position, cross_track_mean, control_effort.
         #[arg(long, default_value = "mad_x")]
         metric: String,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = BatchFormat::Csv)]
-        format: BatchFormat,
-        /// Write here instead of standard output.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Worker threads (default: all cores).
-        #[arg(long)]
-        threads: Option<usize>,
+        /// Where its report goes.
+        #[command(flatten)]
+        output: BatchOutput,
     },
     /// Monte Carlo study on all cores: seeded runs with a random current and delay jitter;
     /// prints mean and spread of each metric per controller.
     Montecarlo {
-        /// Base config (default: scenario 1).
-        #[arg(long)]
-        config: Option<PathBuf>,
-        /// Scenario when no config is given.
-        #[arg(long, value_enum, default_value_t = PresetArg::Comb)]
-        preset: PresetArg,
+        /// Where the batch starts from.
+        #[command(flatten)]
+        base: BatchBase,
         /// Number of runs.
         #[arg(long, default_value_t = 100)]
         runs: usize,
@@ -226,15 +214,9 @@ pub enum Command {
         /// Seed.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = BatchFormat::Csv)]
-        format: BatchFormat,
-        /// Write here instead of standard output.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Worker threads (default: all cores).
-        #[arg(long)]
-        threads: Option<usize>,
+        /// Where its report goes.
+        #[command(flatten)]
+        output: BatchOutput,
     },
     /// Run both paper scenarios and write the analogues of Figures 1–4 as SVG files:
     /// `OUT/comb/*.svg` and `OUT/hexagon/*.svg` (paths, outputs, inputs, pjm, errors).
@@ -243,4 +225,29 @@ pub enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+}
+
+/// Where a batch (sweep or Monte Carlo study) starts from.
+#[derive(clap::Args, Debug)]
+pub struct BatchBase {
+    /// Base config (default: scenario 1).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Scenario when no config is given.
+    #[arg(long, value_enum, default_value_t = PresetArg::Comb)]
+    pub preset: PresetArg,
+}
+
+/// Where a batch's report goes and how many threads compute it.
+#[derive(clap::Args, Debug)]
+pub struct BatchOutput {
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = BatchFormat::Csv)]
+    pub format: BatchFormat,
+    /// Write here instead of standard output.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
 }

@@ -18,8 +18,8 @@ mod batch;
 mod files;
 
 pub use args::{
-    AblationFormat, BatchFormat, Cli, Command, LessonsFormat, ParamsFormat, PresetArg, RunFormat,
-    TableFormat,
+    AblationFormat, BatchBase, BatchFormat, BatchOutput, Cli, Command, LessonsFormat, ParamsFormat,
+    PresetArg, RunFormat, TableFormat,
 };
 use batch::{montecarlo_report, parse_range, running, sweep_csv};
 pub use batch::{parse_axis, run_parallel};
@@ -188,17 +188,18 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
         Command::Config { preset } => write_out(None, &Config::preset(preset.into()).to_json()),
         Command::Figures { out } => write_figures(&out),
         Command::Sweep {
-            config,
-            preset,
+            base,
             x,
             y,
             metric,
-            format,
-            out,
-            threads,
+            output:
+                BatchOutput {
+                    format,
+                    out,
+                    threads,
+                },
         } => {
-            refuse_overwriting(out.as_deref(), config.as_deref())?;
-            let base = base_config(config.as_deref(), preset)?;
+            let base = base_config(&base, out.as_deref())?;
             let spec = SweepSpec {
                 x: parse_axis(&x)?,
                 y: parse_axis(&y)?,
@@ -231,18 +232,19 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
             write_out(out.as_deref(), &text)
         }
         Command::Montecarlo {
-            config,
-            preset,
+            base,
             runs,
             current_speed,
             delay_jitter,
             seed,
-            format,
-            out,
-            threads,
+            output:
+                BatchOutput {
+                    format,
+                    out,
+                    threads,
+                },
         } => {
-            refuse_overwriting(out.as_deref(), config.as_deref())?;
-            let base = base_config(config.as_deref(), preset)?;
+            let base = base_config(&base, out.as_deref())?;
             let (a, b) = parse_range(&current_speed)?;
             let spec = MonteCarloSpec {
                 runs,
@@ -260,10 +262,12 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
 }
 
 /// The config of `path`, or the preset without one.
-fn base_config(path: Option<&Path>, preset: PresetArg) -> anyhow::Result<Config> {
-    match path {
+/// The config a batch starts from, refusing an `out` that would overwrite its file.
+fn base_config(base: &BatchBase, out: Option<&Path>) -> anyhow::Result<Config> {
+    refuse_overwriting(out, base.config.as_deref())?;
+    match &base.config {
         Some(p) => read_config(p),
-        None => Ok(Config::preset(preset.into())),
+        None => Ok(Config::preset(base.preset.into())),
     }
 }
 
