@@ -4,7 +4,8 @@
 #![allow(unsafe_code)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use auvlab::core::config::Config;
 use auvlab::core::sim::Simulation;
@@ -12,12 +13,16 @@ use auvlab::core::trajectory::Preset;
 
 struct Counting;
 
-static COUNTING: AtomicBool = AtomicBool::new(false);
+thread_local! {
+    // Only the stepping thread counts: the test harness's own threads may allocate meanwhile
+    // (a run under load once counted 4 of theirs). A const-initialised Cell never allocates.
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
 static ALLOCS: AtomicUsize = AtomicUsize::new(0);
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
+        if COUNTING.with(Cell::get) {
             ALLOCS.fetch_add(1, Ordering::Relaxed);
         }
         unsafe { System.alloc(layout) }
@@ -33,9 +38,9 @@ static GLOBAL: Counting = Counting;
 fn allocations_while_stepping(cfg: &Config, record: bool) -> usize {
     let mut sim = Simulation::with_recording(cfg, record).unwrap();
     ALLOCS.store(0, Ordering::SeqCst);
-    COUNTING.store(true, Ordering::SeqCst);
+    COUNTING.with(|c| c.set(true));
     while sim.step() {}
-    COUNTING.store(false, Ordering::SeqCst);
+    COUNTING.with(|c| c.set(false));
     ALLOCS.load(Ordering::SeqCst)
 }
 
@@ -43,9 +48,9 @@ fn allocations_while_stepping(cfg: &Config, record: bool) -> usize {
 #[test]
 fn stepping_allocates_nothing() {
     // The counter itself works.
-    COUNTING.store(true, Ordering::SeqCst);
+    COUNTING.with(|c| c.set(true));
     let v: Vec<u8> = std::hint::black_box(Vec::with_capacity(64));
-    COUNTING.store(false, Ordering::SeqCst);
+    COUNTING.with(|c| c.set(false));
     drop(v);
     assert!(ALLOCS.load(Ordering::SeqCst) > 0);
     for preset in [Preset::Comb, Preset::Hexagon] {
