@@ -91,7 +91,15 @@ native_metrics() {
   local cli=target/headless/release/auvlab
   "$cli" config --preset comb >"$OUT/native-comb-config.json"
   "$cli" run --config "$OUT/native-comb-config.json" --format json >"$OUT/native-comb-metrics.json"
-  echo "wrote $OUT/native-comb-config.json and $OUT/native-comb-metrics.json"
+  # The browser test's 1,000-run worker sweep, timed natively on all cores for comparison.
+  local start end
+  start=$(date +%s.%N)
+  "$cli" sweep --config "$OUT/native-comb-config.json" --x delay=0:2:40 --y lambda=0.1:3:25 \
+    --out "$OUT/native-sweep.csv"
+  end=$(date +%s.%N)
+  awk -v s="$start" -v e="$end" -v t="$(nproc)" \
+    'BEGIN { printf "{\"runs\": 1000, \"seconds\": %.3f, \"threads\": %d}\n", e - s, t }' >"$OUT/native-sweep.json"
+  echo "wrote $OUT/native-comb-config.json, $OUT/native-comb-metrics.json and $OUT/native-sweep.json: $(cat "$OUT/native-sweep.json")"
 }
 
 web_build() {
@@ -125,7 +133,8 @@ wasm_size() {
 browser_test() {
   limit 10 node tests/browser/smoke.mjs --dist dist \
     --native-config "$OUT/native-comb-config.json" \
-    --native-metrics "$OUT/native-comb-metrics.json"
+    --native-metrics "$OUT/native-comb-metrics.json" \
+    --native-sweep "$OUT/native-sweep.json"
 }
 
 stage "setup" scripts/setup.sh

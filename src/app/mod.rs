@@ -398,8 +398,10 @@ impl AuvLabApp {
         self.refresh_pins(1);
         let dt = ctx.input(|i| i.stable_dt) as f64;
         self.runner.tick(dt.min(0.1), self.state.speed.factor());
-        if self.runner.busy() || self.runner.playing || self.batch.busy() {
+        if self.runner.busy() || self.runner.playing {
             ctx.request_repaint();
+        } else if let Some(after) = self.batch.repaint_after() {
+            ctx.request_repaint_after(after);
         }
 
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));

@@ -1,6 +1,7 @@
 // Browser smoke test of the built web app (dist/ from `trunk build --release`).
 //
 //   node tests/browser/smoke.mjs [--dist DIR | --url URL] [--native-metrics FILE] [--native-config FILE]
+//                                [--native-sweep FILE]
 //
 // Serves DIR (default: dist/ at the repository root) on 127.0.0.1 on a free port, opens it in
 // headless Chromium (Debian's `chromium` package, driven by playwright-core) and fails (exit 1)
@@ -14,6 +15,9 @@
 //     --native-metrics or $AUVLAB_NATIVE_METRICS), to 1e-9 absolute/relative;
 //   * simulate("{") does not throw an Error about the config, or the page dies afterwards.
 //   * dragging the λ slider does not show a new result (the drag-to-frame time is printed, a
+//     figure for the README, not a pass mark);
+//   * a 1,000-run sweep of the comb started from the Sweep tab does not finish in Web Workers
+//     (its time, and the native CLI's for the same sweep from --native-sweep, are printed: a
 //     figure for the README, not a pass mark);
 // Without native metrics the cross-check is skipped with a notice (the rest still runs).
 // --url tests a page that is already served instead, e.g. `trunk serve`'s http://127.0.0.1:8080/
@@ -50,6 +54,7 @@ function parseArgs(argv) {
     url: null,
     nativeMetrics: process.env.AUVLAB_NATIVE_METRICS || null,
     nativeConfig: process.env.AUVLAB_NATIVE_CONFIG || null,
+    nativeSweep: process.env.AUVLAB_NATIVE_SWEEP || null,
   };
   for (let i = 0; i < argv.length; i++) {
     const next = () => {
@@ -61,6 +66,7 @@ function parseArgs(argv) {
       case "--url": args.url = next(); break;
       case "--native-metrics": args.nativeMetrics = resolve(next()); break;
       case "--native-config": args.nativeConfig = resolve(next()); break;
+      case "--native-sweep": args.nativeSweep = resolve(next()); break;
       case "-h": case "--help": usage(); break;
       default: usage(`unknown argument ${argv[i]}`);
     }
@@ -70,7 +76,7 @@ function parseArgs(argv) {
 
 function usage(problem) {
   if (problem) console.error(`smoke.mjs: ${problem}`);
-  console.error("usage: node tests/browser/smoke.mjs [--dist DIR | --url URL] [--native-metrics FILE] [--native-config FILE]");
+  console.error("usage: node tests/browser/smoke.mjs [--dist DIR | --url URL] [--native-metrics FILE] [--native-config FILE] [--native-sweep FILE]");
   process.exit(problem ? 2 : 0);
 }
 
@@ -340,7 +346,10 @@ async function run(context, url, args) {
   // 4. File → Export results (CSV) downloads at the first click, with no dialog in between.
   await csvDownload(page);
 
-  // 5. Dragging λ re-simulates: the time from each pointermove to the end of the frame that
+  // 5. A 1,000-run sweep runs in Web Workers (timed against the native CLI's).
+  await workerSweep(page, args);
+
+  // 6. Dragging λ re-simulates: the time from each pointermove to the end of the frame that
   // shows its result, on both paper scenarios (a figure, printed; issue 16 asks for ≤ 16 ms).
   await dragTiming(page, "comb");
   try {
@@ -354,7 +363,7 @@ async function run(context, url, args) {
     fail(`opening the hexagon for the drag timing failed: ${e.message}`);
   }
 
-  // 6. A link to a lesson opens it (screenshot for a look: tests/browser/out/lesson-1.png).
+  // 7. A link to a lesson opens it (screenshot for a look: tests/browser/out/lesson-1.png).
   try {
     await page.goto(url + "#lesson=1", { waitUntil: "load", timeout: LOAD_TIMEOUT_MS });
     await page.reload({ waitUntil: "load", timeout: LOAD_TIMEOUT_MS });
@@ -370,6 +379,61 @@ async function run(context, url, args) {
 
   for (const e of errors) fail(e);
   if (errors.length === 0) ok("no console errors, page errors or failed requests");
+}
+
+// The Sweep tab, its two "steps" fields and its Run button (see tests/browser/out/sweep.png).
+const SWEEP_TAB = { x: 1085, y: 69 };
+const PATHS_TAB = { x: 347, y: 69 };
+const SWEEP_STEPS_X = { x: 644, y: 135 };
+const SWEEP_STEPS_Y = { x: 644, y: 158 };
+const SWEEP_RUN = { x: 540, y: 181 };
+// The sweep the README's benchmark table quotes: d from 0 to 2 s in 40 steps × λ from 0.1
+// to 3 in 25 (the tab's default ranges), 1,000 comb runs, three controllers each.
+const SWEEP_STEPS = [40, 25];
+const SWEEP_TIMEOUT_MS = 300000;
+
+// Sets the sweep's steps by typing into the fields, clicks Run, and waits for the app's
+// window.auvlabBatch (src/web/mod.rs) to report the batch finished; prints its time, where it
+// ran, and the native CLI's time for the same sweep (--native-sweep: {"runs", "seconds",
+// "threads"}, written by scripts/test.sh).
+async function workerSweep(page, args) {
+  try {
+    await page.mouse.click(SWEEP_TAB.x, SWEEP_TAB.y);
+    await page.waitForTimeout(1000);
+    for (const [field, steps] of [[SWEEP_STEPS_X, SWEEP_STEPS[0]], [SWEEP_STEPS_Y, SWEEP_STEPS[1]]]) {
+      await page.mouse.click(field.x, field.y);
+      await page.waitForTimeout(500);
+      await page.keyboard.press("Control+A");
+      await page.keyboard.type(String(steps));
+      await page.keyboard.press("Enter");
+      await page.waitForTimeout(500);
+    }
+    await page.screenshot({ path: join(outDir, "sweep.png") });
+    const runs = SWEEP_STEPS[0] * SWEEP_STEPS[1];
+    await page.mouse.click(SWEEP_RUN.x, SWEEP_RUN.y);
+    await page.waitForFunction((n) => window.auvlabBatch?.runs === n, runs, { timeout: 10000 });
+    await page.waitForTimeout(3000);
+    await page.screenshot({ path: join(outDir, "sweep-running.png") });
+    await page.waitForFunction(() => window.auvlabBatch?.finished != null, null, { timeout: SWEEP_TIMEOUT_MS, polling: 250 });
+    const b = await page.evaluate(() => window.auvlabBatch);
+    await page.waitForTimeout(1500);
+    await page.screenshot({ path: join(outDir, "sweep-done.png") });
+    const seconds = (b.finished - b.started) / 1000;
+    let native = "";
+    if (args.nativeSweep) {
+      const n = JSON.parse(readFileSync(args.nativeSweep, "utf8"));
+      native = `; the native CLI took ${n.seconds.toFixed(2)} s on ${n.threads} threads (browser/native ${(seconds / n.seconds).toFixed(2)}×)`;
+    }
+    console.log(`  sweep of ${b.runs} comb runs ${b.place}: ${seconds.toFixed(2)} s${native} (screenshots sweep*.png)`);
+    await page.mouse.click(PATHS_TAB.x, PATHS_TAB.y);
+    await page.waitForTimeout(1000);
+    if (b.done !== runs) fail(`the sweep reported ${b.done} of ${runs} runs done`);
+    else if (!b.place.includes("Web Workers")) fail(`the sweep did not run in Web Workers but ${b.place}`);
+    else ok(`a ${runs}-run sweep ran ${b.place} to the end`);
+  } catch (e) {
+    await page.screenshot({ path: join(outDir, "sweep-failed.png") }).catch(() => {});
+    fail(`the worker sweep failed: ${e.message} (see ${join(outDir, "sweep-failed.png")})`);
+  }
 }
 
 // Where the λ slider's handle is drawn at λ = 0.56 (see tests/browser/out/page.png).

@@ -147,6 +147,33 @@ mod tests {
         assert_eq!(spec.run(&base, 3).unwrap(), spec.run(&base, 3).unwrap());
     }
 
+    /// Configs and metrics cross to the browser's batch workers as JSON text: what is read
+    /// back must be the same numbers, bit for bit (serde_json's `float_roundtrip`; without it
+    /// numbers of 17 significant digits may come back one ULP off).
+    #[test]
+    fn configs_and_metrics_survive_json_exactly() {
+        use rand_core::RngCore as _;
+        let base = short();
+        let mut rng = rand_pcg::Pcg64::new(0xa0_1a_b5, 0x16);
+        for _ in 0..2000 {
+            let mut c = base.clone();
+            // Any double in λ's range, down to the last bit.
+            let unit = (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+            c.controllers.lambda = 0.01 + 2.99 * unit;
+            c.current.speed = unit * 0.3;
+            let back = Config::from_json(&c.to_json()).unwrap();
+            assert_eq!(
+                back.controllers.lambda.to_bits(),
+                c.controllers.lambda.to_bits()
+            );
+            assert_eq!(back, c);
+        }
+        let spec = MonteCarloSpec::default();
+        let r = spec.run(&base, 1).unwrap();
+        let back: RunMetrics = serde_json::from_str(&serde_json::to_string(&r).unwrap()).unwrap();
+        assert_eq!(back, r);
+    }
+
     #[test]
     fn spread_of_a_known_sample() {
         let s = Spread::of(&[4.0, 1.0, 3.0, 2.0, f64::NAN, 5.0]).unwrap();

@@ -1,8 +1,9 @@
 //! The job runner of the batch views: a sweep or Monte Carlo study over a base config, run in
-//! the background by [`crate::parallel`] on the desktop and stepped a bounded number of
-//! samples per frame in the browser (as the main runner does), so that the window never
-//! freezes. Either way it reports progress, can be cancelled (keeping the runs done), and
-//! gives its results in run order.
+//! the background by [`crate::parallel`] on the desktop and by Web Workers in the browser
+//! ([`crate::web::workers`]), or, where workers cannot start, stepped a bounded number of
+//! samples per frame (as the main runner does), so that the window never freezes. Either way
+//! it reports progress, can be cancelled (keeping the runs done), and gives its results in run
+//! order.
 
 use std::sync::{Arc, Mutex};
 
@@ -52,12 +53,18 @@ pub(super) struct Job {
     progress: Arc<Progress>,
     /// Filled once when the work ends (every run done, or cancelled: those done).
     results: Arc<Mutex<Option<Runs>>>,
-    /// The runs stepped in frames so far.
+    /// The runs done in this thread or by the workers so far.
     #[cfg(any(target_arch = "wasm32", test))]
     stepped: Runs,
-    /// Next run to start (stepped in frames).
+    /// The runs left to step in frames, the next one last.
     #[cfg(any(target_arch = "wasm32", test))]
-    next: usize,
+    pending: Vec<usize>,
+    /// The workers running the job (browser), if they could start.
+    #[cfg(target_arch = "wasm32")]
+    workers: Option<crate::web::workers::WorkerBatch>,
+    /// Where the runs are computed, for the progress line (browser).
+    #[cfg(target_arch = "wasm32")]
+    place: String,
     /// The run being stepped and its number.
     #[cfg(any(target_arch = "wasm32", test))]
     current: Option<(usize, Simulation)>,
@@ -75,15 +82,32 @@ impl Job {
             #[cfg(any(target_arch = "wasm32", test))]
             stepped: vec![None; total],
             #[cfg(any(target_arch = "wasm32", test))]
-            next: 0,
+            pending: (0..total).rev().collect(),
+            #[cfg(target_arch = "wasm32")]
+            workers: None,
+            #[cfg(target_arch = "wasm32")]
+            place: String::new(),
             #[cfg(any(target_arch = "wasm32", test))]
             current: None,
         }
     }
 
-    /// Starts the work: on rayon's pool on the desktop, in [`Job::poll`] in the browser.
+    /// Starts the work: on rayon's pool on the desktop, in Web Workers in the browser (or in
+    /// [`Job::poll`] where they cannot start).
     pub(super) fn start(kind: Kind, base: Config, total: usize) -> Self {
-        let job = Self::new(kind, base, total);
+        #[cfg_attr(not(target_arch = "wasm32"), allow(unused_mut))]
+        let mut job = Self::new(kind, base, total);
+        #[cfg(target_arch = "wasm32")]
+        {
+            let (kind, base) = (job.kind.clone(), job.base.clone());
+            match crate::web::workers::WorkerBatch::start(total, move |i| kind.config(&base, i)) {
+                Ok(workers) => {
+                    job.place = format!("in {} Web Workers", workers.workers());
+                    job.workers = Some(workers);
+                }
+                Err(why) => job.place = format!("in this tab, one run after another ({why})"),
+            }
+        }
         #[cfg(not(target_arch = "wasm32"))]
         {
             let (kind, base, results) = (job.kind.clone(), job.base.clone(), job.results.clone());
@@ -106,10 +130,62 @@ impl Job {
         job
     }
 
-    /// Does this frame's share of the work (browser only; the pool does it on the desktop).
+    /// Does this frame's share of the work (browser only; the pool does it on the desktop):
+    /// collects what the workers finished, or steps runs here if there are none.
     pub(super) fn poll(&mut self) {
         #[cfg(target_arch = "wasm32")]
-        self.step_samples(crate::app::runner::SAMPLES_PER_FRAME);
+        if !self.poll_workers() {
+            self.step_samples(crate::app::runner::SAMPLES_PER_FRAME);
+        }
+    }
+
+    /// Whether the work needs a frame as often as possible (it is stepped in frames).
+    pub(super) fn steps_in_frames(&self) -> bool {
+        #[cfg(target_arch = "wasm32")]
+        return self.workers.is_none();
+        #[cfg(not(target_arch = "wasm32"))]
+        false
+    }
+
+    /// Where the runs are computed, if worth saying (browser).
+    pub(super) fn place(&self) -> &str {
+        #[cfg(target_arch = "wasm32")]
+        return &self.place;
+        #[cfg(not(target_arch = "wasm32"))]
+        ""
+    }
+
+    /// Collects the workers' finished runs; `false` if there are no workers (any more), and
+    /// the runs left are to be stepped here.
+    #[cfg(target_arch = "wasm32")]
+    fn poll_workers(&mut self) -> bool {
+        let Some(workers) = &mut self.workers else {
+            return false;
+        };
+        for (i, metrics) in workers.take_finished() {
+            self.stepped[i] = metrics;
+            self.progress.finish_one();
+        }
+        if self.progress.cancelled() {
+            workers.cancel();
+        } else if let Some((why, left)) = workers.failed() {
+            self.place = format!("in this tab, one run after another (the workers stopped: {why})");
+            self.pending = left.into_iter().rev().collect();
+            self.workers = None;
+            return false;
+        }
+        if self.progress.cancelled() || self.progress.done() >= self.total {
+            self.hand_over();
+        }
+        true
+    }
+
+    /// Publishes the runs done (all, or those before a cancel) as the job's results.
+    #[cfg(any(target_arch = "wasm32", test))]
+    fn hand_over(&mut self) {
+        if let Ok(mut slot) = self.results.lock() {
+            slot.get_or_insert_with(|| std::mem::take(&mut self.stepped));
+        }
     }
 
     /// Simulates at most `budget` samples of the remaining runs, one run after another, and
@@ -118,11 +194,9 @@ impl Job {
     fn step_samples(&mut self, mut budget: usize) {
         while budget > 0 && !self.progress.cancelled() {
             if self.current.is_none() {
-                if self.next >= self.total {
+                let Some(i) = self.pending.pop() else {
                     break;
-                }
-                let i = self.next;
-                self.next += 1;
+                };
                 match Simulation::with_recording(&self.kind.config(&self.base, i), false) {
                     Ok(sim) => self.current = Some((i, sim)),
                     Err(_) => {
@@ -146,11 +220,8 @@ impl Job {
                 }
             }
         }
-        let ended = self.progress.cancelled() || self.progress.done() >= self.total;
-        if ended {
-            if let Ok(mut slot) = self.results.lock() {
-                slot.get_or_insert_with(|| std::mem::take(&mut self.stepped));
-            }
+        if self.progress.cancelled() || self.progress.done() >= self.total {
+            self.hand_over();
         }
     }
 

@@ -1,8 +1,9 @@
 //! Sensitivity sweeps (heat maps) and Monte Carlo studies (box plots) over the current
 //! config: the panel's state and its progress line here, the job runner in `job`, the two
-//! views in `sweep` and `montecarlo`. Runs go to rayon's pool on the desktop; in the browser
-//! they are stepped a bounded number of samples per frame, so the window never freezes.
-//! Progress is shown and a run can be cancelled (keeping what is done).
+//! views in `sweep` and `montecarlo`. Runs go to rayon's pool on the desktop and to Web
+//! Workers in the browser; where workers cannot start they are stepped a bounded number of
+//! samples per frame, so the window never freezes. Progress is shown and a run can be
+//! cancelled (keeping what is done).
 
 mod job;
 mod montecarlo;
@@ -17,6 +18,8 @@ use job::{Job, Kind};
 
 /// Largest sweep the dashboard runs (the command line takes more).
 const MAX_GUI_RUNS: usize = 2000;
+/// Frame interval while a batch runs elsewhere (the progress bar's refresh).
+const PROGRESS_REFRESH: std::time::Duration = std::time::Duration::from_millis(500);
 
 /// State of the sweep and Monte Carlo views.
 pub struct BatchPanel {
@@ -81,9 +84,21 @@ impl Default for BatchPanel {
 }
 
 impl BatchPanel {
-    /// Whether a batch is running (the app keeps repainting).
+    /// Whether a batch is running.
     pub fn busy(&self) -> bool {
         self.job.is_some()
+    }
+
+    /// How soon the next frame is needed: at once while runs are stepped in frames, a few
+    /// times a second (for the progress bar) while a pool or workers do them, so that painting
+    /// leaves the cores to the work; `None` when no batch runs.
+    pub fn repaint_after(&self) -> Option<std::time::Duration> {
+        let job = self.job.as_ref()?;
+        Some(if job.steps_in_frames() {
+            std::time::Duration::ZERO
+        } else {
+            PROGRESS_REFRESH
+        })
     }
 
     /// Moves a running job on and collects it when done; call every frame, whatever tab is
@@ -97,6 +112,8 @@ impl BatchPanel {
             return;
         };
         let n_done = results.iter().filter(|r| r.is_some()).count();
+        #[cfg(target_arch = "wasm32")]
+        crate::web::publish_batch(job.total(), job.counter().done(), job.place(), true);
         match job.kind() {
             Kind::Sweep(s) => {
                 self.sweep_result = Some(Finished::new(s.clone(), job.base(), results))
@@ -116,7 +133,10 @@ impl BatchPanel {
     fn start(&mut self, kind: Kind, base: &Config, total: usize) {
         if self.job.is_none() {
             self.message = None;
-            self.job = Some(Job::start(kind, base.clone(), total));
+            let job = Job::start(kind, base.clone(), total);
+            #[cfg(target_arch = "wasm32")]
+            crate::web::publish_batch(total, 0, job.place(), false);
+            self.job = Some(job);
         }
     }
 
@@ -132,6 +152,9 @@ impl BatchPanel {
                 );
                 if ui.button("Cancel").clicked() {
                     job.counter().cancel();
+                }
+                if !job.place().is_empty() {
+                    ui.weak(job.place());
                 }
             });
         }

@@ -10,20 +10,34 @@
 //! ```
 //!
 //! The metrics JSON is the same as `auvlab run --format json` prints natively.
+//! `batch_run(configJson)` is what the dashboard's batch workers ([`workers`]) call: one run's
+//! metrics as JSON of [`RunMetrics`] (`null` for a controller that is off or diverged).
 //!
 //! After each frame that shows a new result, `window.auvlabShown` is
 //! `{generation, at}`: the count of results shown so far and `performance.now()` (ms) at the
 //! end of that frame's UI pass (the GPU paint follows). The browser test times a slider drag
 //! from its `pointermove` event to this.
+//!
+//! While a sweep or Monte Carlo study runs and after it ends, `window.auvlabBatch` is
+//! `{runs, done, place, started, finished}`: its size, the runs done (set at the end), where
+//! it runs (e.g. `"in 2 Web Workers"`), and `performance.now()` (ms) when it started and when
+//! its results were taken (`null` before); the browser test times a sweep with it.
+
+pub mod workers;
 
 use wasm_bindgen::prelude::*;
 
+use crate::core::batch::RunMetrics;
 use crate::core::config::Config;
 use crate::core::sim::Simulation;
 use crate::core::trajectory::Preset;
 
-/// Starts the dashboard on the page's canvas; shows a message on the page if it cannot.
+/// Starts the dashboard on the page's canvas; shows a message on the page if it cannot. In a
+/// worker (no window) it does nothing: there the module only serves [`batch_run`].
 pub fn start() {
+    if web_sys::window().is_none() {
+        return;
+    }
     wasm_bindgen_futures::spawn_local(async {
         if let Err(msg) = start_app().await {
             web_sys::console::error_1(&JsValue::from_str(&msg));
@@ -76,6 +90,15 @@ pub fn simulate(config_json: &str) -> Result<String, JsValue> {
     Ok(crate::report::metrics_json(&sim.run()))
 }
 
+/// Runs one run of a batch (a config as JSON text) to the end and returns its metrics as JSON
+/// text of [`RunMetrics`]; throws a JS error with the validation message on bad input.
+#[wasm_bindgen]
+pub fn batch_run(config_json: &str) -> Result<String, JsValue> {
+    let cfg = Config::from_json(config_json).map_err(js_error)?;
+    let sim = Simulation::with_recording(&cfg, false).map_err(js_error)?;
+    serde_json::to_string(&RunMetrics::of(&sim.run())).map_err(js_error)
+}
+
 /// A JavaScript `Error` carrying `msg`, so that callers can `catch (e) { e.message }`.
 fn js_error(msg: impl std::fmt::Display) -> JsValue {
     js_sys::Error::new(&msg.to_string()).into()
@@ -108,4 +131,31 @@ pub fn publish_shown(generation: u64) {
     let _ = js_sys::Reflect::set(&info, &"generation".into(), &(generation as f64).into());
     let _ = js_sys::Reflect::set(&info, &"at".into(), &at.into());
     let _ = js_sys::Reflect::set(&window, &"auvlabShown".into(), &info);
+}
+
+/// Publishes `window.auvlabBatch` (see the module docs) when a batch of `runs` starts
+/// (`finished` false) or when its results are taken (`done` of them ran).
+pub fn publish_batch(runs: usize, done: usize, place: &str, finished: bool) {
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    let now = window.performance().map_or(f64::NAN, |p| p.now());
+    let key = JsValue::from("auvlabBatch");
+    let previous = js_sys::Reflect::get(&window, &key).unwrap_or_default();
+    let info = js_sys::Object::new();
+    let set = |name: &str, value: JsValue| {
+        let _ = js_sys::Reflect::set(&info, &name.into(), &value);
+    };
+    set("runs", (runs as f64).into());
+    set("done", (done as f64).into());
+    set("place", place.into());
+    if finished {
+        let started = js_sys::Reflect::get(&previous, &"started".into()).unwrap_or_default();
+        set("started", started);
+        set("finished", now.into());
+    } else {
+        set("started", now.into());
+        set("finished", JsValue::NULL);
+    }
+    let _ = js_sys::Reflect::set(&window, &key, &info);
 }
