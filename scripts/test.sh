@@ -48,8 +48,9 @@ stage() {
   current=""
 }
 
-# The headless core (src/core/) must stay free of GUI, web and clock/thread dependencies, so
-# that it runs the same natively, in wasm and in tests.
+# The headless core (src/core/, its own crate, whose Cargo.toml lists no GUI or web crates)
+# must also stay free of clocks and threads, so that it runs the same natively, in wasm and in
+# tests.
 core_guard() {
   local pattern='use egui|use eframe|egui_plot|\begui::|\beframe::|web_sys|js_sys|wasm_bindgen|Instant::now|SystemTime::now|std::thread'
   if grep -rnE "$pattern" src/core/; then

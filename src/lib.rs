@@ -15,7 +15,8 @@
 //! * [`parallel`] runs batches of independent runs on every core (natively), for the CLI and the
 //!   dashboard.
 
-pub mod core;
+/// The headless numeric core (the `auvlab-core` crate in `src/core/`).
+pub use auvlab_core as core;
 pub mod figures;
 pub mod lessons;
 pub mod parallel;

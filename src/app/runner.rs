@@ -13,9 +13,12 @@ use crate::core::error::ConfigError;
 use crate::core::sim::{RunResult, Simulation};
 use crate::core::trajectory::Preset;
 
-/// Samples simulated per frame (for all controllers together; ~3 ms in the browser).
+/// Samples simulated per frame (for all controllers together): more than a paper scenario
+/// has (4,201), so that a slider drag shows its result in the next frame; 13–20 ms in headless
+/// Chromium with the core optimised for speed (README, Benchmarks). Longer runs are stepped
+/// over several frames.
 #[cfg(target_arch = "wasm32")]
-pub const SAMPLES_PER_FRAME: usize = 1500;
+pub const SAMPLES_PER_FRAME: usize = 4500;
 /// Samples simulated per frame (for all controllers together): more than a paper scenario
 /// has (4,201), about 20 ms of a release build.
 #[cfg(not(target_arch = "wasm32"))]

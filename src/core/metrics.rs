@@ -261,7 +261,7 @@ impl MetricsAccumulator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::trajectory::{Trajectory, Waypoint};
+    use crate::trajectory::{Trajectory, Waypoint};
 
     #[test]
     fn matches_a_hand_computed_case() {

@@ -1,7 +1,7 @@
 //! Seeded random numbers that are identical on every platform.
 //!
 //! PCG-64 (MCG variant, from `rand_pcg`) gives the uniform stream; normal deviates come from
-//! the Box–Muller transform evaluated with [`crate::core::math`], so a seed gives the same
+//! the Box–Muller transform evaluated with [`crate::math`], so a seed gives the same
 //! sequence natively and in the browser.
 
 use rand_core::{RngCore, SeedableRng};

@@ -155,10 +155,7 @@ pub struct WorkerBatch {
 impl WorkerBatch {
     /// Starts `total` runs, the config of run `i` being `config(i)`, on one worker per core
     /// (at most [`MAX_WORKERS`], at most `total`); an error says why workers are not used.
-    pub fn start(
-        total: usize,
-        config: impl Fn(usize) -> Config + 'static,
-    ) -> Result<Self, String> {
+    pub fn start(total: usize, config: impl Fn(usize) -> Config + 'static) -> Result<Self, String> {
         let window = web_sys::window().ok_or("no window")?;
         let glue = glue_url(&window).ok_or("the page names no wasm-bindgen script")?;
         let cores = window.navigator().hardware_concurrency() as usize;
@@ -234,7 +231,10 @@ impl WorkerBatch {
     /// How many workers run the batch.
     pub fn workers(&self) -> usize {
         let s = self.shared.borrow();
-        s.states.iter().filter(|&&st| st != WorkerState::Dead).count()
+        s.states
+            .iter()
+            .filter(|&&st| st != WorkerState::Dead)
+            .count()
     }
 
     /// The runs finished since the last call: (run, its metrics; `None` if its config was
@@ -264,10 +264,15 @@ impl WorkerBatch {
         Some((why, left))
     }
 
-    /// Stops the workers; runs in progress are dropped.
+    /// Stops the workers; runs in progress are dropped. Their handlers are detached first,
+    /// so that no message still on its way reaches a dropped handler.
     pub fn cancel(&mut self) {
         let mut s = self.shared.borrow_mut();
-        s.workers.iter().for_each(web_sys::Worker::terminate);
+        for worker in &s.workers {
+            worker.set_onmessage(None);
+            worker.set_onerror(None);
+            worker.terminate();
+        }
         s.states.fill(WorkerState::Dead);
     }
 }

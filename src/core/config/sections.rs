@@ -66,7 +66,7 @@ impl SensorConfig {
 #[serde(default, deny_unknown_fields)]
 pub struct SimulationConfig {
     /// Controller sample time T_s in s, in [0.01, 1]. Default 0.1 (the plant is integrated with
-    /// RK4 substeps inside each sample, see [`crate::core::plant`]).
+    /// RK4 substeps inside each sample, see [`crate::plant`]).
     pub sample_time: f64,
     /// Run length in s (> 0); `null` = the time of the last waypoint. Default `null`.
     pub duration: Option<f64>,

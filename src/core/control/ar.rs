@@ -18,7 +18,7 @@
 //! estimate is Φ̂(1). The reset rules are applied to every predicted matrix.
 
 use super::{ResetMask, ResetParams, MAX_AR_ORDER};
-use crate::core::Mat3;
+use crate::Mat3;
 
 /// Calls `$self.$method::<N>($args)` with the order `N` = `$order` (1..=7) as a constant,
 /// so that the loops over the order unroll.
@@ -151,7 +151,7 @@ impl ArPredictor {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::control::MAX_NU;
+    use crate::control::MAX_NU;
 
     fn no_reset() -> ResetParams {
         ResetParams {

@@ -12,7 +12,7 @@
 use super::pjm::{PjmEstimator, PjmUpdate};
 use super::registry::{BuildContext, Controller, ControllerSpec, PjmView};
 use super::ControllerParams;
-use crate::core::{Mat3, Vec3};
+use crate::{Mat3, Vec3};
 
 /// MFAC in the controller list.
 pub const SPEC: ControllerSpec = ControllerSpec {
@@ -152,7 +152,7 @@ impl Controller for Mfac {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::Mat3;
+    use crate::Mat3;
 
     #[test]
     fn tracks_a_constant_reference_on_a_static_linear_plant() {

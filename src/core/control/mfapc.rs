@@ -34,7 +34,7 @@ use super::ar::ArPredictor;
 use super::pjm::{PjmEstimator, PjmUpdate};
 use super::registry::{BuildContext, Controller, ControllerSpec, PjmView};
 use super::{ControlLaw, ControllerParams, DisturbancePrediction, ResetMask, MAX_N, MAX_NU};
-use crate::core::{Mat3, Vec3};
+use crate::{Mat3, Vec3};
 
 fn build(ctx: &BuildContext) -> Box<dyn Controller> {
     Box::new(Mfapc::new(ctx.params, ctx.u_limit))
@@ -393,7 +393,7 @@ mod tests {
                     alpha: 30.0,
                     enabled: true,
                 },
-                estimator_disturbance: crate::core::control::pjm::EstimatorDisturbance::Eq12,
+                estimator_disturbance: crate::control::pjm::EstimatorDisturbance::Eq12,
                 disturbance_prediction: DisturbancePrediction::Off,
                 ..params(4, 2, law)
             };
@@ -421,7 +421,7 @@ mod tests {
         };
         let mut c = Mfapc::new(&p, Vec3::repeat(1.0));
         let mut x = Vec3::zeros();
-        let mut rng = crate::core::rng::Rng::new(7);
+        let mut rng = crate::rng::Rng::new(7);
         let mut target = Vec3::new(0.5, -0.3, 0.2);
         // Largest overshoot past the last step's target, relative to the step.
         let mut e0 = Vec3::zeros();

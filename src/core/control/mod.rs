@@ -1,5 +1,5 @@
 //! The data-driven controllers of §3: PJM estimation and prediction, MFAC (eq 34) and MFAPC
-//! (eqs 11–24). FMFAPC is MFAPC fed by the fuzzy state observer ([`crate::core::observer`]).
+//! (eqs 11–24). FMFAPC is MFAPC fed by the fuzzy state observer ([`crate::observer`]).
 //!
 //! All three are MIMO with m = 3: inputs u = τ = [F_u, F_v, M_r], outputs x = ν = [u, v, r].
 //!
@@ -22,7 +22,7 @@
 //! axis x̄(k+1) = a x̄(k) + c ū(k), the predictive law's (eqs 13–15, 23) closed loop has real
 //! poles (no ringing) at c = 0.1 and 0.2, complex ones at 0.05 (ζ ≈ 0.6–0.75) and from
 //! c ≈ 0.25 on (ζ ≈ 0.12–0.16 at 0.5 and at 1, Φ = I, where the surge input rings at 1.6 s;
-//! [`crate::core::stability::nominal_axis_poles`]); (b) with the observer's 20 % model
+//! [`crate::stability::nominal_axis_poles`]); (b) with the observer's 20 % model
 //! error over the 1.2 s delay, FMFAPC's loop limit-cycles at c ≥ 0.2 and is quiet at
 //! c ≤ 0.1 (README, *Defaults and where they come from*, has the scan for all three
 //! controllers: MFAPC and MFAC saturate under the delay at every c).

@@ -45,8 +45,8 @@
 //! grow while the output is at the actuator limit and the error pushes it further.
 
 use super::registry::{BuildContext, Controller, ControllerSpec};
-use crate::core::plant::VehicleParams;
-use crate::core::Vec3;
+use crate::plant::VehicleParams;
+use crate::Vec3;
 
 /// PI in the controller list.
 pub const SPEC: ControllerSpec = ControllerSpec {
@@ -239,7 +239,7 @@ impl Controller for Pi {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::control::ControllerParams;
+    use crate::control::ControllerParams;
 
     fn context<'a>(p: &'a ControllerParams, v: &'a VehicleParams) -> BuildContext<'a> {
         BuildContext {

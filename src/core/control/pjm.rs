@@ -31,7 +31,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::{ResetMask, ResetParams};
-use crate::core::{Mat3, Vec3};
+use crate::{Mat3, Vec3};
 
 /// Which disturbance estimate eq 16/17 subtracts (config key
 /// `controllers.estimator_disturbance`; see the module docs for the reasoning).
@@ -143,7 +143,7 @@ impl PjmEstimator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::rng::Rng;
+    use crate::rng::Rng;
 
     /// On y(k+1) = y(k) + Φ Δu(k) with persistently exciting random Δu, Φ̂ → Φ.
     #[test]

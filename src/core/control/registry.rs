@@ -22,8 +22,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::{ControllerParams, ResetMask};
-use crate::core::plant::VehicleParams;
-use crate::core::{Mat3, Vec3};
+use crate::plant::VehicleParams;
+use crate::{Mat3, Vec3};
 
 /// A data-driven controller's view of its pseudo-Jacobian estimate at one sample (normalised
 /// units), recorded and plotted beside the plant's true Jacobian.

@@ -18,8 +18,8 @@
 
 use super::pi::{Pi, SimcTuning};
 use super::registry::{BuildContext, Controller, ControllerSpec};
-use crate::core::plant::{CurrentSample, Plant, PlantState, VehicleParams};
-use crate::core::Vec3;
+use crate::plant::{CurrentSample, Plant, PlantState, VehicleParams};
+use crate::Vec3;
 
 /// Smith-PI in the controller list.
 pub const SPEC: ControllerSpec = ControllerSpec {
@@ -113,7 +113,7 @@ impl Controller for SmithPi {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::control::ControllerParams;
+    use crate::control::ControllerParams;
 
     #[test]
     fn on_its_own_model_the_prediction_is_the_undelayed_velocity() {

@@ -32,10 +32,10 @@
 use serde::{Deserialize, Serialize};
 
 use super::ts::{discretize, Gaussian};
-use crate::core::math;
-use crate::core::plant::{PlantState, VehicleParams};
-use crate::core::ring::Ring;
-use crate::core::{Mat3, Vec3};
+use crate::math;
+use crate::plant::{PlantState, VehicleParams};
+use crate::ring::Ring;
+use crate::{Mat3, Vec3};
 
 /// Observer settings (config key `observer`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -407,7 +407,7 @@ mod tests {
     /// Largest error of the observer's present-velocity estimate over a run of the true
     /// vehicle driven by a command that changes every two samples (no current, exact model).
     fn present_velocity_error(n_meas: usize) -> f64 {
-        use crate::core::plant::{CurrentSample, Plant};
+        use crate::plant::{CurrentSample, Plant};
         let v = VehicleParams::t_sea_i();
         let plant = Plant::new(v);
         let mut obs = AuvObserver::new(&v, &ObserverConfig::default(), 0.1, n_meas, 0);

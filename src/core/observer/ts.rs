@@ -15,8 +15,8 @@
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
-use crate::core::math;
-use crate::core::ring::Ring;
+use crate::math;
+use crate::ring::Ring;
 
 /// A Gaussian membership function F(z) = exp(−(z − c)² / (2σ²)) (§4.1).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

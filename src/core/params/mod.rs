@@ -6,7 +6,7 @@
 //! strategies and the README's parameter list all read it, so that none can disagree with the
 //! validation. Numbers that are not parameters have no entry: `schema_version`,
 //! `simulation.seed` (identifiers) and the trajectory's waypoints (data, validated by
-//! [`crate::core::trajectory::Trajectory::validate`]).
+//! [`crate::trajectory::Trajectory::validate`]).
 
 mod rules;
 mod table;

@@ -2,8 +2,8 @@
 //! of eq 16 (§3.2), and N ≥ N_u.
 
 use super::{Bounds, Dependency};
-use crate::core::config::Config;
-use crate::core::control::MAX_N;
+use crate::config::Config;
+use crate::control::MAX_N;
 
 /// The diagonal of Φ̂(1) must lie strictly inside the reset band, else eq 16's reset fires on
 /// the first sample (§3.2).

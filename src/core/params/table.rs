@@ -7,8 +7,8 @@
 
 use super::rules::{n_at_least_nu, ALPHA, BETA1, BETA2, PHI_DIAGONAL, PHI_OFF_DIAGONAL};
 use super::{Access, Bounds, Dependency, ParamSpec, Scale, Slider};
-use crate::core::config::Config;
-use crate::core::control::{MAX_AR_ORDER, MAX_N, MAX_NU};
+use crate::config::Config;
+use crate::control::{MAX_AR_ORDER, MAX_N, MAX_NU};
 
 /// A real field: `real!(c => c.controllers.lambda)`.
 macro_rules! real {

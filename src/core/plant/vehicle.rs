@@ -37,8 +37,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::core::math;
-use crate::core::Vec3;
+use crate::math;
+use crate::Vec3;
 
 /// Mass, inertia, hydrodynamic coefficients (SNAME notation, Fossen's signs: added mass and
 /// damping derivatives are negative) and actuator limits of a vehicle.

@@ -324,15 +324,15 @@ fn apply_noise(meas: &mut PlantState, noise: &[f64; 6], quantisation: &[f64; 6])
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::rng::Rng;
+    use crate::rng::Rng;
 
     /// On a slowly varying plant (no delay, no current, small persistently exciting input
     /// changes around a steady cruise) the estimator of eq 17 learns the plant's true
     /// one-sample Jacobian: compare Φ̂ with finite differences of the plant itself.
     #[test]
     fn estimated_pjm_agrees_with_the_true_jacobian_on_a_slowly_varying_plant() {
-        use crate::core::control::pjm::PjmEstimator;
-        use crate::core::control::ResetParams;
+        use crate::control::pjm::PjmEstimator;
+        use crate::control::ResetParams;
         let v = VehicleParams::t_sea_i();
         let plant = Plant::new(v);
         let ts = 0.1;
@@ -350,7 +350,7 @@ mod tests {
             1.0,
             0.8,
             reset,
-            crate::core::control::pjm::EstimatorDisturbance::Trend,
+            crate::control::pjm::EstimatorDisturbance::Trend,
             Mat3::identity() * 0.5,
         );
         let mut rng = Rng::new(5);

@@ -1,5 +1,5 @@
 //! The simulation runner: any subset of the controllers (the paper's MFAC, MFAPC, FMFAPC and
-//! the PI references, [`crate::core::control::registry`]) in lockstep.
+//! the PI references, [`crate::control::registry`]) in lockstep.
 //!
 //! Each controller gets its own copy of the true plant, started in the same state and driven
 //! by the *same* disturbance realisation (current, delay jitter, sensor faults are drawn once
@@ -11,7 +11,7 @@
 //! 2. MFAC and MFAPC use that measurement as if it were current; FMFAPC passes it through the
 //!    fuzzy state observer, which returns its estimate of the present state;
 //! 3. guidance turns the believed pose into velocity references x_d(k+1), …, x_d(k+N);
-//! 4. the controller computes τ(k) (normalised, see [`crate::core::control`]), which reaches
+//! 4. the controller computes τ(k) (normalised, see [`crate::control`]), which reaches
 //!    the plant after the input delay; the plant is integrated over [t, t + T_s].
 //!
 //! Nothing here allocates after construction, reads a clock or spawns a thread; the same
@@ -19,7 +19,7 @@
 //!
 //! Where the pieces are: one controller's lane and its sample are [`Lane`] (`sim/lane.rs`);
 //! what it records each sample, a [`StepRecord`], goes into its [`Series`]
-//! ([`crate::core::series`]); when a lane stops is [`crate::core::divergence`]. Both are
+//! ([`crate::series`]); when a lane stops is [`crate::divergence`]. Both are
 //! re-exported here.
 
 use serde::{Deserialize, Serialize};
@@ -358,7 +358,7 @@ impl Simulation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::trajectory::Preset;
+    use crate::trajectory::Preset;
 
     #[test]
     fn same_config_gives_bit_identical_results() {

@@ -57,8 +57,8 @@ pub(super) fn check(name: &str, passed: bool, detail: String, caveat: &str) -> C
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::config::Config;
-    use crate::core::sim::Simulation;
+    use crate::config::Config;
+    use crate::sim::Simulation;
 
     #[test]
     fn default_observer_passes_and_lambda_min_is_reported() {
