@@ -18,7 +18,8 @@
 //     figure for the README, not a pass mark);
 //   * a 1,000-run sweep of the comb started from the Sweep tab does not finish in Web Workers
 //     (its time, and the native CLI's for the same sweep from --native-sweep, are printed: a
-//     figure for the README, not a pass mark);
+//     figure for the README, not a pass mark), or, in a page without `Worker`, a small sweep
+//     does not finish in the page itself;
 // Without native metrics the cross-check is skipped with a notice (the rest still runs).
 // --url tests a page that is already served instead, e.g. `trunk serve`'s http://127.0.0.1:8080/
 // (a dev build from dist/ needs `trunk serve`: its live-reload script wants Trunk's websocket).
@@ -377,8 +378,37 @@ async function run(context, url, args) {
     fail(`opening #lesson=1 failed: ${e.message}`);
   }
 
+  // 8. Without Web Workers a sweep still runs, stepped in the page's frames.
+  await sweepWithoutWorkers(context, url, errors);
+
   for (const e of errors) fail(e);
   if (errors.length === 0) ok("no console errors, page errors or failed requests");
+}
+
+// Opens the app in a page whose `Worker` is gone, runs a 2 × 2 sweep, and checks that it
+// finished in the page, saying so.
+async function sweepWithoutWorkers(context, url, errors) {
+  const page = await context.newPage();
+  page.on("pageerror", (err) => errors.push(`page error (no workers): ${err.message}`));
+  page.on("console", (msg) => {
+    if (msg.type() === "error") errors.push(`console error (no workers): ${msg.text()}`);
+  });
+  try {
+    // A fresh state too (the earlier steps left a lesson open, which moves the tabs).
+    await page.addInitScript(() => { delete window.Worker; localStorage.clear(); });
+    await page.goto(url, { waitUntil: "load", timeout: LOAD_TIMEOUT_MS });
+    await page.waitForFunction(() => !document.getElementById("loading"), null, { timeout: LOAD_TIMEOUT_MS });
+    await page.waitForTimeout(SETTLE_MS);
+    const b = await runSweep(page, [2, 2], "no-workers");
+    if (b.done !== 4) fail(`without workers the sweep reported ${b.done} of 4 runs done`);
+    else if (!b.place.startsWith("in this tab")) fail(`without workers the sweep ran ${JSON.stringify(b.place)}`);
+    else ok(`without Web Workers a 4-run sweep ran ${b.place}`);
+  } catch (e) {
+    await page.screenshot({ path: join(outDir, "no-workers-failed.png") }).catch(() => {});
+    fail(`the sweep without workers failed: ${e.message} (see ${join(outDir, "no-workers-failed.png")})`);
+  } finally {
+    await page.close().catch(() => {});
+  }
 }
 
 // The Sweep tab, its two "steps" fields and its Run button (see tests/browser/out/sweep.png).
@@ -398,26 +428,8 @@ const SWEEP_TIMEOUT_MS = 300000;
 // "threads"}, written by scripts/test.sh).
 async function workerSweep(page, args) {
   try {
-    await page.mouse.click(SWEEP_TAB.x, SWEEP_TAB.y);
-    await page.waitForTimeout(1000);
-    for (const [field, steps] of [[SWEEP_STEPS_X, SWEEP_STEPS[0]], [SWEEP_STEPS_Y, SWEEP_STEPS[1]]]) {
-      await page.mouse.click(field.x, field.y);
-      await page.waitForTimeout(500);
-      await page.keyboard.press("Control+A");
-      await page.keyboard.type(String(steps));
-      await page.keyboard.press("Enter");
-      await page.waitForTimeout(500);
-    }
-    await page.screenshot({ path: join(outDir, "sweep.png") });
+    const b = await runSweep(page, SWEEP_STEPS, "sweep");
     const runs = SWEEP_STEPS[0] * SWEEP_STEPS[1];
-    await page.mouse.click(SWEEP_RUN.x, SWEEP_RUN.y);
-    await page.waitForFunction((n) => window.auvlabBatch?.runs === n, runs, { timeout: 10000 });
-    await page.waitForTimeout(3000);
-    await page.screenshot({ path: join(outDir, "sweep-running.png") });
-    await page.waitForFunction(() => window.auvlabBatch?.finished != null, null, { timeout: SWEEP_TIMEOUT_MS, polling: 250 });
-    const b = await page.evaluate(() => window.auvlabBatch);
-    await page.waitForTimeout(1500);
-    await page.screenshot({ path: join(outDir, "sweep-done.png") });
     const seconds = (b.finished - b.started) / 1000;
     let native = "";
     if (args.nativeSweep) {
@@ -434,6 +446,32 @@ async function workerSweep(page, args) {
     await page.screenshot({ path: join(outDir, "sweep-failed.png") }).catch(() => {});
     fail(`the worker sweep failed: ${e.message} (see ${join(outDir, "sweep-failed.png")})`);
   }
+}
+
+// On the Sweep tab, types the two axes' steps, clicks Run and waits for window.auvlabBatch to
+// report the end; screenshots NAME.png (set up), NAME-running.png and NAME-done.png.
+async function runSweep(page, steps, name) {
+  await page.mouse.click(SWEEP_TAB.x, SWEEP_TAB.y);
+  await page.waitForTimeout(1000);
+  for (const [field, n] of [[SWEEP_STEPS_X, steps[0]], [SWEEP_STEPS_Y, steps[1]]]) {
+    await page.mouse.click(field.x, field.y);
+    await page.waitForTimeout(500);
+    await page.keyboard.press("Control+A");
+    await page.keyboard.type(String(n));
+    await page.keyboard.press("Enter");
+    await page.waitForTimeout(500);
+  }
+  await page.screenshot({ path: join(outDir, `${name}.png`) });
+  const runs = steps[0] * steps[1];
+  await page.mouse.click(SWEEP_RUN.x, SWEEP_RUN.y);
+  await page.waitForFunction((n) => window.auvlabBatch?.runs === n, runs, { timeout: 10000 });
+  await page.waitForTimeout(2000);
+  await page.screenshot({ path: join(outDir, `${name}-running.png`) });
+  await page.waitForFunction(() => window.auvlabBatch?.finished != null, null, { timeout: SWEEP_TIMEOUT_MS, polling: 250 });
+  const b = await page.evaluate(() => window.auvlabBatch);
+  await page.waitForTimeout(1500);
+  await page.screenshot({ path: join(outDir, `${name}-done.png`) });
+  return b;
 }
 
 // Where the λ slider's handle is drawn at λ = 0.56 (see tests/browser/out/page.png).
