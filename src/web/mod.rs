@@ -29,7 +29,7 @@ use wasm_bindgen::prelude::*;
 
 use crate::core::batch::RunMetrics;
 use crate::core::config::Config;
-use crate::core::sim::Simulation;
+use crate::core::sim::{RunResult, Simulation};
 use crate::core::trajectory::Preset;
 
 /// Starts the dashboard on the page's canvas; shows a message on the page if it cannot. In a
@@ -85,18 +85,22 @@ fn show_error(msg: &str) {
 /// input.
 #[wasm_bindgen]
 pub fn simulate(config_json: &str) -> Result<String, JsValue> {
-    let cfg = Config::from_json(config_json).map_err(js_error)?;
-    let sim = Simulation::with_recording(&cfg, false).map_err(js_error)?;
-    Ok(crate::report::metrics_json(&sim.run()))
+    Ok(crate::report::metrics_json(&run_json(config_json)?))
 }
 
 /// Runs one run of a batch (a config as JSON text) to the end and returns its metrics as JSON
 /// text of [`RunMetrics`]; throws a JS error with the validation message on bad input.
 #[wasm_bindgen]
 pub fn batch_run(config_json: &str) -> Result<String, JsValue> {
+    serde_json::to_string(&RunMetrics::of(&run_json(config_json)?)).map_err(js_error)
+}
+
+/// Reads a config (JSON text) and runs it to the end, metrics only.
+fn run_json(config_json: &str) -> Result<RunResult, JsValue> {
     let cfg = Config::from_json(config_json).map_err(js_error)?;
-    let sim = Simulation::with_recording(&cfg, false).map_err(js_error)?;
-    serde_json::to_string(&RunMetrics::of(&sim.run())).map_err(js_error)
+    Ok(Simulation::with_recording(&cfg, false)
+        .map_err(js_error)?
+        .run())
 }
 
 /// A JavaScript `Error` carrying `msg`, so that callers can `catch (e) { e.message }`.
@@ -122,40 +126,55 @@ pub fn preset_config(name: &str) -> Result<String, JsValue> {
 /// Publishes `window.auvlabShown = {generation, at}` (see the module docs); called by the
 /// dashboard at the end of a frame that shows result number `generation`.
 pub fn publish_shown(generation: u64) {
-    let Some(window) = web_sys::window() else {
-        return;
-    };
-    let at = window.performance().map_or(f64::NAN, |p| p.now());
-    let info = js_sys::Object::new();
-    // Setting plain data properties on fresh objects cannot fail.
-    let _ = js_sys::Reflect::set(&info, &"generation".into(), &(generation as f64).into());
-    let _ = js_sys::Reflect::set(&info, &"at".into(), &at.into());
-    let _ = js_sys::Reflect::set(&window, &"auvlabShown".into(), &info);
+    let info = js_object(&[
+        ("generation", (generation as f64).into()),
+        ("at", now_ms().into()),
+    ]);
+    set_on_window("auvlabShown", &info);
 }
 
 /// Publishes `window.auvlabBatch` (see the module docs) when a batch of `runs` starts
 /// (`finished` false) or when its results are taken (`done` of them ran).
 pub fn publish_batch(runs: usize, done: usize, place: &str, finished: bool) {
-    let Some(window) = web_sys::window() else {
-        return;
-    };
-    let now = window.performance().map_or(f64::NAN, |p| p.now());
-    let key = JsValue::from("auvlabBatch");
-    let previous = js_sys::Reflect::get(&window, &key).unwrap_or_default();
-    let info = js_sys::Object::new();
-    let set = |name: &str, value: JsValue| {
-        let _ = js_sys::Reflect::set(&info, &name.into(), &value);
-    };
-    set("runs", (runs as f64).into());
-    set("done", (done as f64).into());
-    set("place", place.into());
-    if finished {
+    let (started, finished) = if finished {
+        let previous = web_sys::window()
+            .and_then(|w| js_sys::Reflect::get(&w, &"auvlabBatch".into()).ok())
+            .unwrap_or_default();
         let started = js_sys::Reflect::get(&previous, &"started".into()).unwrap_or_default();
-        set("started", started);
-        set("finished", now.into());
+        (started, now_ms().into())
     } else {
-        set("started", now.into());
-        set("finished", JsValue::NULL);
+        (now_ms().into(), JsValue::NULL)
+    };
+    let info = js_object(&[
+        ("runs", (runs as f64).into()),
+        ("done", (done as f64).into()),
+        ("place", place.into()),
+        ("started", started),
+        ("finished", finished),
+    ]);
+    set_on_window("auvlabBatch", &info);
+}
+
+/// Sets `window[name] = value` (nothing without a window).
+fn set_on_window(name: &str, value: &JsValue) {
+    if let Some(window) = web_sys::window() {
+        let _ = js_sys::Reflect::set(&window, &name.into(), value);
     }
-    let _ = js_sys::Reflect::set(&window, &key, &info);
+}
+
+/// A plain JS object with these properties.
+fn js_object(fields: &[(&str, JsValue)]) -> JsValue {
+    let object = js_sys::Object::new();
+    for (name, value) in fields {
+        // Setting a data property on a fresh object cannot fail.
+        let _ = js_sys::Reflect::set(&object, &(*name).into(), value);
+    }
+    object.into()
+}
+
+/// `performance.now()`, ms (NaN without a window or `performance`).
+fn now_ms() -> f64 {
+    web_sys::window()
+        .and_then(|w| w.performance())
+        .map_or(f64::NAN, |p| p.now())
 }

@@ -22,6 +22,7 @@ use wasm_bindgen::prelude::*;
 
 use crate::core::batch::RunMetrics;
 use crate::core::config::Config;
+use crate::web::{js_object, now_ms};
 
 /// The worker's script (see its header for the messages).
 const WORKER_JS: &str = include_str!("../../web/batch-worker.js");
@@ -315,21 +316,4 @@ fn js_message(e: &JsValue) -> String {
         .and_then(|m| m.as_string())
         .or_else(|| e.as_string())
         .unwrap_or_else(|| format!("{e:?}"))
-}
-
-/// A plain JS object with these properties.
-fn js_object(fields: &[(&str, JsValue)]) -> JsValue {
-    let object = js_sys::Object::new();
-    for (name, value) in fields {
-        // Setting a data property on a fresh object cannot fail.
-        let _ = js_sys::Reflect::set(&object, &(*name).into(), value);
-    }
-    object.into()
-}
-
-/// `performance.now()`, ms.
-fn now_ms() -> f64 {
-    web_sys::window()
-        .and_then(|w| w.performance())
-        .map_or(0.0, |p| p.now())
 }
