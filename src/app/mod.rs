@@ -400,7 +400,7 @@ impl AuvLabApp {
         self.runner.tick(dt.min(0.1), self.state.speed.factor());
         if self.runner.busy() || self.runner.playing {
             ctx.request_repaint();
-        } else if let Some(after) = self.batch.repaint_after() {
+        } else if let Some(after) = self.batch.repaint_after(ctx.input(|i| i.time)) {
             ctx.request_repaint_after(after);
         }
 

@@ -19,9 +19,11 @@
 //! from its `pointermove` event to this.
 //!
 //! While a sweep or Monte Carlo study runs and after it ends, `window.auvlabBatch` is
-//! `{runs, done, place, started, finished}`: its size, the runs done (set at the end), where
-//! it runs (e.g. `"in 2 Web Workers"`), and `performance.now()` (ms) when it started and when
-//! its results were taken (`null` before); the browser test times a sweep with it.
+//! `{runs, done, place, started, finished, frame_s, refresh_s}`: its size, the runs done (set
+//! at the end), where it runs (e.g. `"in 2 Web Workers"`), `performance.now()` (ms) when it
+//! started and when its results were taken (`null` before), and at the end the time a frame
+//! took and the progress refresh interval chosen from it (s; `ProgressPacer` in
+//! `app/panels/batch`). The browser test times a sweep with it.
 
 pub mod workers;
 
@@ -134,9 +136,18 @@ pub fn publish_shown(generation: u64) {
 }
 
 /// Publishes `window.auvlabBatch` (see the module docs) when a batch of `runs` starts
-/// (`finished` false) or when its results are taken (`done` of them ran).
-pub fn publish_batch(runs: usize, done: usize, place: &str, finished: bool) {
-    let (started, finished) = if finished {
+/// (`finished` `None`) or when its results are taken (`done` of them ran; `finished` is how
+/// its progress frames were paced).
+pub fn publish_batch(
+    runs: usize,
+    done: usize,
+    place: &str,
+    finished: Option<&crate::app::panels::batch::ProgressPacer>,
+) {
+    let (frame_s, refresh_s) = finished.map_or((JsValue::NULL, JsValue::NULL), |p| {
+        (p.cost().into(), p.refresh().into())
+    });
+    let (started, finished) = if finished.is_some() {
         let previous = web_sys::window()
             .and_then(|w| js_sys::Reflect::get(&w, &"auvlabBatch".into()).ok())
             .unwrap_or_default();
@@ -151,6 +162,8 @@ pub fn publish_batch(runs: usize, done: usize, place: &str, finished: bool) {
         ("place", place.into()),
         ("started", started),
         ("finished", finished),
+        ("frame_s", frame_s),
+        ("refresh_s", refresh_s),
     ]);
     set_on_window("auvlabBatch", &info);
 }

@@ -436,7 +436,8 @@ async function workerSweep(page, args) {
       const n = JSON.parse(readFileSync(args.nativeSweep, "utf8"));
       native = `; the native CLI took ${n.seconds.toFixed(2)} s on ${n.threads} threads (browser/native ${(seconds / n.seconds).toFixed(2)}×)`;
     }
-    console.log(`  sweep of ${b.runs} comb runs ${b.place}: ${seconds.toFixed(2)} s${native} (screenshots sweep*.png)`);
+    const pacing = b.refresh_s != null ? `; progress painted every ${b.refresh_s.toFixed(1)} s, a frame took ${b.frame_s.toFixed(2)} s` : "";
+    console.log(`  sweep of ${b.runs} comb runs ${b.place}: ${seconds.toFixed(2)} s${native}${pacing} (screenshots sweep*.png)`);
     await page.mouse.click(PATHS_TAB.x, PATHS_TAB.y);
     await page.waitForTimeout(1000);
     if (b.done !== runs) fail(`the sweep reported ${b.done} of ${runs} runs done`);

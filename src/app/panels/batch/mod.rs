@@ -18,8 +18,73 @@ use job::{Job, Kind};
 
 /// Largest sweep the dashboard runs (the command line takes more).
 const MAX_GUI_RUNS: usize = 2000;
-/// Frame interval while a batch runs elsewhere (the progress bar's refresh).
-const PROGRESS_REFRESH: std::time::Duration = std::time::Duration::from_millis(500);
+/// Shortest frame interval while a batch runs elsewhere (the progress bar's refresh), s.
+const PROGRESS_REFRESH_MIN_S: f64 = 0.5;
+/// Longest such interval, s: progress still moves visibly.
+const PROGRESS_REFRESH_MAX_S: f64 = 3.0;
+/// Largest share of one core that painting the progress may take from the runs.
+const PROGRESS_PAINT_SHARE: f64 = 0.25;
+
+/// Paces the frames that show a batch's progress while the runs happen elsewhere (Web Workers,
+/// rayon's pool), so that painting leaves the cores to the work. In a browser without a GPU,
+/// software rendering takes 0.4–0.6 s a frame (headless Chromium on a 2-core VM, where a 2 Hz
+/// refresh made a 1,000-run sweep take 40 % longer), and the page waits for it. The pacer
+/// measures that cost P: a probe frame asks for the next at once, so the gap between them is
+/// P. The first frame of a batch is a probe, and so is every [`ProgressPacer::PROBE_EVERY`]th
+/// after it. Frames are then asked for P / [`PROGRESS_PAINT_SHARE`] apart, within
+/// [[`PROGRESS_REFRESH_MIN_S`], [`PROGRESS_REFRESH_MAX_S`]]: every 0.5 s where painting is
+/// cheap.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ProgressPacer {
+    /// When the last frame was asked for (egui time, s) and the interval asked (s).
+    asked: Option<(f64, f64)>,
+    /// Frames since the last probe.
+    since_probe: u32,
+    /// Probes measured so far.
+    probes: u32,
+    /// Estimated time the page takes for a frame, s.
+    cost: f64,
+}
+
+impl ProgressPacer {
+    /// Regular frames between two probes (a probe costs one extra frame).
+    const PROBE_EVERY: u32 = 5;
+
+    /// The interval to ask for now, at egui time `now` (s), after learning from this frame.
+    fn next(&mut self, now: f64) -> f64 {
+        if let Some((at, 0.0)) = self.asked {
+            let gap = now - at;
+            // NaN says nothing about the cost.
+            if gap.is_finite() && gap >= 0.0 {
+                self.cost = if self.probes == 0 {
+                    gap
+                } else {
+                    0.5 * (self.cost + gap)
+                };
+                self.probes += 1;
+            }
+        }
+        let interval = if self.asked.is_none() || self.since_probe >= Self::PROBE_EVERY {
+            self.since_probe = 0;
+            0.0
+        } else {
+            self.since_probe += 1;
+            self.refresh()
+        };
+        self.asked = Some((now, interval));
+        interval
+    }
+
+    /// The estimated time the page takes for a frame, s.
+    pub fn cost(&self) -> f64 {
+        self.cost
+    }
+
+    /// The interval between regular frames, s.
+    pub fn refresh(&self) -> f64 {
+        (self.cost / PROGRESS_PAINT_SHARE).clamp(PROGRESS_REFRESH_MIN_S, PROGRESS_REFRESH_MAX_S)
+    }
+}
 
 /// State of the sweep and Monte Carlo views.
 pub struct BatchPanel {
@@ -33,6 +98,7 @@ pub struct BatchPanel {
     sweep_result: Option<Finished<SweepSpec>>,
     mc_result: Option<Finished<MonteCarloSpec>>,
     message: Option<String>,
+    pacer: ProgressPacer,
 }
 
 /// The outcome of a batch job.
@@ -79,6 +145,7 @@ impl Default for BatchPanel {
             sweep_result: None,
             mc_result: None,
             message: None,
+            pacer: ProgressPacer::default(),
         }
     }
 }
@@ -89,15 +156,18 @@ impl BatchPanel {
         self.job.is_some()
     }
 
-    /// How soon the next frame is needed: at once while runs are stepped in frames, a few
-    /// times a second (for the progress bar) while a pool or workers do them, so that painting
-    /// leaves the cores to the work; `None` when no batch runs.
-    pub fn repaint_after(&self) -> Option<std::time::Duration> {
-        let job = self.job.as_ref()?;
+    /// How soon the next frame is needed, asked at egui time `now` (s): at once while runs
+    /// are stepped in frames, every 0.5–3 s (for the progress bar, see [`ProgressPacer`])
+    /// while a pool or workers do them; `None` when no batch runs.
+    pub fn repaint_after(&mut self, now: f64) -> Option<std::time::Duration> {
+        let Some(job) = self.job.as_ref() else {
+            self.pacer = ProgressPacer::default();
+            return None;
+        };
         Some(if job.steps_in_frames() {
             std::time::Duration::ZERO
         } else {
-            PROGRESS_REFRESH
+            std::time::Duration::from_secs_f64(self.pacer.next(now))
         })
     }
 
@@ -113,7 +183,12 @@ impl BatchPanel {
         };
         let n_done = results.iter().filter(|r| r.is_some()).count();
         #[cfg(target_arch = "wasm32")]
-        crate::web::publish_batch(job.total(), job.counter().done(), job.place(), true);
+        crate::web::publish_batch(
+            job.total(),
+            job.counter().done(),
+            job.place(),
+            Some(&self.pacer),
+        );
         match job.kind() {
             Kind::Sweep(s) => {
                 self.sweep_result = Some(Finished::new(s.clone(), job.base(), results))
@@ -135,7 +210,7 @@ impl BatchPanel {
             self.message = None;
             let job = Job::start(kind, base.clone(), total);
             #[cfg(target_arch = "wasm32")]
-            crate::web::publish_batch(total, 0, job.place(), false);
+            crate::web::publish_batch(total, 0, job.place(), None);
             self.job = Some(job);
         }
     }
@@ -161,5 +236,53 @@ impl BatchPanel {
         if let Some(m) = &self.message {
             ui.label(m.as_str());
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The regular interval the pacer settles on when every frame takes `paint` seconds: a
+    /// frame asked for after I seconds comes after max(I, paint).
+    fn settle(paint: f64) -> f64 {
+        let mut pacer = ProgressPacer::default();
+        let (mut now, mut interval) = (0.0, pacer.next(0.0));
+        assert_eq!(interval, 0.0, "the first frame probes");
+        let mut probes = 0;
+        for _ in 0..60 {
+            now += interval.max(paint);
+            interval = pacer.next(now);
+            probes += usize::from(interval == 0.0);
+        }
+        assert_eq!(probes, 10, "one probe in six frames");
+        pacer.refresh()
+    }
+
+    #[test]
+    fn progress_refresh_stays_at_half_a_second_where_painting_is_cheap() {
+        assert_eq!(settle(0.016), PROGRESS_REFRESH_MIN_S);
+        assert_eq!(settle(0.1), PROGRESS_REFRESH_MIN_S);
+    }
+
+    #[test]
+    fn progress_refresh_slows_so_dear_frames_take_a_quarter_of_a_core() {
+        // 0.5 s a frame (software rendering): a frame every 2 s.
+        assert!((settle(0.5) - 2.0).abs() < 1e-9, "{}", settle(0.5));
+        assert_eq!(settle(5.0), PROGRESS_REFRESH_MAX_S);
+    }
+
+    #[test]
+    fn frames_brought_early_by_input_say_nothing_about_the_cost() {
+        let mut pacer = ProgressPacer::default();
+        assert_eq!(pacer.next(0.0), 0.0);
+        assert!(
+            (pacer.next(0.6) - 2.4).abs() < 1e-12,
+            "the probe measured 0.6 s"
+        );
+        // A mouse move 0.1 s later, then a NaN clock: the estimate stands.
+        assert!((pacer.next(0.7) - 2.4).abs() < 1e-12);
+        assert!((pacer.next(f64::NAN) - 2.4).abs() < 1e-12);
+        assert_eq!(pacer.cost(), 0.6);
     }
 }
