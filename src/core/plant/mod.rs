@@ -327,4 +327,58 @@ mod tests {
         let ratio = e1 / e2;
         assert!((12.0..20.0).contains(&ratio), "ratio {ratio} ({e1} / {e2})");
     }
+
+    /// Issue 16 set "within 1e-6 m and 1e-6 rad of a fine-step RK4 reference over a whole comb
+    /// run" as the bar for a new integrator. This measures today's against it: the comb run's
+    /// own inputs and current, replayed open loop. Replayed with [`Plant::step`] they give the
+    /// run's path bit for bit; replayed with 16 RK4 substeps a sample (h⁴: 16⁴ times closer to
+    /// the exact solution) they give the reference.
+    /// The distance is millimetres, not 1e-6 m (README, Benchmarks): one RK4 step per sample
+    /// is what the substep rule chooses almost everywhere, and RK4's error falls with h⁴, so
+    /// 1e-6 m would take about 8 substeps a sample.
+    #[test]
+    fn issue16_comb_replay_stays_within_3_mm_and_2e4_rad_of_a_fine_step_reference() {
+        use crate::config::Config;
+        use crate::current::CurrentProcess;
+        use crate::sim::Simulation;
+        use crate::trajectory::Preset;
+        let cfg = Config::preset(Preset::Comb);
+        assert_eq!(
+            cfg.delay.input_seconds, 0.0,
+            "the inputs recorded are the ones applied"
+        );
+        let plant = Plant::new(cfg.plant.true_vehicle());
+        let ts = cfg.simulation.sample_time;
+        let run = Simulation::new(&cfg).unwrap().run();
+        let (mut worst_m, mut worst_rad) = (0.0f64, 0.0f64);
+        for lane in &run.lanes {
+            let series = &lane.series;
+            let mut current = CurrentProcess::new(&cfg.current, cfg.simulation.seed);
+            let start = PlantState {
+                eta: Vec3::from(series.eta[0]),
+                nu: Vec3::from(series.nu[0]),
+            };
+            let (mut own, mut fine) = (start, start);
+            for k in 0..series.len() - 1 {
+                let c = current.advance(ts);
+                let tau = Vec3::from(series.tau[k]);
+                own = plant.step(&own, &tau, &c, ts);
+                for i in 0..16 {
+                    fine = plant.rk4(&fine, &tau, &c, i as f64 * ts / 16.0, ts / 16.0);
+                }
+                assert_eq!(
+                    own.eta,
+                    Vec3::from(series.eta[k + 1]),
+                    "{:?} replay",
+                    lane.controller
+                );
+                worst_m = worst_m.max((own.eta.xy() - fine.eta.xy()).norm());
+                worst_rad = worst_rad.max((own.eta.z - fine.eta.z).abs());
+            }
+        }
+        assert!(
+            worst_m < 3e-3 && worst_rad < 2e-4,
+            "{worst_m} m, {worst_rad} rad"
+        );
+    }
 }
