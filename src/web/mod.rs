@@ -136,18 +136,18 @@ pub fn publish_shown(generation: u64) {
 }
 
 /// Publishes `window.auvlabBatch` (see the module docs) when a batch of `runs` starts
-/// (`finished` `None`) or when its results are taken (`done` of them ran; `finished` is how
-/// its progress frames were paced).
+/// (`pacing` `None`) or when its results are taken (`done` of them ran; `pacing` is what
+/// paced its progress frames).
 pub fn publish_batch(
     runs: usize,
     done: usize,
     place: &str,
-    finished: Option<&crate::app::panels::batch::ProgressPacer>,
+    pacing: Option<&crate::app::panels::batch::ProgressPacer>,
 ) {
-    let (frame_s, refresh_s) = finished.map_or((JsValue::NULL, JsValue::NULL), |p| {
+    let (frame_s, refresh_s) = pacing.map_or((JsValue::NULL, JsValue::NULL), |p| {
         (p.cost().into(), p.refresh().into())
     });
-    let (started, finished) = if finished.is_some() {
+    let (started, finished) = if pacing.is_some() {
         let previous = web_sys::window()
             .and_then(|w| js_sys::Reflect::get(&w, &"auvlabBatch".into()).ok())
             .unwrap_or_default();

@@ -29,11 +29,10 @@ const PROGRESS_PAINT_SHARE: f64 = 0.25;
 /// rayon's pool), so that painting leaves the cores to the work. In a browser without a GPU,
 /// software rendering takes 0.4–0.6 s a frame (headless Chromium on a 2-core VM, where a 2 Hz
 /// refresh made a 1,000-run sweep take 32–37 s instead of 26–28 s), and the page waits for
-/// it. The pacer
-/// measures that cost P: a probe frame asks for the next at once, so the gap between them is
-/// P. The first frame of a batch is a probe, and so is every 6th after it. Frames are then
-/// asked for P / 0.25 apart (painting takes at most a quarter of a core), within [0.5 s, 3 s]:
-/// every 0.5 s where painting is cheap.
+/// it. The pacer measures that cost P: a probe frame asks for the next at once, so the gap
+/// between them is P. The first frame of a batch is a probe, and so is every 6th after it.
+/// Frames are then asked for P / 0.25 apart (painting takes at most a quarter of a core),
+/// within [0.5 s, 3 s]: every 0.5 s where painting is cheap.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ProgressPacer {
     /// When the last frame was asked for (egui time, s) and the interval asked (s).
