@@ -89,7 +89,7 @@ impl StateHistory {
     /// The state `delay` seconds before sample `k` (the newest pushed), interpolated.
     pub fn delayed(&self, delay: f64) -> PlantState {
         let pos = self.newest as f64 - delay / self.ts;
-        let k0 = libm::floor(pos);
+        let k0 = super::math::floor(pos);
         let frac = pos - k0;
         let a = self.at_sample(k0 as isize);
         if frac < 1e-12 {

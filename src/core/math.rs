@@ -2,7 +2,10 @@
 //!
 //! `f64::sin` and friends may differ in the last bits between the native C library and the
 //! wasm32 target; [`libm`] is the same pure-Rust code everywhere, which keeps results
-//! bit-identical across targets.
+//! bit-identical across targets. The operations IEEE 754 defines exactly (square root,
+//! floor, ceil, round) come from the standard library instead: their results cannot differ,
+//! and on wasm32 `libm`'s square root, floor and ceil are software routines where std's are
+//! single instructions (a comb run in wasm 7–9 % faster, its output byte for byte the same).
 
 /// sin(x), x in radians.
 #[inline]
@@ -65,17 +68,36 @@ pub fn ln(x: f64) -> f64 {
     libm::log(x)
 }
 
-/// Square root (IEEE-exact on every target; here for symmetry).
+/// Square root. IEEE 754 defines it exactly, so the standard library's is the same on every
+/// target, and on wasm32 it is one instruction where `libm`'s is a software loop.
 #[inline]
 pub fn sqrt(x: f64) -> f64 {
-    libm::sqrt(x)
+    x.sqrt()
+}
+
+/// Largest integer ≤ x. Exact on every target, like [`sqrt`]: one wasm32 instruction.
+#[inline]
+pub fn floor(x: f64) -> f64 {
+    x.floor()
+}
+
+/// Smallest integer ≥ x (exact, see [`floor`]).
+#[inline]
+pub fn ceil(x: f64) -> f64 {
+    x.ceil()
+}
+
+/// Nearest integer, halves away from zero (exact, see [`floor`]).
+#[inline]
+pub fn round(x: f64) -> f64 {
+    x.round()
 }
 
 /// Wraps an angle in radians to (−π, π].
 #[inline]
 pub fn wrap_pi(a: f64) -> f64 {
     let two_pi = 2.0 * core::f64::consts::PI;
-    let mut w = a - two_pi * libm::floor((a + core::f64::consts::PI) / two_pi);
+    let mut w = a - two_pi * floor((a + core::f64::consts::PI) / two_pi);
     // floor puts exactly −π at −π; the documented range is (−π, π].
     if w <= -core::f64::consts::PI {
         w += two_pi;

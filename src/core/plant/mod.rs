@@ -145,7 +145,7 @@ impl Plant {
             (-p.n_r - 2.0 * p.n_rr * nu_r.z.abs()) * self.inv_mass.z,
         );
         let fastest = rates.max();
-        let n = libm::ceil(h * fastest / MAX_STEP_OVER_TIME_CONSTANT);
+        let n = math::ceil(h * fastest / MAX_STEP_OVER_TIME_CONSTANT);
         if n.is_finite() && n >= 1.0 {
             (n as usize).min(MAX_SUBSTEPS)
         } else {

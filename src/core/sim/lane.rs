@@ -316,7 +316,7 @@ fn apply_noise(meas: &mut PlantState, noise: &[f64; 6], quantisation: &[f64; 6])
         };
         *v += noise[i];
         if q > 0.0 {
-            *v = q * libm::round(*v / q);
+            *v = q * math::round(*v / q);
         }
     }
 }
