@@ -233,13 +233,18 @@ impl Lane {
             &tau_cmd.component_mul(&sh.inv_tau_max),
             s.path,
         );
-        let phi_true = sh.true_pjm.then(|| {
-            let j = true_pjm(
+        // The next state, also the base point of the true Jacobian's differences (one plant
+        // step fewer of the four that recording it costs a sample).
+        let next = (!s.last_step || sh.true_pjm)
+            .then(|| self.plant.step(&self.state, &tau_applied, &s.current, ts));
+        let phi_true = next.filter(|_| sh.true_pjm).map(|next| {
+            let j = true_pjm_about(
                 &self.plant,
                 &self.state,
                 &tau_applied,
                 &s.current,
                 ts,
+                &next.nu,
                 &sh.tau_scale,
                 &sh.inv_nu_scale,
             );
@@ -263,8 +268,8 @@ impl Lane {
                 phi_true,
             });
         }
-        if !s.last_step {
-            self.state = self.plant.step(&self.state, &tau_applied, &s.current, ts);
+        if let Some(next) = next.filter(|_| !s.last_step) {
+            self.state = next;
             // preview[1] is the reference at t + T_s (the preview has at least 2 entries).
             self.diverged = check_divergence(&self.state, &tau_cmd, &phi, t + ts, &s.preview[1]);
         }
@@ -285,6 +290,22 @@ pub fn true_pjm(
     inv_nu_scale: &Vec3,
 ) -> Mat3 {
     let base = plant.step(s, tau, current, ts).nu;
+    true_pjm_about(plant, s, tau, current, ts, &base, tau_scale, inv_nu_scale)
+}
+
+/// [`true_pjm`] with the unperturbed step's velocity `base` (m/s, m/s, rad/s; body frame)
+/// already known: `plant.step(s, tau, current, ts).nu`.
+#[allow(clippy::too_many_arguments)]
+fn true_pjm_about(
+    plant: &Plant,
+    s: &PlantState,
+    tau: &Vec3,
+    current: &CurrentSample,
+    ts: f64,
+    base: &Vec3,
+    tau_scale: &Vec3,
+    inv_nu_scale: &Vec3,
+) -> Mat3 {
     let mut j = Mat3::zeros();
     for c in 0..3 {
         let h = 1e-4 * tau_scale[c];
