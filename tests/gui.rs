@@ -56,6 +56,31 @@ fn moving_the_lambda_slider_changes_the_metrics() {
     assert_ne!(before, after, "metrics did not change");
 }
 
+/// Issue 16: a parameter edit is simulated within the frame that handles it, so that same
+/// frame's metrics table already shows the new result (before, it came a frame later).
+#[test]
+fn issue16_a_lambda_change_shows_its_result_in_the_same_frame() {
+    let mut h = harness();
+    let generation = h.state().runner.generation;
+    h.get_by_role_and_label(Role::Slider, "λ")
+        .set_value_accesskit(3.0);
+    h.step();
+    let app = h.state();
+    assert_eq!(
+        app.runner.generation,
+        generation + 1,
+        "no new result after one frame"
+    );
+    let view = app.runner.view.as_ref().unwrap();
+    assert_eq!(view.result.config.controllers.lambda, 3.0);
+    let m = &view.result.lane(ControllerKind::Mfac).unwrap().metrics;
+    let shown = format!("{:.3} / {:.3}", m.x.rmse, m.y.rmse);
+    assert!(
+        h.query_by_label(&shown).is_some(),
+        "the frame's metrics table does not show the new RMSE {shown}"
+    );
+}
+
 #[test]
 fn choosing_the_hexagon_preset_changes_the_reference_path() {
     let mut h = harness();

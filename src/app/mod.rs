@@ -384,15 +384,22 @@ impl AuvLabApp {
         self.state.config.controllers.enabled.kinds().collect()
     }
 
+    /// Advances the run in progress by a frame's budget. When it completes, the URL follows
+    /// it (web) and another frame is asked for, for the panels this frame drew before it.
+    fn advance_run(&mut self, ctx: &egui::Context) {
+        if self.runner.advance() {
+            #[cfg(target_arch = "wasm32")]
+            self.update_hash(ctx);
+            ctx.request_repaint();
+        }
+    }
+
     /// One frame of the whole UI (also used by the GUI tests).
     pub fn frame_ui(&mut self, ui: &mut Ui) {
         let ctx = ui.ctx().clone();
         self.handle_io(&ctx);
         self.keyboard(&ctx);
-        if self.runner.advance() {
-            #[cfg(target_arch = "wasm32")]
-            self.update_hash(&ctx);
-        }
+        self.advance_run(&ctx);
         // Batch jobs progress whichever tab is open; pinned runs are re-simulated one a frame.
         self.batch.poll();
         self.refresh_pins(1);
@@ -432,6 +439,11 @@ impl AuvLabApp {
             .default_size(330.0)
             .min_size(240.0)
             .show(ui, |ui| self.left_panel_ui(ui));
+        // A run this frame's menu, lesson or parameter edits asked for is computed now, so
+        // the panels below show its result in this frame, not the next.
+        if self.runner.unstarted() {
+            self.advance_run(&ctx);
+        }
         egui::Panel::bottom("metrics")
             .resizable(true)
             .default_size(150.0)

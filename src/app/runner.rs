@@ -1,8 +1,8 @@
 //! Runs simulations for the dashboard and keeps the latest results with a playback cursor.
 //!
 //! A parameter change starts a new run of the whole scenario; it is stepped a bounded chunk
-//! per frame (natively a chunk larger than a paper scenario, so those appear at once; in the
-//! browser a smaller one), so a long run shows its progress and the window never freezes. The
+//! per frame (a chunk larger than a paper scenario, so those appear at once), so a long run
+//! shows its progress and the window never freezes. The
 //! last complete result stays on screen until the new one is ready. Playback only moves a
 //! cursor over the finished result.
 
@@ -84,6 +84,11 @@ impl Runner {
             None => Simulation::new(cfg)?,
         });
         Ok(())
+    }
+
+    /// Whether a run was requested and has not been stepped yet.
+    pub fn unstarted(&self) -> bool {
+        self.job.as_ref().is_some_and(|j| j.samples_done() == 0)
     }
 
     /// Whether a run is in progress.
