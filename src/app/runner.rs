@@ -14,7 +14,7 @@ use crate::core::sim::{RunResult, Simulation};
 use crate::core::trajectory::Preset;
 
 /// Samples simulated per frame (for all controllers together): more than a paper scenario
-/// has (4,201), so that a slider drag shows its result in the next frame; 13–20 ms in headless
+/// has (4,201), so that a slider drag shows its result in the frame that handles it; 13–20 ms in headless
 /// Chromium with the core optimised for speed (README, Benchmarks). Longer runs are stepped
 /// over several frames.
 #[cfg(target_arch = "wasm32")]

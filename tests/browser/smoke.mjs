@@ -481,7 +481,8 @@ const DRAGS = 20;
 
 // Presses the λ handle, then moves it 4 px right and left DRAGS times, each time waiting for
 // the app's window.auvlabShown (src/web.rs) to count a new result; prints the median time from
-// the pointermove event to the end of the frame that shows its result.
+// the pointermove event to the end of the frame that shows its result, and to the start of the
+// frame after it (which waits for the browser to draw that one).
 async function dragTiming(page, scenario) {
   try {
     await page.evaluate(() => {
@@ -509,6 +510,7 @@ async function dragTiming(page, scenario) {
     const ms = [];
     const frames = [];
     const busy = [];
+    const drawn = [];
     for (let i = 0; i < DRAGS; i++) {
       const before = await shown();
       await page.evaluate(() => { window.__moves.length = 0; });
@@ -522,7 +524,13 @@ async function dragTiming(page, scenario) {
         return { at, move, frames: during.length, busy: during.reduce((sum, f) => sum + f[1], 0) };
       });
       if (typeof t.move !== "number") throw new Error("the page saw no pointermove event");
+      // The next frame cannot start before the browser has drawn this one (software WebGL
+      // on a machine without a GPU: the bulk of the wait).
+      const next = await page
+        .waitForFunction((at) => window.__frames.find(([start]) => start > at)?.[0], t.at, { timeout: 5000, polling: "raf" })
+        .then((h) => h.jsonValue());
       ms.push(t.at - t.move);
+      drawn.push(next - t.move);
       frames.push(t.frames);
       busy.push(t.busy);
       await page.waitForTimeout(50);
@@ -532,9 +540,10 @@ async function dragTiming(page, scenario) {
     const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
     console.log(
       `  drag λ to frame (${scenario}, three controllers): median ${median(ms).toFixed(1)} ms of ${DRAGS} ` +
-        `(min ${Math.min(...ms).toFixed(1)}, max ${Math.max(...ms).toFixed(1)}); in between a median of ` +
-        `${median(frames)} frames taking ${median(busy).toFixed(1)} ms of the app's own work, the rest is ` +
-        `the browser painting (screenshot drag-${scenario}.png)`,
+        `(min ${Math.min(...ms).toFixed(1)}, max ${Math.max(...ms).toFixed(1)}) to the end of the frame that draws ` +
+        `the result, over a median of ${median(frames)} frame(s) taking ${median(busy).toFixed(1)} ms of the ` +
+        `app's own work; the browser had drawn it, and the next frame started, a median ` +
+        `${median(drawn).toFixed(1)} ms after the drag (screenshot drag-${scenario}.png)`,
     );
     ok(`dragging λ re-simulated and showed the ${scenario} result ${DRAGS} times`);
   } catch (e) {
