@@ -384,14 +384,16 @@ impl AuvLabApp {
         self.state.config.controllers.enabled.kinds().collect()
     }
 
-    /// Advances the run in progress by a frame's budget. When it completes, the URL follows
-    /// it (web) and another frame is asked for, for the panels this frame drew before it.
-    fn advance_run(&mut self, ctx: &egui::Context) {
-        if self.runner.advance() {
-            #[cfg(target_arch = "wasm32")]
+    /// Advances the run in progress by a frame's budget; true when it completed now (the
+    /// URL then follows it, on the web).
+    #[cfg_attr(not(target_arch = "wasm32"), allow(unused_variables))]
+    fn advance_run(&mut self, ctx: &egui::Context) -> bool {
+        let completed = self.runner.advance();
+        #[cfg(target_arch = "wasm32")]
+        if completed {
             self.update_hash(ctx);
-            ctx.request_repaint();
         }
+        completed
     }
 
     /// One frame of the whole UI (also used by the GUI tests).
@@ -440,9 +442,10 @@ impl AuvLabApp {
             .min_size(240.0)
             .show(ui, |ui| self.left_panel_ui(ui));
         // A run this frame's menu, lesson or parameter edits asked for is computed now, so
-        // the panels below show its result in this frame, not the next.
-        if self.runner.unstarted() {
-            self.advance_run(&ctx);
+        // the panels below show its result in this frame, not the next; one more frame
+        // brings the panels above up to date.
+        if self.runner.unstarted() && self.advance_run(&ctx) {
+            ctx.request_repaint();
         }
         egui::Panel::bottom("metrics")
             .resizable(true)

@@ -2,9 +2,8 @@
 //!
 //! A parameter change starts a new run of the whole scenario; it is stepped a bounded chunk
 //! per frame (a chunk larger than a paper scenario, so those appear at once), so a long run
-//! shows its progress and the window never freezes. The
-//! last complete result stays on screen until the new one is ready. Playback only moves a
-//! cursor over the finished result.
+//! shows its progress and the window never freezes. The last complete result stays on screen
+//! until the new one is ready. Playback only moves a cursor over the finished result.
 
 use std::sync::Arc;
 
@@ -14,9 +13,9 @@ use crate::core::sim::{RunResult, Simulation};
 use crate::core::trajectory::Preset;
 
 /// Samples simulated per frame (for all controllers together): more than a paper scenario
-/// has (4,201), so that a slider drag shows its result in the frame that handles it; 13–20 ms in headless
-/// Chromium with the core optimised for speed (README, Benchmarks). Longer runs are stepped
-/// over several frames.
+/// has (4,201), so that a slider drag shows its result in the frame that handles it; 40–65
+/// ms in headless Chromium with the time series and the true Jacobian (README, Benchmarks).
+/// Longer runs are stepped over several frames.
 #[cfg(target_arch = "wasm32")]
 pub const SAMPLES_PER_FRAME: usize = 4500;
 /// Samples simulated per frame (for all controllers together): more than a paper scenario

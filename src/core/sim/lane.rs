@@ -233,8 +233,8 @@ impl Lane {
             &tau_cmd.component_mul(&sh.inv_tau_max),
             s.path,
         );
-        // The next state, also the base point of the true Jacobian's differences (one plant
-        // step fewer of the four that recording it costs a sample).
+        // The next state. Recording the true Jacobian reuses it as the base point of its
+        // differences, which saves one of four plant steps a sample.
         let next = (!s.last_step || sh.true_pjm)
             .then(|| self.plant.step(&self.state, &tau_applied, &s.current, ts));
         let phi_true = next.filter(|_| sh.true_pjm).map(|next| {
