@@ -143,6 +143,10 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             .checkbox(&mut cfg.controllers.reset.enabled, "reset rules on")
             .on_hover_text("Ablation: off keeps every estimate and prediction as computed (a non-finite one is still put back).")
             .changed();
+        changed |= ui
+            .checkbox(&mut cfg.controllers.reset.learn_couplings, "learn couplings (not §3.2)")
+            .on_hover_text("§3.2 as printed (off, the default): sign(0) = 0, so an element of Φ̂ that starts at 0 is reset whenever it leaves 0 and a diagonal Φ̂(1) stays diagonal. On: such an element learns freely within ±β₂ (an earlier default of this tool; under the delay MFAC then learns a surge → yaw coupling and leaves the comb).")
+            .changed();
         changed |= rows_ui(
             ui,
             cfg,
@@ -350,6 +354,7 @@ fn normalisation_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
         beta2: 0.5 * c,
         alpha: 30.0,
         enabled: p.reset.enabled,
+        learn_couplings: p.reset.learn_couplings,
     };
     let phi_matches = (0..3).all(|i| p.phi_init[i][i] == c)
         && (0..3).all(|i| (0..3).all(|j| i == j || p.phi_init[i][j] == 0.0));

@@ -159,6 +159,7 @@ mod tests {
             beta2: 1e9,
             alpha: 1e18,
             enabled: true,
+            learn_couplings: true,
         }
     }
 
@@ -201,6 +202,7 @@ mod tests {
             beta2: 0.5,
             alpha: 30.0,
             enabled: true,
+            learn_couplings: true,
         };
         let ar = ArPredictor::new(3, 1.0, &phi1);
         let mut out = [Mat3::zeros(); MAX_NU];

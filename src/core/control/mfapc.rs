@@ -361,6 +361,7 @@ mod tests {
             reset: super::super::ResetParams {
                 beta1: 1e-9,
                 alpha: 1e10,
+                learn_couplings: true,
                 ..Default::default()
             },
             ..params(1, 1, law)
@@ -392,6 +393,7 @@ mod tests {
                     beta2: 0.5,
                     alpha: 30.0,
                     enabled: true,
+                    learn_couplings: true,
                 },
                 estimator_disturbance: crate::control::pjm::EstimatorDisturbance::Eq12,
                 disturbance_prediction: DisturbancePrediction::Off,

@@ -108,9 +108,15 @@ pub enum DisturbancePrediction {
 /// * diagonal φ_ii is reset to φ_ii(1) when |φ_ii| ≤ β₁, |φ_ii| ≥ αβ₁ or its sign differs
 ///   from that of φ_ii(1);
 /// * off-diagonal φ_ij is reset to φ_ij(1) when |φ_ij| ≥ β₂ or its sign differs from that of
-///   φ_ij(1). An element whose initial value is 0 has no sign to keep: for it only the
-///   magnitude bound applies (otherwise every off-diagonal element starting at 0 would be
-///   pinned at 0 for ever and the estimator could not learn any coupling).
+///   φ_ij(1).
+///
+/// "Sign" is read as printed: sign(0) = 0. An element that starts at 0 is therefore reset
+/// whenever it leaves 0, so a diagonal Φ̂(1) keeps Φ̂ diagonal and each input drives its own
+/// axis only: Assumption 3's invariant signs, applied to the zero pattern too. Learning the
+/// couplings (`learn_couplings`, off by default) exempts an element that starts at 0 from the
+/// sign test and keeps only the magnitude bound β₂. That was this tool's default before
+/// issue 25; under the delay MFAC then learned a surge → yaw coupling φ̂₁₃ ≈ −0.018 (the
+/// true |φ_ij| ≤ 0.01) and left the comb (README, *Ablations*).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ResetParams {
@@ -123,6 +129,10 @@ pub struct ResetParams {
     /// Whether the rules apply at all (an ablation: `false` keeps every estimate and
     /// prediction as computed, except a non-finite one, which is still put back). Default on.
     pub enabled: bool,
+    /// Let an element whose initial value is 0 learn freely within ±β₂ (no sign test for it),
+    /// so that Φ̂ picks up couplings between the axes. Default off: §3.2 as printed, where
+    /// sign(0) = 0 and such an element stays at 0.
+    pub learn_couplings: bool,
 }
 
 impl Default for ResetParams {
@@ -132,6 +142,7 @@ impl Default for ResetParams {
             beta2: 0.5 * NOMINAL_PJM,
             alpha: 30.0,
             enabled: true,
+            learn_couplings: false,
         }
     }
 }
@@ -159,9 +170,11 @@ impl ResetParams {
     #[inline(always)]
     fn apply_element(&self, x: f64, x1: f64, diagonal: bool) -> (f64, bool) {
         let a = x.abs();
-        // A sign change (or a zero) relative to a non-zero initial value. `&` and `|`, not
-        // `&&` and `||`: the tests are cheap, and this way the rule needs no branches.
-        let sign_flipped = (x1 != 0.0) & (x * x1 <= 0.0);
+        // sign(x) ≠ sign(x1) with sign(0) = 0 (§3.2 as printed); with `learn_couplings` an
+        // element starting at 0 is exempt. `&` and `|`, not `&&` and `||`: the tests are
+        // cheap, and this way the rule needs no branches.
+        let sign_differs = ((x > 0.0) != (x1 > 0.0)) | ((x < 0.0) != (x1 < 0.0));
+        let sign_flipped = sign_differs & !(self.learn_couplings & (x1 == 0.0));
         let out_of_bounds = if diagonal {
             (a <= self.beta1) | (a >= self.alpha * self.beta1)
         } else {
@@ -318,6 +331,7 @@ mod tests {
             beta2: 0.5,
             alpha: 20.0,
             enabled: true,
+            learn_couplings: true,
         };
         let phi1 = Mat3::new(1.0, 0.0, 0.2, 0.0, 1.0, 0.0, -0.1, 0.0, 1.0);
         // Nothing out of bounds: no reset.
@@ -341,5 +355,34 @@ mod tests {
         let mut phi = phi1;
         phi[(2, 2)] = f64::NAN;
         assert_eq!(r.apply(&mut phi, &phi1), 1 << 8);
+    }
+
+    /// Regression (issue 25): §3.2 as printed, sign(0) = 0, so an element that starts at 0
+    /// is put back to 0 as soon as it leaves it; only `learn_couplings` lets it move.
+    #[test]
+    fn issue_25_printed_sign_test_keeps_a_diagonal_start_diagonal() {
+        let printed = ResetParams::default();
+        assert!(!printed.learn_couplings);
+        let phi1 = Mat3::identity() * 0.1;
+        let mut phi = Mat3::new(0.09, 0.001, -0.018, 0.0, 0.11, 0.0, -0.002, 0.0, 0.05);
+        let mask = printed.apply(&mut phi, &phi1);
+        assert_eq!(mask, (1 << 1) | (1 << 2) | (1 << 6));
+        assert_eq!(phi, Mat3::new(0.09, 0.0, 0.0, 0.0, 0.11, 0.0, 0.0, 0.0, 0.05));
+        // A diagonal element that reaches exactly 0 has lost its sign: reset.
+        let mut phi = phi1;
+        phi[(0, 0)] = 0.0;
+        let wide = ResetParams {
+            beta1: 0.0,
+            ..printed
+        };
+        assert_eq!(wide.apply(&mut phi, &phi1), 1);
+        // Learning couplings: the same off-diagonals stay (all below β₂ = 0.05).
+        let learn = ResetParams {
+            learn_couplings: true,
+            ..printed
+        };
+        let mut phi = Mat3::new(0.09, 0.001, -0.018, 0.0, 0.11, 0.0, -0.002, 0.0, 0.05);
+        assert_eq!(learn.apply(&mut phi, &phi1), 0);
+        assert_eq!(phi[(0, 2)], -0.018);
     }
 }

@@ -154,6 +154,7 @@ mod tests {
             beta2: 0.5,
             alpha: 60.0,
             enabled: true,
+            learn_couplings: true,
         };
         let phi1 = Mat3::new(0.5, 0.01, -0.01, 0.01, 0.5, 0.01, -0.01, 0.01, 0.5);
         let mut est = PjmEstimator::new(1.0, 0.8, reset, EstimatorDisturbance::Eq12, phi1);
@@ -185,6 +186,7 @@ mod tests {
             beta2: 10.0,
             alpha: 1e4,
             enabled: true,
+            learn_couplings: true,
         };
         let run = |reading| {
             let mut est = PjmEstimator::new(1.0, 0.8, wide, reading, Mat3::identity() * 0.2);

@@ -366,6 +366,7 @@ mod tests {
             beta2: 10.0,
             alpha: 1e4,
             enabled: true,
+            learn_couplings: true,
         };
         let mut est = PjmEstimator::new(
             1.0,
