@@ -44,6 +44,15 @@ pub enum LessonsFormat {
     Json,
 }
 
+/// Output format of `stability`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum StabilityFormat {
+    /// One line per check: PASS or FAIL, its name and its numbers.
+    Text,
+    /// `{"checks": [{"name", "controller", "passed", "value", "detail", "caveat"}, …]}`.
+    Json,
+}
+
 /// Output format of `params`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ParamsFormat {
@@ -170,6 +179,22 @@ pub enum Command {
         /// Write here instead of standard output.
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// The stability checks of a config, as the dashboard's Stability tab shows them:
+    /// Theorem 1's conditions, the nominal loops' damping, every paper controller's nominal
+    /// loop through the delay it sees (with the gain-margin detuning rule's κ), and Theorem 2.
+    /// `--format json` gives `{"checks": [{"name", "controller", "passed", "value", "detail",
+    /// "caveat"}, …]}`.
+    Stability {
+        /// Path of the config JSON; without it, `--preset`'s config.
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// The paper scenario to check when no `--config` is given.
+        #[arg(long, value_enum, default_value_t = PresetArg::Comb)]
+        preset: PresetArg,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = StabilityFormat::Text)]
+        format: StabilityFormat,
     },
     /// Print a complete default config of a paper scenario, to edit and `run`.
     Config {

@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use anyhow::bail;
+use anyhow::{bail, Context as _};
 use clap::Parser as _;
 
 use crate::core::ablation;
@@ -19,7 +19,7 @@ mod files;
 
 pub use args::{
     AblationFormat, BatchBase, BatchFormat, BatchOutput, Cli, Command, LessonsFormat, ParamsFormat,
-    PresetArg, RunFormat, TableFormat,
+    PresetArg, RunFormat, StabilityFormat, TableFormat,
 };
 use batch::{montecarlo_report, parse_range, running, sweep_csv};
 pub use batch::{parse_axis, run_parallel};
@@ -185,6 +185,33 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
             };
             write_out(out.as_deref(), &text)
         }
+        Command::Stability {
+            config,
+            preset,
+            format,
+        } => {
+            let cfg = match config {
+                Some(path) => read_config(&path)?,
+                None => Config::preset(preset.into()),
+            };
+            cfg.validate()?;
+            let checks = stability_checks(&cfg);
+            let text = match format {
+                StabilityFormat::Json => {
+                    serde_json::to_string_pretty(&serde_json::json!({ "checks": checks }))
+                        .context("cannot serialise the checks")?
+                        + "\n"
+                }
+                StabilityFormat::Text => checks
+                    .iter()
+                    .map(|c| {
+                        let verdict = if c.passed { "PASS" } else { "FAIL" };
+                        format!("{verdict} {}: {}\n", c.name, c.detail)
+                    })
+                    .collect(),
+            };
+            write_out(None, &text)
+        }
         Command::Config { preset } => write_out(None, &Config::preset(preset.into()).to_json()),
         Command::Figures { out } => write_figures(&out),
         Command::Sweep {
@@ -274,4 +301,15 @@ fn base_config(base: &BatchBase, out: Option<&Path>) -> anyhow::Result<Config> {
 /// The controllers in table order, for reports.
 pub fn table_order() -> [ControllerKind; crate::core::control::CONTROLLER_COUNT] {
     ControllerKind::ALL
+}
+
+/// Every parameter check of `cfg`, in the Stability tab's order: Theorem 1's conditions, the
+/// nominal loops without and through the delay, Theorem 2.
+fn stability_checks(cfg: &Config) -> Vec<crate::core::stability::Check> {
+    use crate::core::stability;
+    let mut checks = stability::theorem1(cfg, None);
+    checks.extend(stability::loop_damping(cfg));
+    checks.extend(stability::delayed_loop_checks(cfg));
+    checks.extend(stability::theorem2(cfg));
+    checks
 }

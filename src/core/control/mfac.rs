@@ -23,7 +23,9 @@ pub const SPEC: ControllerSpec = ControllerSpec {
     uses_observer: false,
     enabled_by_default: true,
     from_paper: true,
-    build: |ctx: &BuildContext| Box::new(Mfac::new(ctx.params, ctx.u_limit)),
+    build: |ctx: &BuildContext| {
+        Box::new(Mfac::new(ctx.params, ctx.u_limit).with_step_factors(ctx.step_factors))
+    },
 };
 
 /// Numbers of the last step, for the teaching view (normalised units; equation numbers in
@@ -40,9 +42,9 @@ pub struct MfacTrace {
     pub phi: Mat3,
     /// x̄_d(k+1) − x̄(k), the error the law acts on.
     pub error: Vec3,
-    /// Step size ρ / (λ + ‖Φ̂(k)‖²_F) of eq 34.
+    /// Step size 1 / (λ + ‖Φ̂(k)‖²_F) of eq 34, without ρ.
     pub gain: f64,
-    /// Δū(k) = gain · Φ̂ᵀ(k) [x̄_d(k+1) − x̄(k)] (eq 34), before saturation.
+    /// Δū(k) = ρ ∘ gain · Φ̂ᵀ(k) [x̄_d(k+1) − x̄(k)] (eq 34; ρ per input), before saturation.
     pub du: Vec3,
     /// Applied input ū(k) = ū(k−1) + Δū(k), clamped to ±`u_limit`.
     pub u: Vec3,
@@ -52,7 +54,7 @@ pub struct MfacTrace {
 #[derive(Clone, Debug)]
 pub struct Mfac {
     lambda: f64,
-    rho: f64,
+    rho: Vec3,
     u_limit: Vec3,
     estimator: PjmEstimator,
     u: Vec3,
@@ -66,7 +68,7 @@ impl Mfac {
     pub fn new(p: &ControllerParams, u_limit: Vec3) -> Self {
         Self {
             lambda: p.lambda,
-            rho: p.rho,
+            rho: Vec3::repeat(p.rho),
             u_limit,
             estimator: PjmEstimator::new(
                 p.mu,
@@ -80,6 +82,13 @@ impl Mfac {
             x_prev: None,
             trace: MfacTrace::default(),
         }
+    }
+
+    /// The same controller with its own step factor on each input (`rho` = [ρ_u, ρ_v, ρ_r]),
+    /// as the delay-detuned baseline uses (`controllers.detune_for_delay`).
+    pub fn with_step_factors(mut self, rho: Vec3) -> Self {
+        self.rho = rho;
+        self
     }
 
     /// The PJM estimator.
@@ -115,8 +124,8 @@ impl Mfac {
         let phi = self.estimator.phi();
         tr.phi = *phi;
         tr.error = x_d_next - x;
-        tr.gain = self.rho / (self.lambda + phi.norm_squared());
-        tr.du = phi.transpose() * tr.error * tr.gain;
+        tr.gain = 1.0 / (self.lambda + phi.norm_squared());
+        tr.du = (phi.transpose() * tr.error * tr.gain).component_mul(&self.rho);
         let u_new = (self.u + tr.du).zip_map(&self.u_limit, |v, lim| v.clamp(-lim, lim));
         tr.u = u_new;
         self.du_prev = u_new - self.u;
@@ -179,8 +188,8 @@ mod tests {
             let u = c.step(&x, &target);
             let tr = *c.trace();
             assert_eq!(tr.phi, *c.estimator().phi());
-            assert_eq!(tr.gain, p.rho / (p.lambda + tr.phi.norm_squared()));
-            assert_eq!(tr.du, tr.phi.transpose() * (target - x) * tr.gain);
+            assert_eq!(tr.gain, 1.0 / (p.lambda + tr.phi.norm_squared()));
+            assert_eq!(tr.du, tr.phi.transpose() * (target - x) * tr.gain * p.rho);
             assert_eq!(tr.u, u);
             assert_eq!(u, (u_prev + tr.du).map(|v| v.clamp(-0.5, 0.5)));
             assert_eq!(c.last_du(), &(u - u_prev));

@@ -37,7 +37,7 @@ use super::{ControlLaw, ControllerParams, DisturbancePrediction, ResetMask, MAX_
 use crate::{Mat3, Vec3};
 
 fn build(ctx: &BuildContext) -> Box<dyn Controller> {
-    Box::new(Mfapc::new(ctx.params, ctx.u_limit))
+    Box::new(Mfapc::new(ctx.params, ctx.u_limit).with_step_factors(ctx.step_factors))
 }
 
 /// MFAPC in the controller list.
@@ -108,7 +108,7 @@ impl Default for MfapcTrace {
 #[derive(Clone, Debug)]
 pub struct Mfapc {
     lambda: f64,
-    rho: f64,
+    rho: Vec3,
     n: usize,
     nu: usize,
     law: ControlLaw,
@@ -130,7 +130,7 @@ impl Mfapc {
         let nu = p.horizon_nu.clamp(1, MAX_NU);
         Self {
             lambda: p.lambda,
-            rho: p.rho,
+            rho: Vec3::repeat(p.rho),
             n: p.horizon_n.clamp(nu, MAX_N),
             nu,
             law: p.law,
@@ -144,6 +144,14 @@ impl Mfapc {
             x_prev: None,
             trace: MfapcTrace::default(),
         }
+    }
+
+    /// The same controller with its own step factor on each input (`rho` = [ρ_u, ρ_v, ρ_r]
+    /// scaling gᵀΔU of eq 24), as the delay-detuned baseline uses
+    /// (`controllers.detune_for_delay`).
+    pub fn with_step_factors(mut self, rho: Vec3) -> Self {
+        self.rho = rho;
+        self
     }
 
     /// Prediction horizon N: how many future references [`Mfapc::step`] reads.
@@ -252,7 +260,7 @@ impl Mfapc {
             }
         }
 
-        let du = Vec3::new(delta[0], delta[1], delta[2]) * self.rho;
+        let du = Vec3::new(delta[0], delta[1], delta[2]).component_mul(&self.rho);
         let mut u_new = (self.u + du).zip_map(&self.u_limit, |v, lim| v.clamp(-lim, lim));
         if !u_new.iter().all(|v| v.is_finite()) {
             u_new = self.u;

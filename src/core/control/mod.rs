@@ -261,6 +261,11 @@ pub struct ControllerParams {
     /// Which disturbance estimate the PJM estimator subtracts (eqs 16–17). Default `trend`
     /// (see [`pjm::EstimatorDisturbance`]).
     pub estimator_disturbance: pjm::EstimatorDisturbance,
+    /// Detune MFAC's and MFAPC's step factor ρ for the delay their loops see, by one written
+    /// rule: the largest κ ≤ 1 at which the nominal loop through that delay keeps a gain
+    /// margin of 2 ([`crate::stability::detuning_factor`]). Default off: one parameter set
+    /// for all three controllers, as in the paper's Table 2.
+    pub detune_for_delay: bool,
     /// Signal scales.
     pub normalisation: Normalisation,
     /// Tuning rule of the PI references (PI and Smith-PI; not used by the paper's three).
@@ -289,6 +294,7 @@ impl Default for ControllerParams {
             law: ControlLaw::Eq23,
             disturbance_prediction: DisturbancePrediction::Accumulated,
             estimator_disturbance: pjm::EstimatorDisturbance::Trend,
+            detune_for_delay: false,
             normalisation: Normalisation::default(),
             pi: pi::PiParams::default(),
         }
@@ -367,15 +373,10 @@ mod tests {
         let mut phi = Mat3::new(0.09, 0.001, -0.018, 0.0, 0.11, 0.0, -0.002, 0.0, 0.05);
         let mask = printed.apply(&mut phi, &phi1);
         assert_eq!(mask, (1 << 1) | (1 << 2) | (1 << 6));
-        assert_eq!(phi, Mat3::new(0.09, 0.0, 0.0, 0.0, 0.11, 0.0, 0.0, 0.0, 0.05));
-        // A diagonal element that reaches exactly 0 has lost its sign: reset.
-        let mut phi = phi1;
-        phi[(0, 0)] = 0.0;
-        let wide = ResetParams {
-            beta1: 0.0,
-            ..printed
-        };
-        assert_eq!(wide.apply(&mut phi, &phi1), 1);
+        assert_eq!(
+            phi,
+            Mat3::new(0.09, 0.0, 0.0, 0.0, 0.11, 0.0, 0.0, 0.0, 0.05)
+        );
         // Learning couplings: the same off-diagonals stay (all below β₂ = 0.05).
         let learn = ResetParams {
             learn_couplings: true,

@@ -248,6 +248,7 @@ mod tests {
             sample_time: 0.1,
             nu_scale: Vec3::repeat(1.0),
             tau_scale: Vec3::repeat(1.0),
+            step_factors: Vec3::repeat(p.rho),
             nominal: v,
             assumed_measurement_delay: 12,
             input_delay: 0,

@@ -106,6 +106,9 @@ pub struct BuildContext<'a> {
     pub nu_scale: Vec3,
     /// Input scale τ_s (N, N, N·m): ū = τ ⊘ τ_s.
     pub tau_scale: Vec3,
+    /// The step factor each input's law runs with, [ρ_u, ρ_v, ρ_r]: ρ on every axis, or the
+    /// delay-detuned ρ (`controllers.detune_for_delay`) for MFAC and MFAPC.
+    pub step_factors: Vec3,
     /// The nominal vehicle the observer holds (the true design model with the observer's
     /// model mismatch δ): what a model-based design may know of the plant.
     pub nominal: &'a VehicleParams,

@@ -124,6 +124,7 @@ mod tests {
             sample_time: 0.1,
             nu_scale: Vec3::repeat(1.0),
             tau_scale: v.tau_max_vec(),
+            step_factors: Vec3::repeat(p.rho),
             nominal: &v,
             assumed_measurement_delay: 5,
             input_delay: 0,

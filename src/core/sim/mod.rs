@@ -36,6 +36,7 @@ use super::metrics::{Metrics, MetricsAccumulator};
 use super::observer::AuvObserver;
 use super::plant::{Plant, PlantState};
 use super::rng::Rng;
+use super::stability;
 use super::trajectory::{Reference, TrajectorySampler};
 use super::Vec3;
 use lane::{Sample, Shared};
@@ -141,6 +142,7 @@ impl Simulation {
             sample_time: ts,
             nu_scale,
             tau_scale,
+            step_factors: Vec3::repeat(p.rho),
             nominal: &nominal,
             assumed_measurement_delay: cfg.observer_delay_samples(),
             input_delay: n_in,
@@ -150,7 +152,11 @@ impl Simulation {
         let mut lanes = Vec::new();
         for kind in p.enabled.kinds() {
             let spec = kind.spec();
-            let controller = (spec.build)(&context);
+            // The delay-detuned baselines (`controllers.detune_for_delay`) differ in ρ only.
+            let controller = (spec.build)(&BuildContext {
+                step_factors: Vec3::from(stability::effective_rho(cfg, kind)),
+                ..context
+            });
             let with_pjm = controller.pjm().is_some();
             let observer = spec.uses_observer.then(|| {
                 AuvObserver::new(

@@ -18,10 +18,15 @@
 
 use serde::{Deserialize, Serialize};
 
+mod delayed;
 mod poles;
 mod theorem1;
 mod theorem2;
 
+pub use delayed::{
+    delayed_loop_checks, delayed_loops, detuning_applies, detuning_factor, effective_rho,
+    loop_delay, DelayedLoop,
+};
 pub use poles::{loop_damping, nominal_axis_poles, AxisPole};
 pub use theorem1::theorem1;
 pub use theorem2::theorem2;
@@ -31,8 +36,16 @@ pub use theorem2::theorem2;
 pub struct Check {
     /// What is checked, with the paper's reference.
     pub name: String,
+    /// The controller the check is about (its display name, e.g. `"MFAC"`), or `None` for a
+    /// check of the parameters or the observer that no one controller owns.
+    #[serde(default)]
+    pub controller: Option<String>,
     /// Whether it holds.
     pub passed: bool,
+    /// The number behind the verdict where there is one (e.g. the largest closed-loop |z|),
+    /// in the unit the name says.
+    #[serde(default)]
+    pub value: Option<f64>,
     /// The numbers behind the verdict.
     pub detail: String,
     /// What a pass does not prove.
@@ -48,7 +61,9 @@ pub(super) fn short(v: f64) -> String {
 pub(super) fn check(name: &str, passed: bool, detail: String, caveat: &str) -> Check {
     Check {
         name: name.to_string(),
+        controller: None,
         passed,
+        value: None,
         detail,
         caveat: caveat.to_string(),
     }

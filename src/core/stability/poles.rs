@@ -4,6 +4,8 @@ use nalgebra::SMatrix;
 use serde::{Deserialize, Serialize};
 
 use super::super::config::Config;
+use super::super::control::DisturbancePrediction;
+use super::super::math;
 use super::{check, Check};
 
 /// The dominant closed-loop pole of one law on one nominal axis.
@@ -38,45 +40,97 @@ fn dominant(ev: &[nalgebra::Complex<f64>]) -> AxisPole {
     }
 }
 
-/// Where the gains come from: the closed loop of eq 34 (MFAC) and of eq 23 (MFAPC, FMFAPC
-/// without delay) on each nominal decoupled axis x̄(k+1) = a x̄(k) + b ū(k) of the vehicle,
-/// with the estimate at Φ̂(1), in the controllers' units. a = e^{−T_s d/M} with the nominal
-/// damping d linearised at 0.5 m/s surge (sway and yaw at rest), b its zero-order-hold gain.
-/// Returns [surge, sway, yaw] poles for (MFAC, eq 23).
-pub fn nominal_axis_poles(cfg: &Config) -> [(AxisPole, AxisPole); 3] {
-    let p = &cfg.controllers;
+/// One nominal decoupled axis of the vehicle in the controllers' units,
+/// x̄(k+1) = a x̄(k) + b ū(k): a = e^{−T_s d/M} with the nominal damping d linearised at
+/// 0.5 m/s surge (sway and yaw at rest), b its zero-order-hold gain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct NominalAxis {
+    /// Pole of the axis per sample.
+    pub a: f64,
+    /// Input gain per sample (normalised output per normalised input).
+    pub b: f64,
+}
+
+/// The three nominal axes [surge, sway, yaw] of `cfg`'s design vehicle.
+pub(super) fn nominal_axes(cfg: &Config) -> [NominalAxis; 3] {
     let v = &cfg.plant.vehicle;
     let ts = cfg.simulation.sample_time;
     let m = v.mass_diag();
     let d = [-v.x_u - 2.0 * v.x_uu * 0.5, -v.y_v, -v.n_r];
     let tau_s = cfg.tau_scale();
     let nu_s = cfg.nu_scale();
+    core::array::from_fn(|i| {
+        let a = math::exp(-ts * d[i] / m[i]);
+        NominalAxis {
+            a,
+            b: (1.0 - a) / d[i] * tau_s[i] / nu_s[i],
+        }
+    })
+}
+
+/// A control law on one axis, for a zero reference, in incremental form:
+/// Δū(k) = k_y y(k) + k_y1 y(k−1) + k_du Δū(k−1), ū(k) = ū(k−1) + Δū(k), where y is the
+/// output the law sees (the axis's x̄, possibly delayed).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct AxisLaw {
+    /// Gain on y(k).
+    pub k_y: f64,
+    /// Gain on y(k−1).
+    pub k_y1: f64,
+    /// Gain on Δū(k−1).
+    pub k_du: f64,
+}
+
+/// Eq 34 on axis `i` with the estimate at Φ̂(1) and step factor `rho`:
+/// Δū = −ρ φ̂_ii y / (λ + ‖Φ̂‖²_F).
+pub(super) fn mfac_axis_law(cfg: &Config, i: usize, rho: f64) -> AxisLaw {
+    let p = &cfg.controllers;
     let phi1 = p.phi_init_matrix();
-    let frob2 = phi1.norm_squared();
+    AxisLaw {
+        k_y: -rho * phi1[(i, i)] / (p.lambda + phi1.norm_squared()),
+        k_y1: 0.0,
+        k_du: 0.0,
+    }
+}
+
+/// Eq 23's first block on axis `i` with the estimate at Φ̂(1) (held over N_u) and step
+/// factor `rho`: Δū = G (−N y(k) − S f̂_d), f̂_d = Δy(k) − φ̂ Δū(k−1) (eq 12), where S is the
+/// sum of F_N's row weights (N(N+1)/2 accumulated, N held, 0 off) and
+/// G = ρ φ̂ / (λ + Σ_i min(i, N_u) ‖Φ̂‖²_F).
+pub(super) fn mfapc_axis_law(cfg: &Config, i: usize, rho: f64) -> AxisLaw {
+    let p = &cfg.controllers;
+    let phi1 = p.phi_init_matrix();
     let n = p.horizon_n.max(1);
     let nu = p.horizon_nu.clamp(1, n);
     let blocks: f64 = (1..=n).map(|i| i.min(nu) as f64).sum();
     let shift_sum = match p.disturbance_prediction {
-        super::super::control::DisturbancePrediction::Accumulated => (n * (n + 1) / 2) as f64,
-        super::super::control::DisturbancePrediction::Held => n as f64,
-        super::super::control::DisturbancePrediction::Off => 0.0,
+        DisturbancePrediction::Accumulated => (n * (n + 1) / 2) as f64,
+        DisturbancePrediction::Held => n as f64,
+        DisturbancePrediction::Off => 0.0,
     };
+    let phi = phi1[(i, i)];
+    let g = rho * phi / (p.lambda + blocks * phi1.norm_squared());
+    AxisLaw {
+        k_y: -g * (n as f64 + shift_sum),
+        k_y1: g * shift_sum,
+        k_du: g * shift_sum * phi,
+    }
+}
+
+/// Where the gains come from: the closed loop of eq 34 (MFAC) and of eq 23 (MFAPC, FMFAPC
+/// without delay) on each nominal decoupled axis ([`nominal_axes`]), with the estimate at
+/// Φ̂(1), in the controllers' units. Returns [surge, sway, yaw] poles for (MFAC, eq 23).
+pub fn nominal_axis_poles(cfg: &Config) -> [(AxisPole, AxisPole); 3] {
+    let axes = nominal_axes(cfg);
+    let rho = cfg.controllers.rho;
     core::array::from_fn(|i| {
-        let a = (-ts * d[i] / m[i]).exp();
-        let b = (1.0 - a) / d[i] * tau_s[i] / nu_s[i];
-        let phi = phi1[(i, i)];
+        let NominalAxis { a, b } = axes[i];
         // MFAC: u(k) = u(k−1) − g x(k); state [x, u(k−1)].
-        let g = p.rho * phi / (p.lambda + frob2);
+        let g = -mfac_axis_law(cfg, i, rho).k_y;
         let mfac = SMatrix::<f64, 2, 2>::new(a - b * g, b, -g, 1.0);
-        // Eq 23's first block: Δu = G (−N x − S f_d), f_d = Δx − φ̂ Δu(k−1);
-        // state [x(k), x(k−1), u(k−1), Δu(k−1)].
-        let gp = p.rho * phi / (p.lambda + blocks * frob2);
-        let du = [
-            -gp * (n as f64 + shift_sum),
-            gp * shift_sum,
-            0.0,
-            gp * shift_sum * phi,
-        ];
+        // Eq 23: state [x(k), x(k−1), u(k−1), Δu(k−1)].
+        let law = mfapc_axis_law(cfg, i, rho);
+        let du = [law.k_y, law.k_y1, 0.0, law.k_du];
         let u = [du[0], du[1], 1.0 + du[2], du[3]];
         let mfapc = SMatrix::<f64, 4, 4>::from_row_slice(&[
             a + b * u[0],
