@@ -170,11 +170,17 @@ fn an_ablation_changes_only_its_own_key() {
                 v.name
             );
         } else {
-            // Another controller: only which one runs differs.
+            // Another controller: which one runs differs, and at most the one key its
+            // description names (the detuned and coupling-learning baselines, issue 25).
+            let own: Vec<&String> = changed
+                .iter()
+                .filter(|p| !p.starts_with(".controllers.enabled"))
+                .collect();
             assert!(
-                changed
-                    .iter()
-                    .all(|p| p.starts_with(".controllers.enabled")),
+                own.len() <= 1
+                    && own
+                        .iter()
+                        .all(|k| v.description.contains(k.rsplit('.').next().unwrap())),
                 "{}: {changed:?}",
                 v.name
             );

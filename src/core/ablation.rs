@@ -38,7 +38,7 @@ impl Variant {
 }
 
 /// Every variant, the full method first.
-pub const VARIANTS: [Variant; 12] = [
+pub const VARIANTS: [Variant; 16] = [
     Variant {
         name: "FMFAPC",
         description: "the full method (defaults)",
@@ -98,6 +98,30 @@ pub const VARIANTS: [Variant; 12] = [
         description: "eq 34 on the delayed measurement",
         kind: ControllerKind::Mfac,
         apply: |_| {},
+    },
+    Variant {
+        name: "MFAPC, detuned for the delay",
+        description: "controllers.detune_for_delay = true (each input's ρ by the gain-margin-2 rule)",
+        kind: ControllerKind::Mfapc,
+        apply: |c| c.controllers.detune_for_delay = true,
+    },
+    Variant {
+        name: "MFAC, detuned for the delay",
+        description: "controllers.detune_for_delay = true (each input's ρ by the gain-margin-2 rule)",
+        kind: ControllerKind::Mfac,
+        apply: |c| c.controllers.detune_for_delay = true,
+    },
+    Variant {
+        name: "MFAPC, couplings learned",
+        description: "controllers.reset.learn_couplings = true (no sign test for a Φ̂ element that starts at 0)",
+        kind: ControllerKind::Mfapc,
+        apply: |c| c.controllers.reset.learn_couplings = true,
+    },
+    Variant {
+        name: "MFAC, couplings learned",
+        description: "controllers.reset.learn_couplings = true (no sign test for a Φ̂ element that starts at 0)",
+        kind: ControllerKind::Mfac,
+        apply: |c| c.controllers.reset.learn_couplings = true,
     },
     Variant {
         name: "PI",

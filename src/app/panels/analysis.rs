@@ -12,7 +12,7 @@ use crate::core::control::mfapc::MfapcTrace;
 use crate::core::control::pi::{Pi, SimcTuning};
 use crate::core::control::smith::SmithPi;
 use crate::core::sim::Simulation;
-use crate::core::stability::{loop_damping, theorem1, theorem2, Check};
+use crate::core::stability::{delayed_loop_checks, loop_damping, theorem1, theorem2, Check};
 use crate::core::{Mat3, Vec3};
 
 /// Titled groups of checks.
@@ -148,6 +148,11 @@ impl AnalysisPanel {
                 "Where the gains come from – nominal loops (normalisation, λ, ρ, N, N_u)"
                     .to_string(),
                 loop_damping(cfg),
+            ));
+            sections.push((
+                "Through the delay – each paper controller's nominal loop with the delay it sees"
+                    .to_string(),
+                delayed_loop_checks(cfg),
             ));
             for l in &view.result.lanes {
                 let own: Vec<Check> = theorem1(cfg, Some(l)).into_iter().skip(3).collect();

@@ -74,6 +74,10 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                     "controllers.rho",
                 ],
             );
+            changed |= ui
+                .checkbox(&mut cfg.controllers.detune_for_delay, "MFAC, MFAPC detuned for the delay (not the paper)")
+                .on_hover_text("One written rule (gain margin 2): each input's ρ is scaled down until that axis's nominal loop, closed through the delay MFAC and MFAPC see, stays stable at twice the gain. FMFAPC is not changed. Off (the default): one parameter set for all three, as in Table 2. The Stability tab shows the factors.")
+                .changed();
         });
 
     egui::CollapsingHeader::new("MFAPC prediction (eqs 13–24)")
