@@ -153,6 +153,28 @@ pub enum Command {
         #[arg(long)]
         threads: Option<usize>,
     },
+    /// The paper's three controllers over a seeded family of generated scenarios (random
+    /// six-leg waypoint paths, a current of 0–0.3 m/s from any direction, a delay of 0–2 s;
+    /// src/core/batch/family.rs): how often each left the path, the spread of its MAD_x and
+    /// of its estimate's fit, and in how many scenarios each pairwise ordering of MAD_x holds,
+    /// over all scenarios and over those with a delay ≤ 1.6 s and ≤ 1.2 s.
+    Family {
+        /// Number of scenarios.
+        #[arg(long, default_value_t = 30)]
+        runs: usize,
+        /// Seed of the family.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = AblationFormat::Md)]
+        format: AblationFormat,
+        /// Write here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
     /// The guided lessons (assets/lessons/): `--format json` gives
     /// `[{"id", "title", "question", "config"}, …]` with each lesson's full config.
     Lessons {

@@ -8,7 +8,9 @@ use anyhow::{bail, Context as _};
 use clap::Parser as _;
 
 use crate::core::ablation;
-use crate::core::batch::{MonteCarloSpec, Neighbourhood, SweepMetric, SweepSpec, MAX_RUNS};
+use crate::core::batch::{
+    Family, FamilyStudy, MonteCarloSpec, Neighbourhood, SweepMetric, SweepSpec, MAX_RUNS,
+};
 use crate::core::config::{Config, ControllerKind};
 use crate::core::trajectory::Preset;
 use crate::report;
@@ -126,6 +128,32 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
                 AblationFormat::Md => ablation::to_markdown(&study),
                 AblationFormat::Json => {
                     serde_json::to_string_pretty(&ablation::to_json(&study)).unwrap_or_default()
+                }
+            };
+            write_out(out.as_deref(), &text)
+        }
+        Command::Family {
+            runs,
+            seed,
+            format,
+            out,
+            threads,
+        } => {
+            check_runs(runs)?;
+            let family = Family { runs, seed };
+            let results = run_parallel(runs, threads, |i| family.run(i))?;
+            let studies: Vec<FamilyStudy> = [f64::INFINITY, 1.6, 1.2]
+                .map(|cap| FamilyStudy::of(family, &results, cap))
+                .into();
+            let text = match format {
+                AblationFormat::Md => studies
+                    .iter()
+                    .map(FamilyStudy::to_markdown)
+                    .collect::<Vec<_>>()
+                    .join("\n"),
+                AblationFormat::Json => {
+                    serde_json::to_string_pretty(&studies).context("cannot serialise the study")?
+                        + "\n"
                 }
             };
             write_out(out.as_deref(), &text)

@@ -7,7 +7,7 @@ use serde_json::{json, Map, Value};
 
 use super::batch::{Interval, Neighbourhood};
 use super::config::{Config, ControllerKind};
-use super::control::{DisturbancePrediction, Enabled};
+use super::control::{DisturbancePrediction, Enabled, LawDisturbance};
 use super::error::ConfigError;
 use super::metrics::Metrics;
 use super::observer::ObserverModel;
@@ -38,7 +38,7 @@ impl Variant {
 }
 
 /// Every variant, the full method first.
-pub const VARIANTS: [Variant; 16] = [
+pub const VARIANTS: [Variant; 18] = [
     Variant {
         name: "FMFAPC",
         description: "the full method (defaults)",
@@ -82,6 +82,12 @@ pub const VARIANTS: [Variant; 16] = [
         apply: |c| c.controllers.ar_prediction = false,
     },
     Variant {
+        name: "FMFAPC, one disturbance model",
+        description: "controllers.law_disturbance = estimator (F_N from the trend the estimator subtracts)",
+        kind: ControllerKind::Fmfapc,
+        apply: |c| c.controllers.law_disturbance = LawDisturbance::Estimator,
+    },
+    Variant {
         name: "FMFAPC, reset rules off",
         description: "controllers.reset.enabled = false",
         kind: ControllerKind::Fmfapc,
@@ -110,6 +116,12 @@ pub const VARIANTS: [Variant; 16] = [
         description: "controllers.detune_for_delay = true (each input's ρ by the gain-margin-2 rule)",
         kind: ControllerKind::Mfac,
         apply: |c| c.controllers.detune_for_delay = true,
+    },
+    Variant {
+        name: "MFAPC, one disturbance model",
+        description: "controllers.law_disturbance = estimator (F_N from the trend the estimator subtracts)",
+        kind: ControllerKind::Mfapc,
+        apply: |c| c.controllers.law_disturbance = LawDisturbance::Estimator,
     },
     Variant {
         name: "MFAPC, couplings learned",

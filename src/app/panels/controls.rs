@@ -7,7 +7,7 @@ use crate::app::style;
 use crate::app::widgets::param_ui;
 use crate::core::config::{Config, ControllerKind};
 use crate::core::control::pjm::EstimatorDisturbance;
-use crate::core::control::{ControlLaw, DisturbancePrediction, ResetParams};
+use crate::core::control::{ControlLaw, DisturbancePrediction, LawDisturbance, ResetParams};
 use crate::core::current::CurrentVariation;
 use crate::core::guidance::SwayReference;
 use crate::core::observer::ObserverModel;
@@ -120,6 +120,22 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
                             .selectable_value(&mut p.disturbance_prediction, DisturbancePrediction::Accumulated, "accumulated (Σ eq 13)")
                             .changed();
                         changed |= ui.selectable_value(&mut p.disturbance_prediction, DisturbancePrediction::Off, "off (eq 22 as printed)").changed();
+                    })
+                    .response
+                    .labelled_by(label.id);
+            });
+            ui.horizontal(|ui| {
+                let label = ui
+                    .label("f̂_d in F_N")
+                    .on_hover_text("Which disturbance estimate F_N is built from. Eq 12 (the default): the trend less the step the last input change made, which is what persists under eqs 13–15's data model. Estimator's: the trend Δx̂(k) the estimator subtracts, one model for both; measured, it multiplies FMFAPC's input effort by about 15 (README, Defaults).");
+                egui::ComboBox::from_id_salt("law_disturbance")
+                    .selected_text(match p.law_disturbance {
+                        LawDisturbance::Eq12 => "eq 12 as printed",
+                        LawDisturbance::Estimator => "the estimator's (trend)",
+                    })
+                    .show_ui(ui, |ui| {
+                        changed |= ui.selectable_value(&mut p.law_disturbance, LawDisturbance::Eq12, "eq 12 as printed").changed();
+                        changed |= ui.selectable_value(&mut p.law_disturbance, LawDisturbance::Estimator, "the estimator's (trend)").changed();
                     })
                     .response
                     .labelled_by(label.id);

@@ -1,4 +1,5 @@
-//! Batches of runs: two-parameter sensitivity sweeps and Monte Carlo studies.
+//! Batches of runs: two-parameter sensitivity sweeps, Monte Carlo studies and the family of
+//! generated scenarios.
 //!
 //! Both are lists of independent runs (metrics only), so the caller decides how to execute
 //! them: the dashboard a few per frame (with progress and cancel), the command line on all
@@ -13,10 +14,12 @@ use super::error::ConfigError;
 use super::metrics::Metrics;
 use super::sim::{RunResult, Simulation};
 
+pub mod family;
 mod montecarlo;
 mod stats;
 mod sweep;
 
+pub use family::{Family, Study as FamilyStudy};
 pub use montecarlo::{MonteCarloSpec, Neighbourhood};
 pub use stats::{Interval, Spread};
 pub use sweep::{Axis, SweepMetric, SweepParam, SweepSpec};

@@ -33,7 +33,9 @@ use nalgebra::{SMatrix, SVector};
 use super::ar::ArPredictor;
 use super::pjm::{PjmEstimator, PjmUpdate};
 use super::registry::{BuildContext, Controller, ControllerSpec, PjmView};
-use super::{ControlLaw, ControllerParams, DisturbancePrediction, ResetMask, MAX_N, MAX_NU};
+use super::{
+    ControlLaw, ControllerParams, DisturbancePrediction, LawDisturbance, ResetMask, MAX_N, MAX_NU,
+};
 use crate::{Mat3, Vec3};
 
 fn build(ctx: &BuildContext) -> Box<dyn Controller> {
@@ -113,6 +115,7 @@ pub struct Mfapc {
     nu: usize,
     law: ControlLaw,
     disturbance: DisturbancePrediction,
+    law_disturbance: LawDisturbance,
     ar_prediction: bool,
     u_limit: Vec3,
     estimator: PjmEstimator,
@@ -135,6 +138,7 @@ impl Mfapc {
             nu,
             law: p.law,
             disturbance: p.disturbance_prediction,
+            law_disturbance: p.law_disturbance,
             ar_prediction: p.ar_prediction,
             u_limit,
             estimator: PjmEstimator::new(p.mu, p.zeta, p.reset, p.estimator_disturbance, phi1),
@@ -187,7 +191,10 @@ impl Mfapc {
         tr.horizons = (n, nu);
         tr.update = self.estimator.update(&dx, &self.du_prev);
         let phi_k = *self.estimator.phi();
-        let f_d = *self.estimator.f_d();
+        let f_d = match self.law_disturbance {
+            LawDisturbance::Eq12 => *self.estimator.f_d(),
+            LawDisturbance::Estimator => *self.estimator.own_disturbance(),
+        };
         self.ar.update(&phi_k);
 
         // Φ̂(k), Φ̂(k+1), …, Φ̂(k+N_u−1).

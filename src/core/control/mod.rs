@@ -100,6 +100,28 @@ pub enum DisturbancePrediction {
     Off,
 }
 
+/// Which disturbance estimate F_N (eq 15) is built from.
+///
+/// The PJM estimator and the law need f_d for different purposes, and one reading does not
+/// serve both (README, *Defaults and where they come from*, has the measurement). Eq 17 fits
+/// Φ to Δx(k) − f_d(k−1), so it needs everything in Δx that the last input change did not
+/// cause; for a velocity that integrates the force that is the trend Δx(k−1)
+/// ([`pjm::EstimatorDisturbance::Trend`]). F_N predicts what persists when the inputs stop
+/// changing under the data model of eqs 13–15, in which an input change steps the velocity
+/// once (Ξ̂₁ holds each Φ̂ once per row): that is the trend minus the step the last change
+/// already made, eq 12's f̂_d(k) = Δx(k) − Φ̂Δu(k−1).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LawDisturbance {
+    /// Eq 12's f̂_d(k), as printed. The default.
+    #[default]
+    Eq12,
+    /// The estimator's own disturbance of sample k ([`pjm::PjmEstimator::own_disturbance`]):
+    /// the trend Δx(k) under the default estimator reading, so that estimator and law share
+    /// one disturbance model.
+    Estimator,
+}
+
 /// Reset rule bounds of §3.2, applied to the estimated and the predicted PJM. Defaults from
 /// the nominal PJM c·I of the normalisation (c = 0.1): β₁ = c/10, αβ₁ = 3c, β₂ = c/2, so that
 /// the true one-sample Jacobian (≈ c on the diagonal, |φ_ij| ≲ 0.01 off it) lies inside
@@ -261,6 +283,9 @@ pub struct ControllerParams {
     /// Which disturbance estimate the PJM estimator subtracts (eqs 16–17). Default `trend`
     /// (see [`pjm::EstimatorDisturbance`]).
     pub estimator_disturbance: pjm::EstimatorDisturbance,
+    /// Which disturbance estimate F_N is built from (eq 15). Default `eq12` (see
+    /// [`LawDisturbance`]).
+    pub law_disturbance: LawDisturbance,
     /// Detune MFAC's and MFAPC's step factor ρ for the delay their loops see, by one written
     /// rule: the largest κ ≤ 1 at which the nominal loop through that delay keeps a gain
     /// margin of 2 ([`crate::stability::detuning_factor`]). Default off: one parameter set
@@ -294,6 +319,7 @@ impl Default for ControllerParams {
             law: ControlLaw::Eq23,
             disturbance_prediction: DisturbancePrediction::Accumulated,
             estimator_disturbance: pjm::EstimatorDisturbance::Trend,
+            law_disturbance: LawDisturbance::Eq12,
             detune_for_delay: false,
             normalisation: Normalisation::default(),
             pi: pi::PiParams::default(),

@@ -105,9 +105,18 @@ impl PjmEstimator {
         &self.phi1
     }
 
-    /// Latest disturbance estimate f̂_d(k).
+    /// Latest disturbance estimate f̂_d(k) of eq 12.
     pub fn f_d(&self) -> &Vec3 {
         &self.f_d
+    }
+
+    /// The disturbance of sample k that the next update subtracts in eq 17, in this
+    /// estimator's reading: the trend Δx(k), or eq 12's f̂_d(k).
+    pub fn own_disturbance(&self) -> &Vec3 {
+        match self.disturbance {
+            EstimatorDisturbance::Trend => &self.dx_prev,
+            EstimatorDisturbance::Eq12 => &self.f_d,
+        }
     }
 
     /// The reset bounds.
@@ -219,6 +228,40 @@ mod tests {
             printed / b > 2.5,
             "eq 12 reading: φ̂ = {printed}, expected ≫ b = {b}"
         );
+    }
+
+    /// Issue 25, item 4: the estimator subtracts the trend (the disturbance of sample k−1),
+    /// while the law's F_N gets eq 12's f̂_d by default; `own_disturbance` is the trend, for
+    /// `controllers.law_disturbance = estimator`. README, *Defaults*, has why they differ.
+    #[test]
+    fn issue_25_the_estimator_subtracts_the_trend_and_reports_eq_12_for_the_law() {
+        let defaults = crate::control::ControllerParams::default();
+        assert_eq!(defaults.estimator_disturbance, EstimatorDisturbance::Trend);
+        assert_eq!(
+            defaults.law_disturbance,
+            crate::control::LawDisturbance::Eq12
+        );
+        let phi = Mat3::identity() * 0.1;
+        let mut est = PjmEstimator::new(
+            1.0,
+            0.8,
+            ResetParams::default(),
+            EstimatorDisturbance::Trend,
+            phi,
+        );
+        let (dx1, du1) = (Vec3::new(0.02, 0.0, -0.01), Vec3::new(0.5, 0.0, 0.0));
+        est.update(&dx1, &Vec3::zeros());
+        assert_eq!(*est.own_disturbance(), dx1);
+        let before = *est.phi();
+        let dx2 = Vec3::new(0.07, 0.01, -0.01);
+        let u = est.update(&dx2, &du1);
+        // Eq 17's innovation subtracted Δx(k−1), the trend …
+        let innovation = dx2 - before * du1 - dx1;
+        let expected = before + innovation * du1.transpose() * (0.8 / (1.0 + du1.norm_squared()));
+        assert!((u.phi_raw - expected).norm() < 1e-15);
+        // … and the law's f̂_d is eq 12's, the trend less the step the last change made.
+        assert_eq!(*est.f_d(), dx2 - before * du1);
+        assert_eq!(*est.own_disturbance(), dx2);
     }
 
     #[test]

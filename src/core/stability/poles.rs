@@ -4,7 +4,8 @@ use nalgebra::SMatrix;
 use serde::{Deserialize, Serialize};
 
 use super::super::config::Config;
-use super::super::control::DisturbancePrediction;
+use super::super::control::pjm::EstimatorDisturbance;
+use super::super::control::{DisturbancePrediction, LawDisturbance};
 use super::super::math;
 use super::{check, Check};
 
@@ -94,9 +95,9 @@ pub(super) fn mfac_axis_law(cfg: &Config, i: usize, rho: f64) -> AxisLaw {
 }
 
 /// Eq 23's first block on axis `i` with the estimate at Φ̂(1) (held over N_u) and step
-/// factor `rho`: Δū = G (−N y(k) − S f̂_d), f̂_d = Δy(k) − φ̂ Δū(k−1) (eq 12), where S is the
-/// sum of F_N's row weights (N(N+1)/2 accumulated, N held, 0 off) and
-/// G = ρ φ̂ / (λ + Σ_i min(i, N_u) ‖Φ̂‖²_F).
+/// factor `rho`: Δū = G (−N y(k) − S f̂_d), with F_N's disturbance estimate
+/// (eq 12's f̂_d = Δy(k) − φ̂ Δū(k−1), or the trend Δy(k)), S the sum of F_N's row weights
+/// (N(N+1)/2 accumulated, N held, 0 off) and G = ρ φ̂ / (λ + Σ_i min(i, N_u) ‖Φ̂‖²_F).
 pub(super) fn mfapc_axis_law(cfg: &Config, i: usize, rho: f64) -> AxisLaw {
     let p = &cfg.controllers;
     let phi1 = p.phi_init_matrix();
@@ -110,10 +111,12 @@ pub(super) fn mfapc_axis_law(cfg: &Config, i: usize, rho: f64) -> AxisLaw {
     };
     let phi = phi1[(i, i)];
     let g = rho * phi / (p.lambda + blocks * phi1.norm_squared());
+    let trend = p.law_disturbance == LawDisturbance::Estimator
+        && p.estimator_disturbance == EstimatorDisturbance::Trend;
     AxisLaw {
         k_y: -g * (n as f64 + shift_sum),
         k_y1: g * shift_sum,
-        k_du: g * shift_sum * phi,
+        k_du: if trend { 0.0 } else { g * shift_sum * phi },
     }
 }
 
