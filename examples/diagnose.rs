@@ -1,6 +1,6 @@
 //! What a control reviewer looks at, for any configs: per controller MAD, the share of
 //! samples at each actuator limit, input reversals per minute, how far Φ̂ is from the plant's
-//! true Jacobian, and the nominal loops' poles (Stability tab). The README's scan of the
+//! true Jacobian, and the nominal loops' poles without and through the delay (Stability tab). The README's scan of the
 //! output scale c (*Defaults and where they come from*) was made with it:
 //!
 //! ```text
@@ -11,7 +11,7 @@
 //! Φ̂(1) = c·I and the reset bounds c/10, 3c, c/2 (the default rule at another c).
 use auvlab::core::config::Config;
 use auvlab::core::sim::Simulation;
-use auvlab::core::stability::{nominal_axis_poles, theorem1};
+use auvlab::core::stability::{delayed_loops, nominal_axis_poles, theorem1};
 
 fn with_scale(cfg: &Config, c: f64) -> Config {
     let mut cfg = cfg.clone();
@@ -45,6 +45,16 @@ fn report(label: &str, cfg: &Config) {
         fmt(&poles[1].1),
         fmt(&poles[2].1)
     );
+    for l in delayed_loops(&cfg) {
+        println!(
+            "   {:7} through {} samples of delay: largest |z| surge, sway, yaw {:.3} {:.3} {:.3}",
+            l.controller.name(),
+            l.delay_samples,
+            l.radius[0],
+            l.radius[1],
+            l.radius[2]
+        );
+    }
     for l in &r.lanes {
         let m = &l.metrics;
         let pct = |v: f64| 100.0 * v;

@@ -20,21 +20,20 @@ fn metrics(cfg: &Config) -> [Metrics; 3] {
     .map(|k| r.lane(k).unwrap().metrics)
 }
 
-/// Tables 3–4's ordering FMFAPC < MFAPC < MFAC of MAD_x, MAD_y and MAD_yaw, as a claim about
-/// a seeded neighbourhood of each scenario (λ and guidance gains ±10 %, current direction
-/// ±15°, speed ±25 %; `auvlab reproduce --runs N` reports the same), not about one chaotic
-/// operating point: the 95 % confidence intervals of the means must not overlap. Two
-/// exceptions in MAD_yaw are measured, not wished away, and there only the means are
-/// ordered: on the comb FMFAPC's and MFAPC's intervals overlap (29.4 ± 1.7° against
-/// 33.6 ± 2.8° over these 10 runs), on the hexagon MFAPC's and MFAC's (27.1 ± 2.3° against
-/// 36.9 ± 14.2°: MFAC's yaw limit cycle makes its spread large). FMFAPC against MFAC is
-/// separated everywhere. (STD is the spread of the output itself, eq 35, and orders nothing;
-/// see the README.)
+/// Tables 3–4's claim, FMFAPC ahead of both baselines, as a claim about a seeded
+/// neighbourhood of each scenario (λ and guidance gains ±10 %, current direction ±15°, speed
+/// ±25 %; `auvlab reproduce --runs N` reports the same), not about one chaotic operating
+/// point: in MAD_x and MAD_y FMFAPC's 95 % confidence interval lies below MFAPC's and
+/// MFAC's; in MAD_yaw it is at least not above either (on the comb MFAC's heading error is
+/// as small as FMFAPC's). The paper's second claim, MFAPC ahead of MFAC, does not hold here
+/// once both use §3.2's reset rule as printed (issue 25): on the comb MFAC is ahead, on the
+/// hexagon they overlap; the README reports that ordering and asserts nothing about it.
+/// (STD is the spread of the output itself, eq 35, and orders nothing; see the README.)
 /// Picks one number out of a controller's metrics.
 type Pick = fn(&Metrics) -> f64;
 
 #[test]
-fn mad_ordering_holds_over_a_neighbourhood_of_each_scenario() {
+fn fmfapc_leads_both_baselines_over_a_neighbourhood_of_each_scenario() {
     let nb = Neighbourhood { runs: 10, seed: 1 };
     for preset in [Preset::Comb, Preset::Hexagon] {
         let base = Config::preset(preset);
@@ -58,18 +57,11 @@ fn mad_ordering_holds_over_a_neighbourhood_of_each_scenario() {
             );
             assert_eq!([f.n, p.n, m.n], [nb.runs; 3], "a run diverged: {shown}");
             let separated = |a: &Interval, b: &Interval| a.mean + a.ci95 < b.mean - b.ci95;
-            let yaw = name == "MAD_yaw";
-            if yaw && preset == Preset::Comb {
-                assert!(f.mean < p.mean, "{shown}");
+            if name == "MAD_yaw" {
+                assert!(!separated(&p, &f) && !separated(&m, &f), "{shown}");
             } else {
-                assert!(separated(&f, &p), "{shown}");
+                assert!(separated(&f, &p) && separated(&f, &m), "{shown}");
             }
-            if yaw && preset == Preset::Hexagon {
-                assert!(p.mean < m.mean, "{shown}");
-            } else {
-                assert!(separated(&p, &m), "{shown}");
-            }
-            assert!(separated(&f, &m), "{shown}");
         }
     }
 }
