@@ -44,6 +44,17 @@ pub enum LessonsFormat {
     Json,
 }
 
+/// Output format of `family`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FamilyFormat {
+    /// The README's Markdown tables, for all scenarios and for delay ≤ 1.6 s and ≤ 1.2 s.
+    Md,
+    /// `[{"family", "subset", "scenarios", "controllers": [{"controller", "left_path",
+    /// "diverged", "mad_x", "pjm_within_factor2"}, …], "pairs": [{"a", "b", "a_smaller", "of",
+    /// "ratio"}, …]}, …]`, one object per subset.
+    Json,
+}
+
 /// Output format of `stability`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum StabilityFormat {
@@ -166,8 +177,8 @@ pub enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// Output format.
-        #[arg(long, value_enum, default_value_t = AblationFormat::Md)]
-        format: AblationFormat,
+        #[arg(long, value_enum, default_value_t = FamilyFormat::Md)]
+        format: FamilyFormat,
         /// Write here instead of standard output.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -212,11 +223,14 @@ pub enum Command {
         #[arg(long)]
         config: Option<PathBuf>,
         /// The paper scenario to check when no `--config` is given.
-        #[arg(long, value_enum, default_value_t = PresetArg::Comb)]
+        #[arg(long, value_enum, default_value_t = PresetArg::Comb, conflicts_with = "config")]
         preset: PresetArg,
         /// Output format.
         #[arg(long, value_enum, default_value_t = StabilityFormat::Text)]
         format: StabilityFormat,
+        /// Write here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Print a complete default config of a paper scenario, to edit and `run`.
     Config {

@@ -20,8 +20,8 @@ mod batch;
 mod files;
 
 pub use args::{
-    AblationFormat, BatchBase, BatchFormat, BatchOutput, Cli, Command, LessonsFormat, ParamsFormat,
-    PresetArg, RunFormat, StabilityFormat, TableFormat,
+    AblationFormat, BatchBase, BatchFormat, BatchOutput, Cli, Command, FamilyFormat, LessonsFormat,
+    ParamsFormat, PresetArg, RunFormat, StabilityFormat, TableFormat,
 };
 use batch::{montecarlo_report, parse_range, running, sweep_csv};
 pub use batch::{parse_axis, run_parallel};
@@ -146,12 +146,12 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
                 .map(|cap| FamilyStudy::of(family, &results, cap))
                 .into();
             let text = match format {
-                AblationFormat::Md => studies
+                FamilyFormat::Md => studies
                     .iter()
                     .map(FamilyStudy::to_markdown)
                     .collect::<Vec<_>>()
                     .join("\n"),
-                AblationFormat::Json => {
+                FamilyFormat::Json => {
                     serde_json::to_string_pretty(&studies).context("cannot serialise the study")?
                         + "\n"
                 }
@@ -217,7 +217,9 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
             config,
             preset,
             format,
+            out,
         } => {
+            refuse_overwriting(out.as_deref(), config.as_deref())?;
             let cfg = match config {
                 Some(path) => read_config(&path)?,
                 None => Config::preset(preset.into()),
@@ -238,7 +240,7 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
                     })
                     .collect(),
             };
-            write_out(None, &text)
+            write_out(out.as_deref(), &text)
         }
         Command::Config { preset } => write_out(None, &Config::preset(preset.into()).to_json()),
         Command::Figures { out } => write_figures(&out),

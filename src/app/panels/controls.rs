@@ -127,7 +127,7 @@ pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             ui.horizontal(|ui| {
                 let label = ui
                     .label("f̂_d in F_N")
-                    .on_hover_text("Which disturbance estimate F_N is built from. Eq 12 (the default): the trend less the step the last input change made, which is what persists under eqs 13–15's data model. Estimator's: the trend Δx̂(k) the estimator subtracts, one model for both; measured, it multiplies FMFAPC's input effort by about 15 (README, Defaults).");
+                    .on_hover_text("Which disturbance estimate F_N is built from. Eq 12 (the default): the trend less the step the last input change made, which is what persists under eqs 13–15's data model. Estimator's: the trend Δx̂(k) the estimator subtracts, one model for both; measured, it multiplies FMFAPC's input effort by 7–14 at the same MAD (README, Defaults).");
                 egui::ComboBox::from_id_salt("law_disturbance")
                     .selected_text(match p.law_disturbance {
                         LawDisturbance::Eq12 => "eq 12 as printed",

@@ -109,8 +109,10 @@ pub fn left_the_path(m: Option<&Metrics>) -> bool {
     m.is_none_or(|m| !(m.x.mad <= LEFT_MAD_X_M && m.cross_track_max <= LEFT_CROSS_TRACK_M))
 }
 
-/// Quantile `q` ∈ [0, 1] of `v` (linear between order statistics); NaN for none.
+/// Quantile `q` ∈ [0, 1] of the finite values of `v` (linear between order statistics); NaN
+/// for none.
 fn quantile(v: &[f64], q: f64) -> f64 {
+    let q = q.clamp(0.0, 1.0);
     let mut s: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
     if s.is_empty() {
         return f64::NAN;
@@ -129,7 +131,10 @@ pub struct ControllerSummary {
     pub controller: String,
     /// Scenarios in which it left the path (or diverged).
     pub left_path: usize,
-    /// MAD_x (m): 10th percentile, median, 90th percentile, largest.
+    /// Scenarios in which it diverged (not in `mad_x`).
+    pub diverged: usize,
+    /// MAD_x (m) over the runs that did not diverge: 10th percentile, median, 90th
+    /// percentile, largest (NaN, `null` in JSON, when every run diverged).
     pub mad_x: [f64; 4],
     /// Median over the scenarios of the smallest per-axis share of samples (after 30 s) whose
     /// φ̂_ii lies within 2× of the true one-sample Jacobian; `None` without an estimate.
@@ -184,7 +189,7 @@ impl Study {
             .map(|&k| {
                 let mad: Vec<f64> = chosen
                     .iter()
-                    .map(|r| of(r, k).map_or(f64::INFINITY, |m| m.x.mad))
+                    .filter_map(|r| Some(of(r, k)?.x.mad))
                     .collect();
                 let pjm: Vec<f64> = chosen
                     .iter()
@@ -194,12 +199,8 @@ impl Study {
                 ControllerSummary {
                     controller: k.name().to_string(),
                     left_path: chosen.iter().filter(|r| left_the_path(of(r, k))).count(),
-                    mad_x: [
-                        quantile(&mad, 0.1),
-                        quantile(&mad, 0.5),
-                        quantile(&mad, 0.9),
-                        mad.iter().copied().fold(0.0, f64::max),
-                    ],
+                    diverged: chosen.iter().filter(|r| of(r, k).is_none()).count(),
+                    mad_x: [0.1, 0.5, 0.9, 1.0].map(|q| quantile(&mad, q)),
                     pjm_within_factor2: (!pjm.is_empty()).then(|| quantile(&pjm, 0.5)),
                 }
             })
@@ -237,14 +238,15 @@ impl Study {
             "{} generated scenarios ({}; family seed {}). Left the path: MAD_x > {LEFT_MAD_X_M} m, cross-track max > {LEFT_CROSS_TRACK_M} m, or diverged.\n\n",
             self.scenarios, self.subset, self.family.seed
         );
-        out += "| controller | left the path | MAD_x (m) p10 / median / p90 / max | φ̂_ii within 2×, worst axis, median |\n|---|---|---|---|\n";
+        out += "| controller | left the path | diverged | MAD_x (m) p10 / median / p90 / max | φ̂_ii within 2×, worst axis, median |\n|---|---|---|---|---|\n";
         for c in &self.controllers {
             let [p10, med, p90, max] = c.mad_x;
             out += &format!(
-                "| {} | {} of {} | {p10:.2} / {med:.2} / {p90:.2} / {max:.2} | {} |\n",
+                "| {} | {} of {} | {} | {p10:.2} / {med:.2} / {p90:.2} / {max:.2} | {} |\n",
                 c.controller,
                 c.left_path,
                 self.scenarios,
+                c.diverged,
                 c.pjm_within_factor2
                     .map_or("–".to_string(), |w| format!("{:.0} %", 100.0 * w))
             );

@@ -85,7 +85,8 @@ impl Mfac {
     }
 
     /// The same controller with its own step factor on each input (`rho` = [ρ_u, ρ_v, ρ_r]),
-    /// as the delay-detuned baseline uses (`controllers.detune_for_delay`).
+    /// as the delay-detuned baseline uses (`controllers.detune_for_delay`, which the
+    /// simulation applies through this; [`Mfac::new`] alone runs ρ on every input).
     pub fn with_step_factors(mut self, rho: Vec3) -> Self {
         self.rho = rho;
         self

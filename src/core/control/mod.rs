@@ -287,7 +287,7 @@ pub struct ControllerParams {
     /// [`LawDisturbance`]).
     pub law_disturbance: LawDisturbance,
     /// Detune MFAC's and MFAPC's step factor ρ for the delay their loops see, by one written
-    /// rule: the largest κ ≤ 1 at which the nominal loop through that delay keeps a gain
+    /// rule: the largest γ ≤ 1 at which the nominal loop through that delay keeps a gain
     /// margin of 2 ([`crate::stability::detuning_factor`]). Default off: one parameter set
     /// for all three controllers, as in the paper's Table 2.
     pub detune_for_delay: bool,

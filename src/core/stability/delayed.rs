@@ -17,21 +17,22 @@
 //! The loop is stable when all D + 3 roots lie in the unit disc. D reaches 1,500 samples
 //! (10 s + 5 s at T_s = 0.01 s), too many for dense eigenvalues, so the roots inside a circle
 //! of radius r are counted by the argument principle: the winding number of p along the
-//! circle, sampled at 64 (D + 4) points (the z^D factor turns D times, so each step turns
-//! it by 1/64 of a turn, and a root is miscounted only within about 1/40 of a step of the
-//! circle). The largest |z| is then the radius found by bisection where the count reaches
-//! D + 3; a unit test checks both against dense eigenvalues.
+//! circle, sampled at 64 (D + 4) points and at least 4,096 (1,024 for a bare stability
+//! verdict): the z^D factor turns D times, so each step turns it by at most 1/64 of a turn,
+//! and a root is miscounted only within about 1/40 of a step of the circle. The largest |z|
+//! is then the radius found by bisection where the count reaches D + 3; a unit test checks
+//! both against dense eigenvalues.
 //!
 //! # The detuning rule (`controllers.detune_for_delay`)
 //!
 //! A control engineer who finds the loop unstable through its delay lowers its gain until it
 //! is stable with a margin. We write that rule down once, as the textbook gain margin of 2
 //! (6 dB; e.g. Åström & Hägglund, *Advanced PID control*, 2006, §4.4), loop by loop: each
-//! input's step factor ρ_i is ρ times the largest κ_i ∈ (0, 1] at which that axis's nominal
-//! loop through its delay stays stable at twice the gain, 2κ_iρ (an engineer tunes each
-//! thruster's loop on its own; one κ for all three would let the slowest axis, surge, slow
+//! input's step factor ρ_i is ρ times the largest γ_i ∈ (0, 1] at which that axis's nominal
+//! loop through its delay stays stable at twice the gain, 2γ_iρ (an engineer tunes each
+//! thruster's loop on its own; one γ for all three would let the slowest axis, surge, slow
 //! the others). The rule knows only the nominal model and the delay, never a run's result;
-//! at κ_i = 1 (a loop that already has the margin) nothing changes.
+//! at γ_i = 1 (a loop that already has the margin) nothing changes.
 
 use serde::{Deserialize, Serialize};
 
@@ -58,12 +59,12 @@ pub struct DelayedLoop {
     pub controller: ControllerKind,
     /// The delay its loop sees, in samples (see the module docs).
     pub delay_samples: usize,
-    /// The step factor each axis's loop runs with, [surge, sway, yaw]: ρ, or κ_iρ when
+    /// The step factor each axis's loop runs with, [surge, sway, yaw]: ρ, or γ_iρ when
     /// `controllers.detune_for_delay` is on and the controller is one the switch applies to.
     pub rho: [f64; 3],
     /// The largest closed-loop |z| on [surge, sway, yaw] at that ρ (< 1: stable).
     pub radius: [f64; 3],
-    /// The gain-margin rule's factors κ_i ∈ (0, 1] on [surge, sway, yaw] (module docs),
+    /// The gain-margin rule's factors γ_i ∈ (0, 1] on [surge, sway, yaw] (module docs),
     /// whether or not the switch applies them.
     pub detuning: [f64; 3],
 }
@@ -131,7 +132,7 @@ impl LoopPoly {
     }
 
     /// p(z) at z = r e^{iθ} for r ≤ 1; for r > 1, p(z) / z^{D+3} (a function of 1/z whose
-    /// powers cannot overflow; its winding number is p's minus D + 3).
+    /// powers cannot overflow; its winding number is p's minus (D + 3)).
     fn eval(&self, r: f64, theta: f64) -> Complex {
         let z = polar(r, theta);
         let (a, k, b) = (self.axis.a, self.law.k_du, self.axis.b);
@@ -150,21 +151,28 @@ impl LoopPoly {
 
     /// Number of roots strictly inside |z| < `r`, by the winding number along the circle
     /// (module docs). A root on the sampled circle counts as outside.
-    fn roots_inside(&self, r: f64) -> usize {
+    fn roots_inside(&self, r: f64, min_samples: usize) -> usize {
         let degree = self.degree();
-        let samples = (64 * (degree + 1)).max(4096);
+        let samples = (64 * (degree + 1)).max(min_samples);
+        let usable = |w: Complex| w.norm_sqr() != 0.0 && w.re.is_finite() && w.im.is_finite();
         let mut total = 0.0;
         let mut prev = self.eval(r, 0.0);
+        if !usable(prev) {
+            return 0;
+        }
         for j in 1..=samples {
             let w = self.eval(r, std::f64::consts::TAU * j as f64 / samples as f64);
-            if w.norm_sqr() == 0.0 || !w.re.is_finite() || !w.im.is_finite() {
+            if !usable(w) {
                 return 0;
             }
             let ratio = w / prev;
             total += math::atan2(ratio.im, ratio.re);
             prev = w;
         }
-        let winding = (total / std::f64::consts::TAU).round() as i64;
+        if !total.is_finite() {
+            return 0;
+        }
+        let winding = math::round(total / std::f64::consts::TAU) as i64;
         let count = if r > 1.0 {
             winding + degree as i64
         } else {
@@ -173,26 +181,30 @@ impl LoopPoly {
         count.clamp(0, degree as i64) as usize
     }
 
+    /// Whether every root is inside the unit circle. A verdict, not a number: the coarser
+    /// sampling (1,024 points at least) misjudges only a root within ~10⁻⁴ of the circle,
+    /// and keeps the detuning rule cheap enough to run at every simulation's start.
     fn stable(&self) -> bool {
-        self.roots_inside(1.0) == self.degree()
+        self.roots_inside(1.0, 1024) == self.degree()
     }
 
     /// The largest root modulus, by bisection on [`LoopPoly::roots_inside`].
     fn spectral_radius(&self) -> f64 {
         let (a, k, b) = (self.axis.a, self.law.k_du, self.axis.b);
-        // Cauchy's bound over p's coefficients (monic).
-        let coefficients = [
+        // Cauchy's bound (monic): every root has |z| < 1 + Σ|c_i|; the terms are summed
+        // separately, which bounds the combined coefficients too (they share powers for D ≤ 2).
+        let terms = [
             a + 1.0 + k,
             a + k + a * k,
             a * k,
             b * self.law.k_y,
             b * self.law.k_y1,
         ];
-        let mut hi = 1.0 + coefficients.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+        let mut hi = 1.0 + terms.iter().map(|c| c.abs()).sum::<f64>();
         let mut lo = 0.0;
         for _ in 0..48 {
             let mid = 0.5 * (lo + hi);
-            if self.roots_inside(mid) == self.degree() {
+            if self.roots_inside(mid, 4096) == self.degree() {
                 hi = mid;
             } else {
                 lo = mid;
@@ -202,7 +214,11 @@ impl LoopPoly {
     }
 }
 
-/// The gain-margin rule's factors κ_i ∈ (0, 1] on [surge, sway, yaw] for the loops of
+/// The smallest detuning factor the rule tries (2⁻²⁰); a loop that has no gain margin of 2
+/// even there is reported as such.
+pub const DETUNING_FLOOR: f64 = 1.0 / 1_048_576.0;
+
+/// The gain-margin rule's factors γ_i ∈ (0, 1] on [surge, sway, yaw] for the loops of
 /// `kind` in `cfg` (module docs).
 pub fn detuning_factor(cfg: &Config, kind: ControllerKind) -> [f64; 3] {
     let axes = nominal_axes(cfg);
@@ -215,7 +231,7 @@ pub fn detuning_factor(cfg: &Config, kind: ControllerKind) -> [f64; 3] {
         if margin_holds(1.0) {
             return 1.0;
         }
-        // Down in quarter octaves to the first κ with the margin, then bisect the last step.
+        // Down in quarter octaves to the first γ with the margin, then bisect the last step.
         let (mut good, mut bad) = (None, 1.0);
         for j in 1..=80 {
             let kappa = math::exp(-(j as f64) / 4.0 * std::f64::consts::LN_2);
@@ -226,9 +242,9 @@ pub fn detuning_factor(cfg: &Config, kind: ControllerKind) -> [f64; 3] {
             bad = kappa;
         }
         let Some(mut good) = good else {
-            return math::exp(-20.0 * std::f64::consts::LN_2);
+            return DETUNING_FLOOR;
         };
-        for _ in 0..24 {
+        for _ in 0..16 {
             let mid = math::sqrt(good * bad);
             if margin_holds(mid) {
                 good = mid;
@@ -258,7 +274,12 @@ pub fn delayed_loops(cfg: &Config) -> Vec<DelayedLoop> {
         .iter()
         .map(|&kind| {
             let delay = loop_delay(cfg, kind);
-            let rho = effective_rho(cfg, kind);
+            let detuning = detuning_factor(cfg, kind);
+            let rho = if cfg.controllers.detune_for_delay && detuning_applies(kind) {
+                detuning.map(|k| k * cfg.controllers.rho)
+            } else {
+                [cfg.controllers.rho; 3]
+            };
             let radius = core::array::from_fn(|i| {
                 LoopPoly::new(axes[i], axis_law(cfg, kind, i, rho[i]), delay).spectral_radius()
             });
@@ -267,7 +288,7 @@ pub fn delayed_loops(cfg: &Config) -> Vec<DelayedLoop> {
                 delay_samples: delay,
                 rho,
                 radius,
-                detuning: detuning_factor(cfg, kind),
+                detuning,
             }
         })
         .collect()
@@ -300,6 +321,11 @@ pub fn delayed_loop_checks(cfg: &Config) -> Vec<Check> {
                 })
                 .collect();
             let kappas = l.detuning.map(short).join(", ");
+            let floor = if l.detuning.contains(&DETUNING_FLOOR) {
+                " (no γ down to 2⁻²⁰ gives the margin on every axis)"
+            } else {
+                ""
+            };
             let seen = if kind.spec().uses_observer {
                 format!(
                     "the {} of {} samples its observer does not predict over",
@@ -316,9 +342,9 @@ pub fn delayed_loop_checks(cfg: &Config) -> Vec<Check> {
             let rule = if l.detuning.iter().all(|&k| k == 1.0) {
                 "the gain-margin-2 rule leaves ρ as it is".to_string()
             } else if detuned {
-                format!("detuned for the delay by the gain-margin-2 rule, κ = [{kappas}]")
+                format!("detuned for the delay by the gain-margin-2 rule, γ = [{kappas}]{floor}")
             } else {
-                format!("the gain-margin-2 rule would scale ρ by κ = [{kappas}] (controllers.detune_for_delay)")
+                format!("the gain-margin-2 rule would scale ρ by γ = [{kappas}]{floor} (controllers.detune_for_delay)")
             };
             let verdict = if passed { "stable" } else { "UNSTABLE" };
             Check {
@@ -334,7 +360,7 @@ pub fn delayed_loop_checks(cfg: &Config) -> Vec<Check> {
                     short(cfg.controllers.rho),
                     axes.join(", ")
                 ),
-                caveat: "One decoupled axis of the nominal vehicle at Φ̂ = Φ̂(1) (the nominal one-sample Jacobian), a constant delay, no saturation, no current. A loop stable here may still limit-cycle at the actuator limits; an unstable one cannot settle.".to_string(),
+                caveat: "One decoupled axis of the nominal vehicle at Φ̂ = Φ̂(1) (the nominal one-sample Jacobian), a constant delay, no saturation, no current; MFAPC and FMFAPC as eq 23's first block whichever law is chosen. A loop stable here may still limit-cycle at the actuator limits; an unstable one cannot settle.".to_string(),
             }
         })
         .collect()
@@ -440,7 +466,7 @@ mod tests {
                 assert!(ok(rho[i]) && ok(2.0 * rho[i]), "{kind:?} axis {i}");
                 assert!(
                     !ok(2.0 * rho[i] * 1.01),
-                    "{kind:?} axis {i}: κ = {kappa:?} is not the largest"
+                    "{kind:?} axis {i}: γ = {kappa:?} is not the largest"
                 );
             }
             // The loops run with those factors, and the check reports them stable.

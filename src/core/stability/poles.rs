@@ -121,8 +121,9 @@ pub(super) fn mfapc_axis_law(cfg: &Config, i: usize, rho: f64) -> AxisLaw {
 }
 
 /// Where the gains come from: the closed loop of eq 34 (MFAC) and of eq 23 (MFAPC, FMFAPC
-/// without delay) on each nominal decoupled axis ([`nominal_axes`]), with the estimate at
-/// Φ̂(1), in the controllers' units. Returns [surge, sway, yaw] poles for (MFAC, eq 23).
+/// without delay) on each nominal decoupled axis (x̄(k+1) = a x̄(k) + b ū(k), the nominal
+/// damping linearised at 0.5 m/s surge), with the estimate at Φ̂(1) and the configured ρ
+/// (without `controllers.detune_for_delay`), in the controllers' units. Returns [surge, sway, yaw] poles for (MFAC, eq 23).
 pub fn nominal_axis_poles(cfg: &Config) -> [(AxisPole, AxisPole); 3] {
     let axes = nominal_axes(cfg);
     let rho = cfg.controllers.rho;

@@ -2,6 +2,7 @@
 //! and on the PJMs of a run.
 
 use super::super::config::Config;
+use super::super::control::ResetMask;
 use super::super::params;
 use super::super::sim::LaneResult;
 
@@ -69,14 +70,26 @@ pub fn theorem1(cfg: &Config, lane: Option<&LaneResult>) -> Vec<Check> {
                 }
             }
             let resets: u32 = s.resets.iter().map(|m| m.count_ones()).sum();
+            // Under §3.2's printed sign test an element that starts at 0 is put back to 0
+            // whenever the update moves it: counted apart, so that the real resets show.
+            let phi1 = cfg.controllers.phi_init;
+            let zero_pattern: ResetMask = (0..9)
+                .filter(|&b| phi1[b / 3][b % 3] == 0.0)
+                .fold(0, |m, b| m | (1 << b));
+            let held: u32 = s
+                .resets
+                .iter()
+                .map(|m| (m & zero_pattern).count_ones())
+                .sum();
             out.push(check(
                 &format!("{}: β₁ ≤ |φ̂_ii| ≤ αβ₁, |φ̂_ij| ≤ β₂ over the run", l.controller),
                 diag_min >= r.beta1 && diag_max <= r.alpha * r.beta1 && off_max <= r.beta2,
                 format!(
-                    "|φ̂_ii| in [{diag_min:.4}, {diag_max:.4}] (bounds [{}, {}]), max |φ̂_ij| = {off_max:.4} (β₂ = {}); {resets} element resets",
+                    "|φ̂_ii| in [{diag_min:.4}, {diag_max:.4}] (bounds [{}, {}]), max |φ̂_ij| = {off_max:.4} (β₂ = {}); {} element resets, and {held} returns of an element that starts at 0 to 0",
                     short(r.beta1),
                     short(r.alpha * r.beta1),
-                    short(r.beta2)
+                    short(r.beta2),
+                    resets - held
                 ),
                 "The reset rules enforce these bounds on the estimate; Assumption 3 is about the true PJM, which the data model only defines implicitly.",
             ));
