@@ -25,7 +25,8 @@
 //! [`crate::stability::nominal_axis_poles`]); (b) with the observer's 20 % model
 //! error over the 1.2 s delay, FMFAPC's loop limit-cycles at c ≥ 0.2 and is quiet at
 //! c ≤ 0.1 (README, *Defaults and where they come from*, has the scan for all three
-//! controllers: MFAPC and MFAC saturate under the delay at every c).
+//! controllers: MFAPC's and MFAC's loops are unstable through the delay at every c, and they
+//! saturate).
 //! MFAC's eq 34 on such an axis has poles of modulus √a whatever c is (its damping is the
 //! plant's). Φ̂(1) = c·I, the reset bounds (β₁ = c/10, αβ₁ = 3c, β₂ = c/2) and Table 2's
 //! λ, μ, ζ, ρ then hold for every controller. The earlier scale (ν_s = ν_max, the
