@@ -290,3 +290,63 @@ fn batch_reports_leave_out_controllers_that_are_off() {
     assert!(m.get("MFAC").is_none(), "{m}");
     assert_eq!(m["MFAPC"]["diverged_runs"], 0);
 }
+
+/// Issue 25: `auvlab stability --format json` has, per paper controller, the check of its
+/// nominal loop through the delay it sees, with the largest |z| as `value`; a config file
+/// with the detuning switch on turns the baselines' checks to passed.
+#[test]
+fn issue_25_stability_json_has_the_delayed_loop_check_per_paper_controller() {
+    let delayed = |args: &[&str]| {
+        let (code, out, err) = auvlab(args);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let checks = v["checks"].as_array().unwrap().clone();
+        assert!(
+            checks.iter().any(|c| c["controller"].is_null()),
+            "general checks"
+        );
+        ["MFAC", "MFAPC", "FMFAPC"].map(|k| {
+            let c = checks
+                .iter()
+                .find(|c| c["controller"] == k && c["name"].as_str().unwrap().contains("delay"))
+                .unwrap_or_else(|| panic!("no delayed-loop check for {k}: {v}"))
+                .clone();
+            (c["passed"].as_bool().unwrap(), c["value"].as_f64().unwrap())
+        })
+    };
+    let [mfac, mfapc, fmfapc] = delayed(&["stability", "--preset", "comb", "--format", "json"]);
+    assert!(
+        !mfac.0 && mfac.1 > 1.0 && !mfapc.0 && mfapc.1 > 1.0,
+        "{mfac:?} {mfapc:?}"
+    );
+    assert!(fmfapc.0 && fmfapc.1 < 1.0, "{fmfapc:?}");
+
+    let dir = std::env::temp_dir().join(format!("auvlab-cli-stab-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (_, cfg, _) = auvlab(&["config", "--preset", "hexagon"]);
+    let mut v: serde_json::Value = serde_json::from_str(&cfg).unwrap();
+    v["controllers"]["detune_for_delay"] = serde_json::json!(true);
+    let path = dir.join("detuned.json");
+    std::fs::write(&path, v.to_string()).unwrap();
+    let [mfac, mfapc, _] = delayed(&[
+        "stability",
+        "--config",
+        path.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert!(
+        mfac.0 && mfac.1 < 1.0 && mfapc.0 && mfapc.1 < 1.0,
+        "{mfac:?} {mfapc:?}"
+    );
+    // --preset and --config together are refused.
+    let (code, _, err) = auvlab(&[
+        "stability",
+        "--config",
+        path.to_str().unwrap(),
+        "--preset",
+        "comb",
+    ]);
+    assert_ne!(code, 0, "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
