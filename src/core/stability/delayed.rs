@@ -17,11 +17,10 @@
 //! The loop is stable when all D + 3 roots lie in the unit disc. D reaches 1,500 samples
 //! (10 s + 5 s at T_s = 0.01 s), too many for dense eigenvalues, so the roots inside a circle
 //! of radius r are counted by the argument principle: the winding number of p along the
-//! circle, sampled at 64 (D + 4) points and at least 4,096 (1,024 for a bare stability
-//! verdict): the z^D factor turns D times, so each step turns it by at most 1/64 of a turn,
-//! and a root is miscounted only within about 1/40 of a step of the circle. The largest |z|
-//! is then the radius found by bisection where the count reaches D + 3; a unit test checks
-//! both against dense eigenvalues.
+//! circle, sampled at 64 (D + 4) points and at least 4,096: the z^D factor turns D times,
+//! so each step turns it by at most 1/64 of a turn, and a root is miscounted only within
+//! about 1/40 of a step of the circle. The largest |z| is then the radius found by bisection
+//! where the count reaches D + 3; unit tests check both against dense eigenvalues.
 //!
 //! # The detuning rule (`controllers.detune_for_delay`)
 //!
@@ -181,11 +180,11 @@ impl LoopPoly {
         count.clamp(0, degree as i64) as usize
     }
 
-    /// Whether every root is inside the unit circle. A verdict, not a number: the coarser
-    /// sampling (1,024 points at least) misjudges only a root within ~10⁻⁴ of the circle,
-    /// and keeps the detuning rule cheap enough to run at every simulation's start.
+    /// Whether every root is inside the unit circle (a root within a few 10⁻⁵ of it may be
+    /// misjudged; on the nearly marginal surge axis that moves the detuning factor by a few
+    /// per cent: checked against dense eigenvalues, 0.0088 against 0.00881).
     fn stable(&self) -> bool {
-        self.roots_inside(1.0, 1024) == self.degree()
+        self.roots_inside(1.0, 4096) == self.degree()
     }
 
     /// The largest root modulus, by bisection on [`LoopPoly::roots_inside`].
@@ -468,6 +467,16 @@ mod tests {
                     !ok(2.0 * rho[i] * 1.01),
                     "{kind:?} axis {i}: γ = {kappa:?} is not the largest"
                 );
+                // The same margin by dense eigenvalues: stable at 2γρ, unstable 5 % above.
+                let dense = |r: f64| {
+                    state_matrix(axes[i], axis_law(&cfg, kind, i, r), delay)
+                        .complex_eigenvalues()
+                        .iter()
+                        .map(|z| z.norm())
+                        .fold(0.0, f64::max)
+                };
+                let (at, above) = (dense(2.0 * rho[i]), dense(2.1 * rho[i]));
+                assert!(at < 1.0 && above > 1.0, "{kind:?} axis {i}: {at}, {above}");
             }
             // The loops run with those factors, and the check reports them stable.
             let check = delayed_loop_checks(&cfg)
