@@ -39,7 +39,8 @@
 //! MFAPC uses eq 23 by default, the law the paper's convergence proof is written for
 //! (Appendix A, eq A6); eq 22 is available. F_N enters as eq 13 sums it (row i shifted by
 //! i·f̂_d(k)); see [`DisturbancePrediction`] for the alternatives. The PJM estimator
-//! subtracts the trend of sample k−1 in eq 17 ([`pjm::EstimatorDisturbance`]).
+//! subtracts the trend of sample k−1 in eq 17 ([`pjm::EstimatorDisturbance`]), while F_N is
+//! built from eq 12's f̂_d(k) ([`LawDisturbance`] says why the two differ).
 //!
 //! # Matrix norm
 //!
