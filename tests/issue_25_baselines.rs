@@ -112,3 +112,24 @@ fn issue_25_under_the_printed_rule_mfac_learns_no_coupling() {
     cfg.controllers.reset.learn_couplings = true;
     assert!(off_diagonal(&cfg) > 0.005);
 }
+
+/// Issue 25, item 6: off the presets FMFAPC's surge estimate drifts low at a long delay in a
+/// strong current, and the measurement behind the README's table says why: it learns from
+/// the observer's prediction, whose model is 20 % off. With an exact observer model the same
+/// scenario keeps the estimate within 2× of the truth.
+#[test]
+fn issue_25_fmfapc_surge_estimate_drifts_with_the_observer_model_error_only() {
+    let surge_within = |mismatch: f64| {
+        let mut cfg = Config::preset(Preset::Comb);
+        cfg.controllers.enabled = auvlab::core::control::Enabled::only(&[ControllerKind::Fmfapc]);
+        cfg.delay.seconds = 2.0;
+        cfg.current.speed = 0.3;
+        cfg.observer.model_mismatch = mismatch;
+        cfg.recording.true_pjm = true;
+        let r = Simulation::with_recording(&cfg, false).unwrap().run();
+        r.lanes[0].metrics.pjm_within_factor2.unwrap()[0]
+    };
+    let (exact, mismatched) = (surge_within(0.0), surge_within(0.2));
+    assert!(exact >= 0.9, "exact observer model: {exact}");
+    assert!(mismatched < 0.5, "20 % model error: {mismatched}");
+}
