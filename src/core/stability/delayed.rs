@@ -130,41 +130,66 @@ impl LoopPoly {
         self.delay + 3
     }
 
-    /// p(z) at z = r e^{iθ} for r ≤ 1; for r > 1, p(z) / z^{D+3} (a function of 1/z whose
-    /// powers cannot overflow; its winding number is p's minus (D + 3)).
-    fn eval(&self, r: f64, theta: f64) -> Complex {
-        let z = polar(r, theta);
+    /// p(z) for |z| ≤ 1 from z and z^D; for |z| > 1, p(z) / z^{D+3} (a function of 1/z whose
+    /// powers cannot overflow; its winding number is p's minus (D + 3)) from 1/z and
+    /// z^{−(D+1)}.
+    fn value(&self, outside: bool, z_or_inverse: Complex, power: Complex) -> Complex {
         let (a, k, b) = (self.axis.a, self.law.k_du, self.axis.b);
-        let cubic = (z - a) * (z - 1.0) * (z - k);
-        let d = self.delay as f64;
-        if r <= 1.0 {
-            // z^D c(z) − b z (k_y z + k_y1)
-            polar(pow(r, d), d * theta) * cubic - z * (z * self.law.k_y + self.law.k_y1) * b
+        let (k_y, k_y1) = (self.law.k_y, self.law.k_y1);
+        if outside {
+            // c(z)/z³ − b (k_y z^{−D−1} + k_y1 z^{−D−2}), with w = 1/z:
+            // (1 − a w)(1 − w)(1 − k w) − b z^{−D−1} (k_y + k_y1 w)
+            let w = z_or_inverse;
+            (-w * a + 1.0) * (-w + 1.0) * (-w * k + 1.0) - power * (w * k_y1 + k_y) * b
         } else {
-            // c(z)/z³ − b (k_y z^{−D−1} + k_y1 z^{−D−2})
-            let zi = polar(1.0 / r, -theta);
-            let tail = polar(pow(r, -(d + 1.0)), -(d + 1.0) * theta);
-            cubic * zi * zi * zi - tail * (zi * self.law.k_y1 + self.law.k_y) * b
+            // z^D c(z) − b z (k_y z + k_y1)
+            let z = z_or_inverse;
+            power * (z - a) * (z - 1.0) * (z - k) - z * (z * k_y + k_y1) * b
         }
     }
 
     /// Number of roots strictly inside |z| < `r`, by the winding number along the circle
-    /// (module docs). A root on the sampled circle counts as outside.
+    /// (module docs). A root on the sampled circle counts as outside. The samples walk the
+    /// circle by fixed rotations (two complex products a sample instead of a sine, a cosine
+    /// and a power; the rounding that accumulates over 10⁵ steps is ~10⁻¹¹, far below what
+    /// the count resolves).
     fn roots_inside(&self, r: f64, min_samples: usize) -> usize {
         let degree = self.degree();
         let samples = (64 * (degree + 1)).max(min_samples);
+        let step = std::f64::consts::TAU / samples as f64;
+        let d = self.delay as f64;
+        let outside = r > 1.0;
+        // z (or 1/z) and z^D (or z^{−(D+1)}) at θ = 0, and their rotations per sample.
+        let (mut z, mut power, turn_z, turn_power) = if outside {
+            (
+                Complex::new(1.0 / r, 0.0),
+                Complex::new(pow(r, -(d + 1.0)), 0.0),
+                polar(1.0, -step),
+                polar(1.0, -(d + 1.0) * step),
+            )
+        } else {
+            (
+                Complex::new(r, 0.0),
+                Complex::new(pow(r, d), 0.0),
+                polar(1.0, step),
+                polar(1.0, d * step),
+            )
+        };
         let usable = |w: Complex| w.norm_sqr() != 0.0 && w.re.is_finite() && w.im.is_finite();
         let mut total = 0.0;
-        let mut prev = self.eval(r, 0.0);
+        let mut prev = self.value(outside, z, power);
         if !usable(prev) {
             return 0;
         }
-        for j in 1..=samples {
-            let w = self.eval(r, std::f64::consts::TAU * j as f64 / samples as f64);
+        for _ in 0..samples {
+            z *= turn_z;
+            power *= turn_power;
+            let w = self.value(outside, z, power);
             if !usable(w) {
                 return 0;
             }
-            let ratio = w / prev;
+            // arg(w / prev) in (−π, π].
+            let ratio = w * prev.conj();
             total += math::atan2(ratio.im, ratio.re);
             prev = w;
         }
@@ -172,7 +197,7 @@ impl LoopPoly {
             return 0;
         }
         let winding = math::round(total / std::f64::consts::TAU) as i64;
-        let count = if r > 1.0 {
+        let count = if outside {
             winding + degree as i64
         } else {
             winding
@@ -243,7 +268,7 @@ pub fn detuning_factor(cfg: &Config, kind: ControllerKind) -> [f64; 3] {
         let Some(mut good) = good else {
             return DETUNING_FLOOR;
         };
-        for _ in 0..16 {
+        for _ in 0..10 {
             let mid = math::sqrt(good * bad);
             if margin_holds(mid) {
                 good = mid;
