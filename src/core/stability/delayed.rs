@@ -226,7 +226,8 @@ impl LoopPoly {
         ];
         let mut hi = 1.0 + terms.iter().map(|c| c.abs()).sum::<f64>();
         let mut lo = 0.0;
-        for _ in 0..48 {
+        // 32 halvings of a bound below 10 leave the radius to ~10⁻⁹, beyond what the count resolves.
+        for _ in 0..32 {
             let mid = 0.5 * (lo + hi);
             if self.roots_inside(mid, 4096) == self.degree() {
                 hi = mid;
