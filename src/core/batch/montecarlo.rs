@@ -37,6 +37,10 @@ impl Default for MonteCarloSpec {
 }
 
 impl MonteCarloSpec {
+    /// Largest current speed a study may draw, m/s (the upper end of `current_speed`). The
+    /// delay jitter's range is that of `delay.jitter_seconds` in the parameter table.
+    pub const MAX_CURRENT_SPEED_MPS: f64 = 3.0;
+
     /// The config of run `i`.
     pub fn config(&self, base: &Config, i: usize) -> Config {
         let mut rng = Rng::stream(self.seed, 1000 + i as u64);
@@ -60,11 +64,12 @@ impl MonteCarloSpec {
             ));
         }
         let (a, b) = self.current_speed;
-        if !(a.is_finite() && b.is_finite() && 0.0 <= a && a <= b && b <= 3.0) {
+        let max = Self::MAX_CURRENT_SPEED_MPS;
+        if !(a.is_finite() && b.is_finite() && 0.0 <= a && a <= b && b <= max) {
             e.push(FieldError::new(
                 "montecarlo.current_speed",
                 format!("{a}..{b}"),
-                "0 ≤ from ≤ to ≤ 3 m/s",
+                format!("0 ≤ from ≤ to ≤ {max} m/s"),
             ));
         }
         if !e.is_empty() {
