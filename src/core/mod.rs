@@ -30,6 +30,7 @@ pub mod metrics;
 pub mod observer;
 pub mod params;
 pub mod plant;
+pub mod result;
 pub mod ring;
 pub mod rng;
 pub mod series;
@@ -46,4 +47,5 @@ pub type Mat3 = nalgebra::Matrix3<f64>;
 
 pub use config::{Config, ControllerKind};
 pub use error::{ConfigError, FieldError};
-pub use sim::{RunResult, Simulation};
+pub use result::RunResult;
+pub use sim::Simulation;

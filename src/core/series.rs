@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::control::mat_to_array;
-use super::control::registry::PjmView;
+use super::control::controller::PjmView;
 use super::observer::AUV_RULES;
 use super::plant::PlantState;
 use super::trajectory::Reference;

@@ -10,7 +10,7 @@
 //! clamped to ±`u_limit` and the *applied* change enters the estimator, so there is no wind-up.
 
 use super::pjm::{PjmEstimator, PjmUpdate};
-use super::registry::{BuildContext, Controller, ControllerSpec, PjmView};
+use super::controller::{BuildContext, Controller, ControllerSpec, PjmView};
 use super::ControllerParams;
 use crate::{Mat3, Vec3};
 

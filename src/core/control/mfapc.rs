@@ -32,7 +32,7 @@ use nalgebra::{SMatrix, SVector};
 
 use super::ar::ArPredictor;
 use super::pjm::{PjmEstimator, PjmUpdate};
-use super::registry::{BuildContext, Controller, ControllerSpec, PjmView};
+use super::controller::{BuildContext, Controller, ControllerSpec, PjmView};
 use super::{
     ControlLaw, ControllerParams, DisturbancePrediction, LawDisturbance, ResetMask, MAX_N, MAX_NU,
 };

@@ -48,6 +48,7 @@
 //! the squared channel gains), a documented choice: the paper does not say.
 
 pub mod ar;
+pub mod controller;
 pub mod mfac;
 pub mod mfapc;
 pub mod pi;

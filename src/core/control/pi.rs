@@ -44,7 +44,7 @@
 //! I(k) = I(k−1) + T_s e(k). Anti-windup by conditional integration: the integral does not
 //! grow while the output is at the actuator limit and the error pushes it further.
 
-use super::registry::{BuildContext, Controller, ControllerSpec};
+use super::controller::{BuildContext, Controller, ControllerSpec};
 use crate::plant::VehicleParams;
 use crate::Vec3;
 

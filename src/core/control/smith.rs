@@ -17,7 +17,7 @@
 //! no delay to compensate and the correction is left out. Not in the paper; off by default.
 
 use super::pi::{Pi, SimcTuning};
-use super::registry::{BuildContext, Controller, ControllerSpec};
+use super::controller::{BuildContext, Controller, ControllerSpec};
 use crate::plant::{CurrentSample, Plant, PlantState, VehicleParams};
 use crate::Vec3;
 

@@ -5,7 +5,7 @@
 use super::super::config::{Config, ControllerKind};
 use super::super::control::mfac::{Mfac, MfacTrace};
 use super::super::control::mfapc::{Mfapc, MfapcTrace};
-use super::super::control::registry::Controller;
+use crate::control::controller::Controller;
 use super::super::control::MAX_N;
 use super::super::delay::{InputDelay, StateHistory};
 use super::super::divergence::{check_divergence, Divergence};
@@ -111,7 +111,7 @@ impl Lane {
         &self.state
     }
 
-    /// The controller (downcast with [`as_any`](super::super::control::registry::ControllerBase::as_any) to see its internals).
+    /// The controller (downcast with [`as_any`](crate::control::controller::ControllerBase::as_any) to see its internals).
     pub fn controller(&self) -> &dyn Controller {
         self.controller.as_ref()
     }

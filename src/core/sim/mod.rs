@@ -22,17 +22,15 @@
 //! ([`crate::series`]); when a lane stops is [`crate::divergence`]. Both are
 //! re-exported here.
 
-use serde::{Deserialize, Serialize};
-
 use super::config::{Config, ControllerKind};
-use super::control::registry::BuildContext;
+use super::control::controller::BuildContext;
 use super::control::MAX_N;
 use super::current::CurrentProcess;
 use super::delay::{DelayProcess, InputDelay, StateHistory};
 use super::error::ConfigError;
 use super::guidance::SwayReference;
 use super::math;
-use super::metrics::{Metrics, MetricsAccumulator};
+use super::metrics::MetricsAccumulator;
 use super::observer::AuvObserver;
 use super::plant::{Plant, PlantState};
 use super::rng::Rng;
@@ -45,36 +43,8 @@ mod lane;
 
 pub use super::divergence::{Divergence, MAX_SPEED, MAX_TRACKING_ERROR, MAX_YAW_RATE};
 pub use super::series::{Series, StepRecord};
+pub use super::result::{LaneResult, RunResult};
 pub use lane::{true_pjm, Lane};
-
-/// Results of one controller.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct LaneResult {
-    /// Which controller.
-    pub controller: ControllerKind,
-    /// Metrics over the run (up to divergence).
-    pub metrics: Metrics,
-    /// Why it stopped early, or `null`.
-    pub diverged: Option<Divergence>,
-    /// Time series (empty when recording was off).
-    pub series: Series,
-}
-
-/// Results of a whole run.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RunResult {
-    /// The configuration that produced it.
-    pub config: Config,
-    /// One entry per enabled controller, in table order ([`ControllerKind::ALL`]).
-    pub lanes: Vec<LaneResult>,
-}
-
-impl RunResult {
-    /// The result of one controller, if it ran.
-    pub fn lane(&self, kind: ControllerKind) -> Option<&LaneResult> {
-        self.lanes.iter().find(|l| l.controller == kind)
-    }
-}
 
 /// A running simulation. Build it with [`Simulation::new`], then call [`Simulation::step`]
 /// (one sample, for live animation) or [`Simulation::run`] (to the end).

@@ -4,7 +4,7 @@
 use super::super::config::Config;
 use super::super::control::ResetMask;
 use super::super::params;
-use super::super::sim::LaneResult;
+use crate::result::LaneResult;
 
 /// The symbol of the parameter at `path`, as the parameter table writes it (the conditions'
 /// names keep the paper's notation, which the table follows).
