@@ -8,11 +8,6 @@ use auvlab::core::params::{self, Bounds};
 use auvlab::core::trajectory::Preset;
 use serde_json::Value;
 
-/// Identifiers and data, not parameters (see the module docs of `core::params`).
-fn is_exempt(path: &str) -> bool {
-    path == "schema_version" || path == "simulation.seed" || path.starts_with("trajectory")
-}
-
 /// A config with every optional section present, so that all its numbers appear in JSON.
 fn everything_present() -> Config {
     let mut c = Config::preset(Preset::Hexagon);
@@ -53,22 +48,52 @@ fn every_number_in_a_config_has_one_entry_and_every_entry_a_number() {
     let json: Value = serde_json::from_str(&cfg.to_json()).unwrap();
     let mut paths = Vec::new();
     number_paths(&json, String::new(), &mut paths);
-    let numbers: Vec<&String> = paths.iter().filter(|p| !is_exempt(p)).collect();
-    for p in &numbers {
-        let spec = params::find(p).unwrap_or_else(|| panic!("{p} has no entry in core::params"));
-        // The entry reads the same value the file holds.
+    for p in &paths {
+        let spec =
+            params::find_number(p).unwrap_or_else(|| panic!("{p} has no entry in core::params"));
         let in_file = json
             .pointer(&format!("/{}", p.replace(['.', '['], "/").replace(']', "")))
             .and_then(Value::as_f64)
             .unwrap();
-        assert_eq!(spec.get(&cfg), Some(in_file), "{p}");
+        if spec.is_list_field() {
+            // One entry for a field of every element: its range holds for this one.
+            assert_eq!(spec.get(&cfg), None, "{p}");
+            assert!(spec.valid.contains(in_file), "{p} = {in_file}");
+        } else {
+            // The entry reads the same value the file holds.
+            assert_eq!(spec.get(&cfg), Some(in_file), "{p}");
+        }
     }
     for spec in params::all() {
         assert!(
-            numbers.iter().any(|p| p.as_str() == spec.path),
+            paths
+                .iter()
+                .any(|p| params::find_number(p).map(|s| s.path) == Some(spec.path)),
             "entry {} is no number of a config",
             spec.path
         );
+    }
+}
+
+/// Issue 26: `auvlab params` covers every number `auvlab config --preset comb` prints,
+/// `simulation.seed`, `schema_version` and the waypoints included.
+#[test]
+fn issue_26_every_number_of_the_comb_preset_has_an_entry() {
+    let cfg = Config::preset(Preset::Comb);
+    let json: Value = serde_json::from_str(&cfg.to_json()).unwrap();
+    let mut paths = Vec::new();
+    number_paths(&json, String::new(), &mut paths);
+    let missing: Vec<&String> = paths
+        .iter()
+        .filter(|p| params::find_number(p).is_none())
+        .collect();
+    assert!(missing.is_empty(), "numbers without an entry: {missing:?}");
+    for p in [
+        "simulation.seed",
+        "schema_version",
+        "trajectory.waypoints[].x",
+    ] {
+        assert!(params::rows().iter().any(|r| r.path == p), "{p}");
     }
 }
 

@@ -37,6 +37,7 @@ pub mod series;
 pub mod sim;
 pub mod stability;
 pub mod trajectory;
+pub mod valid;
 
 /// A 3-vector of f64 (η, ν, τ or a normalised signal).
 pub type Vec3 = nalgebra::Vector3<f64>;
@@ -49,3 +50,4 @@ pub use config::{Config, ControllerKind};
 pub use error::{ConfigError, FieldError};
 pub use result::RunResult;
 pub use sim::Simulation;
+pub use valid::ValidConfig;

@@ -37,4 +37,3 @@ impl RunResult {
         self.lanes.iter().find(|l| l.controller == kind)
     }
 }
-

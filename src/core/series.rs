@@ -3,8 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::control::mat_to_array;
 use super::control::controller::PjmView;
+use super::control::mat_to_array;
 use super::observer::AUV_RULES;
 use super::plant::PlantState;
 use super::trajectory::Reference;

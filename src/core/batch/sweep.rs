@@ -37,62 +37,101 @@ pub enum SweepParam {
     PositionGain,
 }
 
-impl SweepParam {
-    /// Every sweepable parameter.
-    pub const ALL: [SweepParam; 11] = [
+/// Each sweepable parameter once: its command-line key, its config path (the key of its
+/// entry in the parameter table, which has its symbol, unit, range and setter) and the range
+/// a new sweep starts from.
+const SWEEP_TABLE: [(SweepParam, &str, &str, (f64, f64)); 11] = [
+    (
         SweepParam::Lambda,
-        SweepParam::Mu,
-        SweepParam::Zeta,
-        SweepParam::Delay,
+        "lambda",
+        "controllers.lambda",
+        (0.1, 3.0),
+    ),
+    (SweepParam::Mu, "mu", "controllers.mu", (0.1, 5.0)),
+    (SweepParam::Zeta, "zeta", "controllers.zeta", (0.2, 2.0)),
+    (SweepParam::Delay, "delay", "delay.seconds", (0.0, 2.0)),
+    (
         SweepParam::CurrentSpeed,
+        "current_speed",
+        "current.speed",
+        (0.0, 0.4),
+    ),
+    (
         SweepParam::CurrentDirection,
+        "current_direction",
+        "current.direction_deg",
+        (0.0, 360.0),
+    ),
+    (
         SweepParam::HorizonN,
+        "horizon_n",
+        "controllers.horizon_n",
+        (3.0, 20.0),
+    ),
+    (
         SweepParam::HorizonNu,
+        "horizon_nu",
+        "controllers.horizon_nu",
+        (1.0, 5.0),
+    ),
+    (
         SweepParam::ObserverMismatch,
+        "observer_mismatch",
+        "observer.model_mismatch",
+        (-0.4, 0.8),
+    ),
+    (
         SweepParam::DampingScale,
+        "damping_scale",
+        "plant.damping_scale",
+        (0.6, 1.6),
+    ),
+    (
         SweepParam::PositionGain,
-    ];
+        "position_gain",
+        "guidance.position_gain",
+        (0.03, 0.3),
+    ),
+];
+
+impl SweepParam {
+    /// Every sweepable parameter, in the order of its table.
+    pub const ALL: [SweepParam; SWEEP_TABLE.len()] = {
+        let mut all = [SweepParam::Lambda; SWEEP_TABLE.len()];
+        let mut i = 0;
+        while i < all.len() {
+            all[i] = SWEEP_TABLE[i].0;
+            i += 1;
+        }
+        all
+    };
+
+    fn row(self) -> &'static (SweepParam, &'static str, &'static str, (f64, f64)) {
+        // Every variant has its row (the table test checks it); the enum and the table are
+        // written side by side.
+        SWEEP_TABLE
+            .iter()
+            .find(|r| r.0 == self)
+            .expect("every SweepParam has a row in SWEEP_TABLE")
+    }
 
     /// Name for labels and the command line.
     pub fn key(self) -> &'static str {
-        match self {
-            SweepParam::Lambda => "lambda",
-            SweepParam::Mu => "mu",
-            SweepParam::Zeta => "zeta",
-            SweepParam::Delay => "delay",
-            SweepParam::CurrentSpeed => "current_speed",
-            SweepParam::CurrentDirection => "current_direction",
-            SweepParam::HorizonN => "horizon_n",
-            SweepParam::HorizonNu => "horizon_nu",
-            SweepParam::ObserverMismatch => "observer_mismatch",
-            SweepParam::DampingScale => "damping_scale",
-            SweepParam::PositionGain => "position_gain",
-        }
+        self.row().1
     }
 
     /// The parameter with this [`SweepParam::key`] or config path (`lambda` or
     /// `controllers.lambda`).
     pub fn from_key(key: &str) -> Option<Self> {
-        Self::ALL
-            .into_iter()
-            .find(|p| p.key() == key || p.path() == key)
+        SWEEP_TABLE
+            .iter()
+            .find(|r| r.1 == key || r.2 == key)
+            .map(|r| r.0)
     }
 
     /// Its config path, the key of its entry in the parameter table.
     pub fn path(self) -> &'static str {
-        match self {
-            SweepParam::Lambda => "controllers.lambda",
-            SweepParam::Mu => "controllers.mu",
-            SweepParam::Zeta => "controllers.zeta",
-            SweepParam::Delay => "delay.seconds",
-            SweepParam::CurrentSpeed => "current.speed",
-            SweepParam::CurrentDirection => "current.direction_deg",
-            SweepParam::HorizonN => "controllers.horizon_n",
-            SweepParam::HorizonNu => "controllers.horizon_nu",
-            SweepParam::ObserverMismatch => "observer.model_mismatch",
-            SweepParam::DampingScale => "plant.damping_scale",
-            SweepParam::PositionGain => "guidance.position_gain",
-        }
+        self.row().2
     }
 
     /// Its entry in the parameter table (symbol, unit, valid range, setter).
@@ -107,19 +146,7 @@ impl SweepParam {
 
     /// A sensible default range (from, to).
     pub fn default_range(self) -> (f64, f64) {
-        match self {
-            SweepParam::Lambda => (0.1, 3.0),
-            SweepParam::Mu => (0.1, 5.0),
-            SweepParam::Zeta => (0.2, 2.0),
-            SweepParam::Delay => (0.0, 2.0),
-            SweepParam::CurrentSpeed => (0.0, 0.4),
-            SweepParam::CurrentDirection => (0.0, 360.0),
-            SweepParam::HorizonN => (3.0, 20.0),
-            SweepParam::HorizonNu => (1.0, 5.0),
-            SweepParam::ObserverMismatch => (-0.4, 0.8),
-            SweepParam::DampingScale => (0.6, 1.6),
-            SweepParam::PositionGain => (0.03, 0.3),
-        }
+        self.row().3
     }
 
     /// Whether the parameter takes whole numbers.
@@ -298,5 +325,34 @@ impl SweepSpec {
     /// Runs number `i`.
     pub fn run(&self, base: &Config, i: usize) -> Result<RunMetrics, ConfigError> {
         run_metrics(&self.config(base, i))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A new variant must be added to this match, and so reminded of its table row, which
+    /// `row()` needs.
+    #[test]
+    fn every_variant_has_one_table_row() {
+        for p in SweepParam::ALL {
+            match p {
+                SweepParam::Lambda
+                | SweepParam::Mu
+                | SweepParam::Zeta
+                | SweepParam::Delay
+                | SweepParam::CurrentSpeed
+                | SweepParam::CurrentDirection
+                | SweepParam::HorizonN
+                | SweepParam::HorizonNu
+                | SweepParam::ObserverMismatch
+                | SweepParam::DampingScale
+                | SweepParam::PositionGain => {}
+            }
+            assert_eq!(SWEEP_TABLE.iter().filter(|r| r.0 == p).count(), 1, "{p:?}");
+            assert_eq!(SweepParam::from_key(p.key()), Some(p));
+        }
+        assert_eq!(SweepParam::ALL.len(), 11);
     }
 }

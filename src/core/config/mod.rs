@@ -3,15 +3,15 @@
 //! Top-level keys: `schema_version`, `name`, `trajectory`, `current`, `delay`,
 //! `controllers`, `guidance`, `observer`, `plant`, `sensors`, `simulation`, `recording`. Missing keys take
 //! their defaults (the paper's Table 2 where it gives a value); unknown keys are rejected.
-//! [`Config::validate`] checks every value and names the field, the value and the allowed
-//! range of each problem.
+//! [`crate::valid::ValidConfig`] is a config whose every value was checked; the check names
+//! the field, the value and the allowed range of each problem.
 
 use serde::{Deserialize, Serialize};
 
 use super::control::ControllerParams;
 use super::current::CurrentConfig;
 use super::delay::DelayConfig;
-use super::error::{ConfigError, FieldError};
+use super::error::ConfigError;
 use super::guidance::GuidanceConfig;
 use super::observer::ObserverConfig;
 use super::trajectory::{Preset, Trajectory};
@@ -153,8 +153,10 @@ impl Config {
         *self == other
     }
 
-    /// Parses and validates a JSON config (at most [`MAX_CONFIG_BYTES`]).
-    pub fn from_json(text: &str) -> Result<Self, ConfigError> {
+    /// Parses a JSON config (at most [`MAX_CONFIG_BYTES`]): syntax, types, unknown fields and
+    /// the schema version, not the values' ranges ([`crate::valid::ValidConfig::from_json`]
+    /// parses and checks).
+    pub fn parse_json(text: &str) -> Result<Self, ConfigError> {
         if text.len() > MAX_CONFIG_BYTES {
             return Err(ConfigError::Parse(format!(
                 "{} bytes is more than the {MAX_CONFIG_BYTES} a config may have",
@@ -195,14 +197,14 @@ impl Config {
                 format!("{path}: {message}")
             })
         })?;
-        cfg.validate()?;
         Ok(cfg)
     }
 
     /// Pretty JSON of this config.
     pub fn to_json(&self) -> String {
-        // Serialising plain data with finite numbers cannot fail; NaN would become `null`.
-        serde_json::to_string_pretty(self).unwrap_or_default()
+        // Plain data with string keys: serde_json cannot fail on it (NaN would become `null`,
+        // which a checked config never holds), so a failure is a bug.
+        serde_json::to_string_pretty(self).expect("a config serialises to JSON")
     }
 
     /// Run length in s.
@@ -298,65 +300,6 @@ impl Config {
                     .component_div(&self.plant.vehicle.mass_diag())
                     * per_sample
             }
-        }
-    }
-
-    /// Checks every value; on failure lists every problem found.
-    pub fn validate(&self) -> Result<(), ConfigError> {
-        let mut e = Vec::new();
-        if self.schema_version != SCHEMA_VERSION {
-            return Err(ConfigError::Version {
-                found: self.schema_version,
-                supported: SCHEMA_VERSION,
-            });
-        }
-        if self.name.len() > 200 {
-            e.push(FieldError::new(
-                "name",
-                format!("{} characters", self.name.len()),
-                "at most 200 characters",
-            ));
-        }
-        self.trajectory.validate(&mut e);
-
-        // Every number against its entry in the parameter table (range, dependencies).
-        super::params::validate(self, &mut e);
-
-        let v = &self.plant.vehicle;
-        if v.x_u + v.x_uu >= 0.0 || v.y_v + v.y_vv >= 0.0 || v.n_r + v.n_rr >= 0.0 {
-            e.push(FieldError::new(
-                "plant.vehicle",
-                "no damping on some axis",
-                "linear or quadratic damping (< 0) on every axis",
-            ));
-        }
-        let sim = &self.simulation;
-        if sim.duration.is_none()
-            && self.trajectory.waypoints.len() >= 2
-            && self.trajectory.end_time() <= 0.0
-        {
-            e.push(FieldError::new(
-                "simulation.duration",
-                "null",
-                "a duration > 0 (the last waypoint is at 0 s)",
-            ));
-        }
-        if e.is_empty() {
-            let samples = self.duration() / sim.sample_time;
-            if samples > MAX_SAMPLES as f64 {
-                e.push(FieldError::new(
-                    "simulation.duration",
-                    self.duration(),
-                    format!(
-                        "at most {MAX_SAMPLES} samples (duration / sample_time); here {samples:.0}"
-                    ),
-                ));
-            }
-        }
-        if e.is_empty() {
-            Ok(())
-        } else {
-            Err(ConfigError::Invalid(e))
         }
     }
 }

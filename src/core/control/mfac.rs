@@ -9,8 +9,8 @@
 //! MFAPC differ only in the control law. Signals are normalised (see [`super`]); the input is
 //! clamped to ±`u_limit` and the *applied* change enters the estimator, so there is no wind-up.
 
-use super::pjm::{PjmEstimator, PjmUpdate};
 use super::controller::{BuildContext, Controller, ControllerSpec, PjmView};
+use super::pjm::{PjmEstimator, PjmUpdate};
 use super::ControllerParams;
 use crate::{Mat3, Vec3};
 

@@ -31,8 +31,8 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::ar::ArPredictor;
-use super::pjm::{PjmEstimator, PjmUpdate};
 use super::controller::{BuildContext, Controller, ControllerSpec, PjmView};
+use super::pjm::{PjmEstimator, PjmUpdate};
 use super::{
     ControlLaw, ControllerParams, DisturbancePrediction, LawDisturbance, ResetMask, MAX_N, MAX_NU,
 };
@@ -112,7 +112,7 @@ pub struct Mfapc {
     lambda: f64,
     rho: Vec3,
     n: usize,
-    nu: usize,
+    n_u: usize,
     law: ControlLaw,
     disturbance: DisturbancePrediction,
     law_disturbance: LawDisturbance,
@@ -130,12 +130,12 @@ impl Mfapc {
     /// A controller with the shared parameters `p`; normalised inputs stay within ±`u_limit`.
     pub fn new(p: &ControllerParams, u_limit: Vec3) -> Self {
         let phi1 = p.phi_init_matrix();
-        let nu = p.horizon_nu.clamp(1, MAX_NU);
+        let n_u = p.horizon_nu.clamp(1, MAX_NU);
         Self {
             lambda: p.lambda,
             rho: Vec3::repeat(p.rho),
-            n: p.horizon_n.clamp(nu, MAX_N),
-            nu,
+            n: p.horizon_n.clamp(n_u, MAX_N),
+            n_u,
             law: p.law,
             disturbance: p.disturbance_prediction,
             law_disturbance: p.law_disturbance,
@@ -181,14 +181,14 @@ impl Mfapc {
     /// One step: normalised output `x` = x̂(k) and references `x_d[i−1]` = x_d(k+i),
     /// i = 1..=N (at least N entries), give the normalised input u(k).
     pub fn step(&mut self, x: &Vec3, x_d: &[Vec3]) -> Vec3 {
-        let (n, nu) = (self.n, self.nu);
+        let (n, n_u) = (self.n, self.n_u);
         let dx = self.x_prev.map_or(Vec3::zeros(), |p| x - p);
         self.x_prev = Some(*x);
         // The step's numbers are written straight into the trace (no copy of it per step).
         let tr = &mut self.trace;
         tr.dx = dx;
         tr.du_prev = self.du_prev;
-        tr.horizons = (n, nu);
+        tr.horizons = (n, n_u);
         tr.update = self.estimator.update(&dx, &self.du_prev);
         let phi_k = *self.estimator.phi();
         let f_d = match self.law_disturbance {
@@ -203,69 +203,17 @@ impl Mfapc {
             self.ar.predict(
                 self.estimator.reset_params(),
                 self.estimator.phi_init(),
-                &mut tr.phis[1..nu],
-                &mut tr.predicted_resets[1..nu],
+                &mut tr.phis[1..n_u],
+                &mut tr.predicted_resets[1..n_u],
             );
         } else {
-            tr.phis[1..nu].fill(phi_k);
-            tr.predicted_resets[1..nu].fill(0);
+            tr.phis[1..n_u].fill(phi_k);
+            tr.predicted_resets[1..n_u].fill(0);
         }
         let phis = &tr.phis;
 
-        // Residuals r_i = x_d(k+i) − x̂(k) − F_N,i (see `DisturbancePrediction`), i = 1..=N, and for each column block j
-        // (0-based) the sum over the rows that contain it: S_j = Σ_{i ≥ j+1} r_i.
-        let mut suffix = [Vec3::zeros(); MAX_NU];
-        let mut acc = Vec3::zeros();
-        for i in (1..=n).rev() {
-            let shift = match self.disturbance {
-                DisturbancePrediction::Held => f_d,
-                DisturbancePrediction::Accumulated => f_d * i as f64,
-                DisturbancePrediction::Off => Vec3::zeros(),
-            };
-            let r = x_d[i - 1] - x - shift;
-            acc += r;
-            if i <= nu {
-                suffix[i - 1] = acc;
-            }
-        }
-        let mut rhs = VecU::zeros();
-        for j in 0..nu {
-            let g = phis[j].transpose() * suffix[j];
-            rhs.fixed_rows_mut::<3>(3 * j).copy_from(&g);
-        }
-
-        let mut delta = VecU::zeros();
-        match self.law {
-            ControlLaw::Eq22 => {
-                let mut h = MatU::identity();
-                for j in 0..nu {
-                    for l in 0..nu {
-                        let count = (n - j.max(l)) as f64;
-                        let mut block = phis[j].transpose() * phis[l] * count;
-                        if j == l {
-                            block += Mat3::identity() * self.lambda;
-                        }
-                        h.fixed_view_mut::<3, 3>(3 * j, 3 * l).copy_from(&block);
-                    }
-                }
-                // λ > 0 makes H symmetric positive definite; a failed factorisation can only
-                // come from non-finite PJMs, which the reset rules exclude. Hold the input then.
-                if let Some(ch) = h.cholesky() {
-                    delta = ch.solve(&rhs);
-                }
-            }
-            ControlLaw::Eq23 => {
-                let mut norm2 = 0.0;
-                for (j, phi) in phis.iter().enumerate().take(nu) {
-                    norm2 += (n - j) as f64 * phi.norm_squared();
-                }
-                // Only the 3·N_u entries in use (the rest of rhs is 0).
-                let denominator = self.lambda + norm2;
-                for (d, r) in delta.iter_mut().zip(rhs.iter()).take(3 * nu) {
-                    *d = r / denominator;
-                }
-            }
-        }
+        let rhs = law_rhs(n, n_u, self.disturbance, &f_d, x, x_d, phis);
+        let delta = law_increment(self.law, self.lambda, n, n_u, phis, &rhs);
 
         let du = Vec3::new(delta[0], delta[1], delta[2]).component_mul(&self.rho);
         let mut u_new = (self.u + du).zip_map(&self.u_limit, |v, lim| v.clamp(-lim, lim));
@@ -278,6 +226,86 @@ impl Mfapc {
         tr.u = u_new;
         u_new
     }
+}
+
+/// The right-hand side Ξ̂ᵀ(X_d − x̂(k) − F_N) of eqs 22–23, one 3-block per input step: the
+/// residuals r_i = x_d(k+i) − x̂(k) − F_N,i (see [`DisturbancePrediction`]), i = 1..=N, and for
+/// each column block j (0-based) the sum over the rows that contain it, S_j = Σ_{i ≥ j+1} r_i,
+/// times Φ̂(k+j)ᵀ.
+fn law_rhs(
+    n: usize,
+    n_u: usize,
+    disturbance: DisturbancePrediction,
+    f_d: &Vec3,
+    x: &Vec3,
+    x_d: &[Vec3],
+    phis: &[Mat3],
+) -> VecU {
+    let mut suffix = [Vec3::zeros(); MAX_NU];
+    let mut acc = Vec3::zeros();
+    for i in (1..=n).rev() {
+        let shift = match disturbance {
+            DisturbancePrediction::Held => *f_d,
+            DisturbancePrediction::Accumulated => f_d * i as f64,
+            DisturbancePrediction::Off => Vec3::zeros(),
+        };
+        let r = x_d[i - 1] - x - shift;
+        acc += r;
+        if i <= n_u {
+            suffix[i - 1] = acc;
+        }
+    }
+    let mut rhs = VecU::zeros();
+    for j in 0..n_u {
+        let g = phis[j].transpose() * suffix[j];
+        rhs.fixed_rows_mut::<3>(3 * j).copy_from(&g);
+    }
+    rhs
+}
+
+/// The input increments ΔU(k) of the law: eq 22 (solve (Ξ̂ᵀΞ̂ + λI) ΔU = rhs) or eq 23 (rhs
+/// divided by λ + ‖Ξ̂‖²).
+fn law_increment(
+    law: ControlLaw,
+    lambda: f64,
+    n: usize,
+    n_u: usize,
+    phis: &[Mat3],
+    rhs: &VecU,
+) -> VecU {
+    let mut delta = VecU::zeros();
+    match law {
+        ControlLaw::Eq22 => {
+            let mut h = MatU::identity();
+            for j in 0..n_u {
+                for l in 0..n_u {
+                    let count = (n - j.max(l)) as f64;
+                    let mut block = phis[j].transpose() * phis[l] * count;
+                    if j == l {
+                        block += Mat3::identity() * lambda;
+                    }
+                    h.fixed_view_mut::<3, 3>(3 * j, 3 * l).copy_from(&block);
+                }
+            }
+            // λ > 0 makes H symmetric positive definite; a failed factorisation can only
+            // come from non-finite PJMs, which the reset rules exclude. Hold the input then.
+            if let Some(ch) = h.cholesky() {
+                delta = ch.solve(rhs);
+            }
+        }
+        ControlLaw::Eq23 => {
+            let mut norm2 = 0.0;
+            for (j, phi) in phis.iter().enumerate().take(n_u) {
+                norm2 += (n - j) as f64 * phi.norm_squared();
+            }
+            // Only the 3·N_u entries in use (the rest of rhs is 0).
+            let denominator = lambda + norm2;
+            for (d, r) in delta.iter_mut().zip(rhs.iter()).take(3 * n_u) {
+                *d = r / denominator;
+            }
+        }
+    }
+    delta
 }
 
 impl Controller for Mfapc {
@@ -313,10 +341,10 @@ impl Controller for Mfapc {
 mod tests {
     use super::*;
 
-    fn params(n: usize, nu: usize, law: ControlLaw) -> ControllerParams {
+    fn params(n: usize, n_u: usize, law: ControlLaw) -> ControllerParams {
         ControllerParams {
             horizon_n: n,
-            horizon_nu: nu,
+            horizon_nu: n_u,
             law,
             ..Default::default()
         }
@@ -326,13 +354,13 @@ mod tests {
     fn dense_solution(
         phis: &[Mat3],
         n: usize,
-        nu: usize,
+        n_u: usize,
         lambda: f64,
         r: &[Vec3],
     ) -> nalgebra::DVector<f64> {
-        let mut xi = nalgebra::DMatrix::zeros(3 * n, 3 * nu);
+        let mut xi = nalgebra::DMatrix::zeros(3 * n, 3 * n_u);
         for i in 0..n {
-            for (j, phi) in phis.iter().enumerate().take(nu.min(i + 1)) {
+            for (j, phi) in phis.iter().enumerate().take(n_u.min(i + 1)) {
                 xi.view_mut((3 * i, 3 * j), (3, 3)).copy_from(phi);
             }
         }
@@ -340,14 +368,14 @@ mod tests {
         for (i, ri) in r.iter().enumerate().take(n) {
             rv.rows_mut(3 * i, 3).copy_from(ri);
         }
-        let h = xi.transpose() * &xi + nalgebra::DMatrix::identity(3 * nu, 3 * nu) * lambda;
+        let h = xi.transpose() * &xi + nalgebra::DMatrix::identity(3 * n_u, 3 * n_u) * lambda;
         h.lu().solve(&(xi.transpose() * rv)).unwrap()
     }
 
     #[test]
     fn structured_eq22_matches_the_dense_formula() {
-        let (n, nu) = (6, 3);
-        let mut c = Mfapc::new(&params(n, nu, ControlLaw::Eq22), Vec3::repeat(1e9));
+        let (n, n_u) = (6, 3);
+        let mut c = Mfapc::new(&params(n, n_u, ControlLaw::Eq22), Vec3::repeat(1e9));
         let x = Vec3::new(0.1, -0.2, 0.05);
         let x_d: Vec<Vec3> = (1..=n)
             .map(|i| Vec3::new(0.3 * i as f64, 0.1, -0.2))
@@ -356,8 +384,8 @@ mod tests {
         let t = *c.trace();
         // First step: f̂_d = 0, PJMs are Φ̂(1) (the AR model predicts it unchanged).
         let r: Vec<Vec3> = x_d.iter().map(|xd| xd - x).collect();
-        let dense = dense_solution(&t.phis[..nu], n, nu, 0.56, &r);
-        for k in 0..3 * nu {
+        let dense = dense_solution(&t.phis[..n_u], n, n_u, 0.56, &r);
+        for k in 0..3 * n_u {
             assert!(
                 (dense[k] - t.delta_u[k]).abs() < 1e-12,
                 "entry {k}: {} vs {}",

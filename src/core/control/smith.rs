@@ -16,8 +16,8 @@
 //! reference the error does not involve the measurement at all ([`super::pi`]), so there is
 //! no delay to compensate and the correction is left out. Not in the paper; off by default.
 
-use super::pi::{Pi, SimcTuning};
 use super::controller::{BuildContext, Controller, ControllerSpec};
+use super::pi::{Pi, SimcTuning};
 use crate::plant::{CurrentSample, Plant, PlantState, VehicleParams};
 use crate::Vec3;
 

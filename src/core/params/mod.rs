@@ -195,6 +195,14 @@ enum Access {
         get: fn(&Config) -> usize,
         set: fn(&mut Config, usize),
     },
+    /// A 64-bit whole number (the seed): read as f64, exact up to 2⁵³.
+    Whole64 {
+        get: fn(&Config) -> u64,
+        set: fn(&mut Config, u64),
+    },
+    /// One coordinate of every element of a list (the waypoints): no single value, checked
+    /// by the list's own validation ([`crate::trajectory::Trajectory::validate`]).
+    Elements,
 }
 
 /// One number of the config.
@@ -242,6 +250,8 @@ impl ParamSpec {
         match self.access {
             Access::Real { get, .. } => get(cfg),
             Access::Integer { get, .. } => Some(get(cfg) as f64),
+            Access::Whole64 { get, .. } => Some(get(cfg) as f64),
+            Access::Elements => None,
         }
     }
 
@@ -251,6 +261,9 @@ impl ParamSpec {
         match self.access {
             Access::Real { set, .. } => set(cfg, v),
             Access::Integer { set, .. } => set(cfg, v.round().max(self.valid.min) as usize),
+            // `as` saturates: a value above 2⁶⁴ − 1 gives the largest seed.
+            Access::Whole64 { set, .. } => set(cfg, v.round().max(0.0) as u64),
+            Access::Elements => {}
         }
     }
 
@@ -371,6 +384,27 @@ pub fn all() -> &'static [ParamSpec] {
 /// The entry with this path.
 pub fn find(path: &str) -> Option<&'static ParamSpec> {
     all().iter().find(|p| p.path == path)
+}
+
+/// The entry of the number at `path` as a config file writes it: a list element's index is
+/// the list's entry (`trajectory.waypoints[3].x` is `trajectory.waypoints[].x`).
+pub fn find_number(path: &str) -> Option<&'static ParamSpec> {
+    find(path).or_else(|| {
+        let (list, rest) = path.split_once('[')?;
+        let (index, field) = rest.split_once(']')?;
+        index.parse::<usize>().ok()?;
+        all()
+            .iter()
+            .find(|p| p.path.strip_prefix(list).and_then(|r| r.strip_prefix("[]")) == Some(field))
+    })
+}
+
+/// Whether the entry is one coordinate of every element of a list (it has no single value).
+impl ParamSpec {
+    /// Whether this entry stands for one field of every element of a list.
+    pub fn is_list_field(&self) -> bool {
+        matches!(self.access, Access::Elements)
+    }
 }
 
 /// The entry with this path; for paths the code names itself (a typo is a bug).

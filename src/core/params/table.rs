@@ -7,8 +7,9 @@
 
 use super::rules::{n_at_least_nu, ALPHA, BETA1, BETA2, PHI_DIAGONAL, PHI_OFF_DIAGONAL};
 use super::{Access, Bounds, Dependency, ParamSpec, Scale, Slider};
-use crate::config::Config;
+use crate::config::{Config, SCHEMA_VERSION};
 use crate::control::{MAX_AR_ORDER, MAX_N, MAX_NU};
+use crate::trajectory::{MAX_COORD_M, MAX_TIME_S};
 
 /// A real field: `real!(c => c.controllers.lambda)`.
 macro_rules! real {
@@ -53,7 +54,7 @@ fn entry(
         decimals: 3,
         equation: "",
         help: "",
-        integer: matches!(access, Access::Integer { .. }),
+        integer: matches!(access, Access::Integer { .. } | Access::Whole64 { .. }),
         optional: false,
         access,
     }
@@ -158,6 +159,7 @@ macro_rules! coefficient {
 }
 
 /// Every entry. Help texts say what raising a value does where that is not plain.
+// structure: data table (one entry per number of a config)
 pub(super) fn entries() -> Vec<ParamSpec> {
     let noise_unit = ["m", "m", "°", "m/s", "m/s", "°/s"];
     let mut t = vec![
@@ -423,12 +425,68 @@ pub(super) fn entries() -> Vec<ParamSpec> {
             "duration",
             "T",
             "s",
-            Bounds::open_min(0.0, 7200.0),
+            Bounds::open_min(0.0, MAX_TIME_S),
             optional!(c => c.simulation.duration, s => *s),
         )
         .optional()
         .eq("ours")
         .help("Run length (null = the time of the last waypoint)."),
+        entry(
+            "simulation.seed",
+            "seed",
+            "seed",
+            "",
+            Bounds::closed(0.0, u64::MAX as f64),
+            Access::Whole64 { get: |c| c.simulation.seed, set: |c, s| c.simulation.seed = s },
+        )
+        .decimals(0)
+        .eq("ours")
+        .help("Seed of every random draw of a run (current variation, delay jitter, sensor faults); the same seed gives the same run. Exact up to 2⁵³ where it passes through a number field."),
+        entry(
+            "schema_version",
+            "schema",
+            "schema",
+            "",
+            Bounds::closed(SCHEMA_VERSION as f64, SCHEMA_VERSION as f64),
+            Access::Integer { get: |c| c.schema_version as usize, set: |c, _| c.schema_version = SCHEMA_VERSION },
+        )
+        .decimals(0)
+        .eq("ours")
+        .help("The config format's version; this build reads and writes only its own."),
     ]);
+    for (field, symbol, unit, bounds, help) in [
+        (
+            "t",
+            "t_i",
+            "s",
+            Bounds::closed(0.0, MAX_TIME_S),
+            "Time the reference reaches the waypoint; strictly increasing along the list.",
+        ),
+        (
+            "x",
+            "x_i",
+            "m",
+            Bounds::closed(-MAX_COORD_M, MAX_COORD_M),
+            "Waypoint inertial x coordinate.",
+        ),
+        (
+            "y",
+            "y_i",
+            "m",
+            Bounds::closed(-MAX_COORD_M, MAX_COORD_M),
+            "Waypoint inertial y coordinate.",
+        ),
+    ] {
+        let path = match field {
+            "t" => "trajectory.waypoints[].t",
+            "x" => "trajectory.waypoints[].x",
+            _ => "trajectory.waypoints[].y",
+        };
+        t.push(
+            entry(path, symbol, symbol, unit, bounds, Access::Elements)
+                .eq("§4.2")
+                .help(help),
+        );
+    }
     t
 }

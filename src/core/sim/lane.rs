@@ -2,21 +2,22 @@
 //! delay lines, observer and recordings, and what it does in one sample (steps 1–4 of the
 //! [`super`] docs).
 
-use super::super::config::{Config, ControllerKind};
-use super::super::control::mfac::{Mfac, MfacTrace};
-use super::super::control::mfapc::{Mfapc, MfapcTrace};
-use crate::control::controller::Controller;
-use super::super::control::MAX_N;
-use super::super::delay::{InputDelay, StateHistory};
-use super::super::divergence::{check_divergence, Divergence};
-use super::super::guidance::Belief;
-use super::super::math;
-use super::super::metrics::{Metrics, MetricsAccumulator};
-use super::super::observer::AuvObserver;
-use super::super::plant::{CurrentSample, Plant, PlantState, VehicleParams};
-use super::super::series::{Series, StepRecord};
-use super::super::trajectory::{Reference, TrajectorySampler};
-use super::super::{Mat3, Vec3};
+use crate::config::{Config, ControllerKind};
+use crate::control::controller::{Controller, PjmView};
+use crate::control::mfac::{Mfac, MfacTrace};
+use crate::control::mfapc::{Mfapc, MfapcTrace};
+use crate::control::MAX_N;
+use crate::delay::{InputDelay, StateHistory};
+use crate::divergence::{check_divergence, Divergence};
+use crate::guidance::{Belief, GuidanceConfig};
+use crate::math;
+use crate::metrics::{Metrics, MetricsAccumulator};
+use crate::observer::auv::AUV_RULES;
+use crate::observer::AuvObserver;
+use crate::plant::{CurrentSample, Plant, PlantState, VehicleParams};
+use crate::series::{Series, StepRecord};
+use crate::trajectory::{Reference, TrajectorySampler};
+use crate::{Mat3, Vec3};
 
 /// One controller with its own plant copy.
 #[derive(Clone, Debug)]
@@ -139,9 +140,55 @@ impl Lane {
 
     /// Processes sample `s` (steps 1–4 of the [`super`] docs) with the run's `cfg`.
     pub(super) fn step(&mut self, cfg: &Config, sh: &Shared, s: &Sample) {
-        let (k, t, ts) = (s.k, s.t, sh.ts);
-        let guidance = &cfg.guidance;
-        self.history.push(k, self.state);
+        let meas = self.measure(cfg, s);
+        let (believed, offset, weights) = self.believe(&meas, sh);
+        let horizon = self.controller.horizon().clamp(1, sh.horizon.max(1));
+        let nu_ref = self.plan_references(&cfg.guidance, sh, s, &believed, offset, horizon);
+        let x = believed.nu.component_mul(&sh.inv_nu_scale);
+        let (tau_cmd, pjm, phi) = self.command(sh, &x, horizon);
+        let tau_applied = self.input_delay.push(tau_cmd);
+
+        let reference = s.preview[0];
+        let eta = self.state.eta;
+        let error = [
+            reference.position.x - eta.x,
+            reference.position.y - eta.y,
+            math::wrap_pi(reference.heading - eta.z),
+        ];
+        self.metrics.push(
+            &eta,
+            &reference.position,
+            reference.heading,
+            &tau_cmd.component_mul(&sh.inv_tau_max),
+            s.path,
+        );
+        let (next, phi_true) = self.next_state(sh, s, &tau_applied, pjm.as_ref());
+        if sh.record {
+            self.series.push(&StepRecord {
+                t: s.t,
+                state: self.state,
+                reference,
+                nu_ref,
+                tau: tau_cmd,
+                pjm,
+                believed,
+                measured: meas,
+                error,
+                weights,
+                phi_true,
+            });
+        }
+        if let Some(next) = next.filter(|_| !s.last_step) {
+            self.state = next;
+            // preview[1] is the reference at t + T_s (the preview has at least 2 entries).
+            self.diverged =
+                check_divergence(&self.state, &tau_cmd, &phi, s.t + sh.ts, &s.preview[1]);
+        }
+    }
+
+    /// Step 1: the measurement from d(t) ago, with the sensor faults of this sample.
+    fn measure(&mut self, cfg: &Config, s: &Sample) -> PlantState {
+        self.history.push(s.k, self.state);
         let mut meas = self.history.delayed(s.delay);
         match &s.faults {
             Some((_, true)) => meas = self.last_measurement,
@@ -149,29 +196,48 @@ impl Lane {
             None => {}
         }
         self.last_measurement = meas;
+        meas
+    }
 
-        // What the controller believes, and the preview sample that belief is of.
-        let (believed, offset, weights) = match self.observer.as_mut() {
+    /// Step 2: what the controller believes (the observer's estimate for FMFAPC, the
+    /// measurement otherwise), the preview sample that belief is of, and the rule weights.
+    fn believe(
+        &mut self,
+        meas: &PlantState,
+        sh: &Shared,
+    ) -> (PlantState, usize, Option<[f64; AUV_RULES]>) {
+        match self.observer.as_mut() {
             Some(obs) => {
-                let est = obs.step(&meas);
+                let est = obs.step(meas);
                 let believed = PlantState {
                     eta: est.eta,
                     nu: est.nu,
                 };
                 (believed, sh.observer_offset, Some(est.weights))
             }
-            None => (meas, 0, None),
-        };
-        let (pose, vel) = (believed.eta, believed.nu);
+            None => (*meas, 0, None),
+        }
+    }
+
+    /// Step 3: the guidance's velocity references x̄_d(k+1), …, x̄_d(k+horizon) into
+    /// `self.refs` (normalised); returns the first, ν_d(k+1) in m/s, m/s, rad/s.
+    fn plan_references(
+        &mut self,
+        guidance: &GuidanceConfig,
+        sh: &Shared,
+        s: &Sample,
+        believed: &PlantState,
+        offset: usize,
+        horizon: usize,
+    ) -> Vec3 {
         let now = s.preview[offset];
-        let horizon = self.controller.horizon().clamp(1, sh.horizon.max(1));
-        guidance.update_drift(&mut self.drift, &vel, ts);
+        guidance.update_drift(&mut self.drift, &believed.nu, sh.ts);
         let belief = Belief {
-            pose,
-            nu: vel,
+            pose: believed.eta,
+            nu: believed.nu,
             drift: self.drift,
             surge_ref: self.surge_ref,
-            authority: guidance.authority(&sh.guidance_vehicle, &self.last_tau, ts),
+            authority: guidance.authority(&sh.guidance_vehicle, &self.last_tau, sh.ts),
         };
         let first = guidance.velocity_reference(&belief, 1, &now, &s.preview[offset + 1]);
         self.refs[0] = first.nu_d.component_mul(&sh.inv_nu_scale);
@@ -193,8 +259,13 @@ impl Lane {
             };
         }
         self.surge_ref = first.nu_d.x;
-        let x = vel.component_mul(&sh.inv_nu_scale);
-        let u_n = self.controller.step(&x, &self.refs[..horizon]);
+        first.nu_d
+    }
+
+    /// Step 4, the controller: τ(k) in N, N, N·m (clamped to the actuator limits), the PJM
+    /// view when something records it, and Φ̂(k) (zeros without one) for the divergence check.
+    fn command(&mut self, sh: &Shared, x: &Vec3, horizon: usize) -> (Vec3, Option<PjmView>, Mat3) {
+        let u_n = self.controller.step(x, &self.refs[..horizon]);
         // The full view only when something records it; the divergence check needs Φ̂ alone.
         let full_view = sh.record || sh.true_pjm;
         let pjm = if full_view {
@@ -217,62 +288,39 @@ impl Lane {
         if let Some(obs) = self.observer.as_mut() {
             obs.record_command(&tau_cmd);
         }
-        let tau_applied = self.input_delay.push(tau_cmd);
+        (tau_cmd, pjm, phi)
+    }
 
-        let reference = s.preview[0];
-        let eta = self.state.eta;
-        let error = [
-            reference.position.x - eta.x,
-            reference.position.y - eta.y,
-            math::wrap_pi(reference.heading - eta.z),
-        ];
-        self.metrics.push(
-            &eta,
-            &reference.position,
-            reference.heading,
-            &tau_cmd.component_mul(&sh.inv_tau_max),
-            s.path,
-        );
-        // The next state. Recording the true Jacobian reuses it as the base point of its
-        // differences, which saves one of four plant steps a sample.
+    /// The plant over [t, t + T_s] under `tau_applied` (not past the last sample unless the
+    /// true Jacobian needs it), and the true Jacobian about that step when it is recorded
+    /// (pushed into the PJM metrics beside the estimate `pjm`). Reusing the step as the base
+    /// point of the Jacobian's differences saves one of four plant steps a sample.
+    fn next_state(
+        &mut self,
+        sh: &Shared,
+        s: &Sample,
+        tau_applied: &Vec3,
+        pjm: Option<&PjmView>,
+    ) -> (Option<PlantState>, Option<Mat3>) {
         let next = (!s.last_step || sh.true_pjm)
-            .then(|| self.plant.step(&self.state, &tau_applied, &s.current, ts));
+            .then(|| self.plant.step(&self.state, tau_applied, &s.current, sh.ts));
         let phi_true = next.filter(|_| sh.true_pjm).map(|next| {
             let j = true_pjm_about(
                 &self.plant,
                 &self.state,
-                &tau_applied,
+                tau_applied,
                 &s.current,
-                ts,
+                sh.ts,
                 &next.nu,
                 &sh.tau_scale,
                 &sh.inv_nu_scale,
             );
-            if let Some(v) = &pjm {
-                self.metrics.push_pjm(t, &v.phi, &j);
+            if let Some(v) = pjm {
+                self.metrics.push_pjm(s.t, &v.phi, &j);
             }
             j
         });
-        if sh.record {
-            self.series.push(&StepRecord {
-                t,
-                state: self.state,
-                reference,
-                nu_ref: first.nu_d,
-                tau: tau_cmd,
-                pjm,
-                believed,
-                measured: meas,
-                error,
-                weights,
-                phi_true,
-            });
-        }
-        if let Some(next) = next.filter(|_| !s.last_step) {
-            self.state = next;
-            // preview[1] is the reference at t + T_s (the preview has at least 2 entries).
-            self.diverged = check_divergence(&self.state, &tau_cmd, &phi, t + ts, &s.preview[1]);
-        }
+        (next, phi_true)
     }
 }
 

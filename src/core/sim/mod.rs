@@ -32,7 +32,7 @@ use super::guidance::SwayReference;
 use super::math;
 use super::metrics::MetricsAccumulator;
 use super::observer::AuvObserver;
-use super::plant::{Plant, PlantState};
+use super::plant::{Plant, PlantState, VehicleParams};
 use super::rng::Rng;
 use super::stability;
 use super::trajectory::{Reference, TrajectorySampler};
@@ -42,8 +42,8 @@ use lane::{Sample, Shared};
 mod lane;
 
 pub use super::divergence::{Divergence, MAX_SPEED, MAX_TRACKING_ERROR, MAX_YAW_RATE};
-pub use super::series::{Series, StepRecord};
 pub use super::result::{LaneResult, RunResult};
+pub use super::series::{Series, StepRecord};
 pub use lane::{true_pjm, Lane};
 
 /// A running simulation. Build it with [`Simulation::new`], then call [`Simulation::step`]
@@ -86,6 +86,7 @@ impl Simulation {
 
     fn build(cfg: &Config, record: bool, old: Option<RunResult>) -> Result<Self, ConfigError> {
         cfg.validate()?;
+        // Without an earlier result there is nothing to recycle: an empty list.
         let mut spare: Vec<(ControllerKind, Series)> = old
             .map(|r| {
                 r.lanes
@@ -101,10 +102,8 @@ impl Simulation {
         let tau_scale = cfg.tau_scale();
         let tau_max = cfg.plant.vehicle.tau_max_vec();
         let u_limit = tau_max.component_div(&tau_scale);
-        let truth = cfg.plant.true_vehicle();
         let nominal = cfg.plant.vehicle.mismatched(cfg.observer.model_mismatch);
         let max_delay = cfg.delay.seconds + cfg.delay.jitter_seconds + ts;
-        let initial = PlantState::default();
         let nu_scale = cfg.nu_scale();
         let context = BuildContext {
             params: p,
@@ -119,57 +118,14 @@ impl Simulation {
             operating_speed: cfg.trajectory.mean_speed(),
             sway_error_from_command: cfg.guidance.sway_reference == SwayReference::Drift,
         };
-        let mut lanes = Vec::new();
-        for kind in p.enabled.kinds() {
-            let spec = kind.spec();
-            // The delay-detuned baselines (`controllers.detune_for_delay`) differ in ρ only.
-            let controller = (spec.build)(&BuildContext {
-                step_factors: Vec3::from(stability::effective_rho(cfg, kind)),
-                ..context
-            });
-            let with_pjm = controller.pjm().is_some();
-            let observer = spec.uses_observer.then(|| {
-                AuvObserver::new(
-                    &nominal,
-                    &cfg.observer,
-                    ts,
-                    cfg.observer_delay_samples(),
-                    n_in,
-                )
-            });
-            lanes.push(Lane {
-                kind,
-                plant: Plant::new(truth),
-                state: initial,
-                history: StateHistory::new(ts, max_delay, initial),
-                input_delay: InputDelay::new(n_in),
-                controller,
-                observer,
-                last_measurement: initial,
-                drift: 0.0,
-                last_tau: Vec3::zeros(),
-                surge_ref: 0.0,
-                refs: [Vec3::zeros(); MAX_N],
-                series: if record {
-                    let mut s = spare
-                        .iter_mut()
-                        .find(|(k, _)| *k == kind)
-                        .map(|(_, s)| core::mem::take(s))
-                        .unwrap_or_default();
-                    s.prepare(
-                        steps + 1,
-                        spec.uses_observer,
-                        with_pjm,
-                        cfg.recording.true_pjm,
-                    );
-                    s
-                } else {
-                    Series::default()
-                },
-                metrics: MetricsAccumulator::new(ts, cfg.recording.true_pjm, steps + 1),
-                diverged: None,
-            });
-        }
+        let lanes = p
+            .enabled
+            .kinds()
+            .map(|kind| {
+                let series = record.then(|| take_series(&mut spare, kind));
+                new_lane(cfg, kind, &context, &nominal, series, steps, max_delay)
+            })
+            .collect();
         let horizon = p.horizon_n.max(1);
         let seed = cfg.simulation.seed;
         Ok(Self {
@@ -328,6 +284,75 @@ impl Simulation {
         }
         let lost = k > 0 && self.sensor_rng.uniform() < s.dropout_probability;
         Some((noise, lost))
+    }
+}
+
+/// The recording buffers of controller `kind` from an earlier result, or fresh ones.
+fn take_series(spare: &mut [(ControllerKind, Series)], kind: ControllerKind) -> Series {
+    spare
+        .iter_mut()
+        .find(|(k, _)| *k == kind)
+        .map(|(_, s)| core::mem::take(s))
+        .unwrap_or_default()
+}
+
+/// Controller `kind`'s lane, at rest at the origin; `series` (prepared for `steps + 1`
+/// samples) when it records, `max_delay` the longest measurement delay in s.
+fn new_lane(
+    cfg: &Config,
+    kind: ControllerKind,
+    context: &BuildContext,
+    nominal: &VehicleParams,
+    series: Option<Series>,
+    steps: usize,
+    max_delay: f64,
+) -> Lane {
+    let spec = kind.spec();
+    let ts = cfg.simulation.sample_time;
+    let n_in = cfg.input_delay_samples();
+    let initial = PlantState::default();
+    // The delay-detuned baselines (`controllers.detune_for_delay`) differ in ρ only.
+    let controller = (spec.build)(&BuildContext {
+        step_factors: Vec3::from(stability::effective_rho(cfg, kind)),
+        ..*context
+    });
+    let with_pjm = controller.pjm().is_some();
+    let observer = spec.uses_observer.then(|| {
+        AuvObserver::new(
+            nominal,
+            &cfg.observer,
+            ts,
+            cfg.observer_delay_samples(),
+            n_in,
+        )
+    });
+    Lane {
+        kind,
+        plant: Plant::new(cfg.plant.true_vehicle()),
+        state: initial,
+        history: StateHistory::new(ts, max_delay, initial),
+        input_delay: InputDelay::new(n_in),
+        controller,
+        observer,
+        last_measurement: initial,
+        drift: 0.0,
+        last_tau: Vec3::zeros(),
+        surge_ref: 0.0,
+        refs: [Vec3::zeros(); MAX_N],
+        series: match series {
+            Some(mut s) => {
+                s.prepare(
+                    steps + 1,
+                    spec.uses_observer,
+                    with_pjm,
+                    cfg.recording.true_pjm,
+                );
+                s
+            }
+            None => Series::default(),
+        },
+        metrics: MetricsAccumulator::new(ts, cfg.recording.true_pjm, steps + 1),
+        diverged: None,
     }
 }
 

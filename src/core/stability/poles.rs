@@ -25,6 +25,7 @@ fn dominant(ev: &[nalgebra::Complex<f64>]) -> AxisPole {
         .iter()
         .copied()
         .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+        // A square matrix has an eigenvalue; the default (0) is never taken.
         .unwrap_or_default();
     let modulus = z.norm();
     let angle = z.im.atan2(z.re).abs();

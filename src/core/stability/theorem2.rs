@@ -3,9 +3,9 @@
 
 use nalgebra::SMatrix;
 
-use super::super::config::Config;
-use super::super::observer::AuvObserver;
 use super::{check, Check};
+use crate::config::Config;
+use crate::observer::AuvObserver;
 
 type M6 = SMatrix<f64, 6, 6>;
 
@@ -59,11 +59,10 @@ fn max_sym_eig(m: &M6) -> f64 {
 
 /// Theorem 2's conditions for the observer that `cfg` builds.
 pub fn theorem2(cfg: &Config) -> Vec<Check> {
-    let ts = cfg.simulation.sample_time;
     let obs = AuvObserver::new(
         &cfg.plant.vehicle.mismatched(cfg.observer.model_mismatch),
         &cfg.observer,
-        ts,
+        cfg.simulation.sample_time,
         cfg.observer_delay_samples(),
         cfg.input_delay_samples(),
     );
@@ -74,11 +73,32 @@ pub fn theorem2(cfg: &Config) -> Vec<Check> {
             pairs.push((i, j, error_matrix(phi, gamma, l_nu, l_b)));
         }
     }
+    vec![
+        every_pair_check(cfg, &pairs),
+        common_lyapunov_check(&pairs, models.len()),
+        frozen_premise_check(cfg, &obs),
+        check(
+            "no delayed-state term (A_d = 0)",
+            true,
+            format!(
+                "the plant delays the measurement by {} samples; the observer predicts over them instead of carrying x(k−d)",
+                cfg.delay_samples()
+            ),
+            "The paper's 2-rule example has A_d ≠ 0; it is checked separately in the observer's tests.",
+        ),
+    ]
+}
+
+/// Error matrices of rule i's model with rule j's gains, as (i, j, matrix), row-major in i.
+type Pairs = [(usize, usize, M6)];
+
+/// Every rule pair's error matrix stable (eq 28).
+fn every_pair_check(cfg: &Config, pairs: &Pairs) -> Check {
     let (worst_pair, worst_rho) = pairs
         .iter()
         .map(|(i, j, a)| ((*i, *j), spectral_radius(a)))
         .fold(((0, 0), 0.0), |acc, x| if x.1 > acc.1 { x } else { acc });
-    let mut out = vec![check(
+    check(
         "every rule pair's error matrix is stable (eq 28)",
         worst_rho < 1.0,
         format!(
@@ -89,10 +109,14 @@ pub fn theorem2(cfg: &Config) -> Vec<Check> {
             cfg.observer.pole
         ),
         "Necessary, not sufficient: blended dynamics can be unstable although every pair is stable.",
-    )];
-    // Candidate Lyapunov matrices: the Stein solution of each rule's own error matrix and of
-    // the mean over all pairs; keep the one with the best worst case.
-    let n_rules = models.len();
+    )
+}
+
+/// One quadratic Lyapunov function for all pairs (eqs A24–A25). Candidate matrices: the
+/// Stein solution of each rule's own error matrix and of the mean over all pairs; the one
+/// with the best worst case is reported.
+fn common_lyapunov_check(pairs: &Pairs, n_rules: usize) -> Check {
+    let name = "one quadratic Lyapunov function decreases for all pairs (eqs A24–A25)";
     let mean = pairs.iter().fold(M6::zeros(), |acc, (_, _, a)| acc + a) / pairs.len() as f64;
     let candidates: Vec<(String, M6)> = (0..n_rules)
         .filter_map(|i| stein(&pairs[i * n_rules + i].2).map(|p| (format!("rule {}", i + 1), p)))
@@ -100,7 +124,7 @@ pub fn theorem2(cfg: &Config) -> Vec<Check> {
         .collect();
     let worst_for = |p: &M6| {
         let mut worst = f64::NEG_INFINITY;
-        for (i, j, a) in &pairs {
+        for (i, j, a) in pairs {
             let sym = (i < j).then(|| (a + pairs[*j * n_rules + *i].2) * 0.5);
             for m in std::iter::once(*a).chain(sym) {
                 worst = worst.max(max_sym_eig(&(m.transpose() * p * m - p)));
@@ -113,22 +137,24 @@ pub fn theorem2(cfg: &Config) -> Vec<Check> {
         .map(|(name, p)| (name.clone(), worst_for(p)))
         .min_by(|a, b| a.1.total_cmp(&b.1));
     match best {
-        Some((name, worst)) => {
-            out.push(check(
-                "one quadratic Lyapunov function decreases for all pairs (eqs A24–A25)",
-                worst < 0.0,
-                format!("best P tried (Stein equation of {name}): largest eigenvalue of AᵀPA − P over all pairs and symmetrised pairs = {worst:.4e}"),
-                "Sufficient for any rule weights. The paper's LMIs (30)–(33) search over all P with a semidefinite solver; a failure here does not mean they have no solution.",
-            ));
-        }
-        None => out.push(check(
-            "one quadratic Lyapunov function decreases for all pairs (eqs A24–A25)",
+        Some((candidate, worst)) => check(
+            name,
+            worst < 0.0,
+            format!("best P tried (Stein equation of {candidate}): largest eigenvalue of AᵀPA − P over all pairs and symmetrised pairs = {worst:.4e}"),
+            "Sufficient for any rule weights. The paper's LMIs (30)–(33) search over all P with a semidefinite solver; a failure here does not mean they have no solution.",
+        ),
+        None => check(
+            name,
             false,
             "no rule's error matrix is stable, so no candidate P exists".into(),
             "",
-        )),
+        ),
     }
-    // The blend the observer actually runs: model and gains weighted alike, premise frozen.
+}
+
+/// The blend the observer actually runs (model and gains weighted alike), stable at every
+/// frozen premise of a grid up to 1.25× the premise box.
+fn frozen_premise_check(cfg: &Config, obs: &AuvObserver) -> Check {
     let top = cfg.observer.premise_max;
     let mut frozen_worst = (0.0, [0.0; 3]);
     let grid = 8;
@@ -148,7 +174,7 @@ pub fn theorem2(cfg: &Config) -> Vec<Check> {
             }
         }
     }
-    out.push(check(
+    check(
         "blended error dynamics stable at every frozen premise",
         frozen_worst.0 < 1.0,
         format!(
@@ -160,15 +186,5 @@ pub fn theorem2(cfg: &Config) -> Vec<Check> {
             (grid + 1) * (grid + 1) * (grid + 1)
         ),
         "Stability for each frozen weighting; fast changes of the premise are not covered (the Lyapunov check above is the one that would cover them).",
-    ));
-    out.push(check(
-        "no delayed-state term (A_d = 0)",
-        true,
-        format!(
-            "the plant delays the measurement by {} samples; the observer predicts over them instead of carrying x(k−d)",
-            cfg.delay_samples()
-        ),
-        "The paper's 2-rule example has A_d ≠ 0; it is checked separately in the observer's tests.",
-    ));
-    out
+    )
 }
