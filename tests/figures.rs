@@ -673,7 +673,9 @@ fn auvlab(args: &[&str]) -> std::process::Output {
 #[test]
 fn the_figures_subcommand_writes_both_scenarios() {
     let dir = std::env::temp_dir().join(format!("auvlab-figures-test-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    if dir.exists() {
+        std::fs::remove_dir_all(&dir).unwrap(); // a leftover of an earlier run
+    }
     let out = auvlab(&["figures", "--out", dir.to_str().unwrap()]);
     assert!(
         out.status.success(),

@@ -12,6 +12,8 @@
 //! drawing back end only has to lift the pen there. No GUI types: the module builds for the
 //! headless CLI and the browser alike.
 
+use std::ops::Range;
+
 /// Values at or beyond this magnitude are treated like NaN: they break the line (and axis
 /// ranges ignore them), so one absurd sample cannot squash a plot to a flat line.
 pub(super) const MAX_PLOTTABLE: f64 = 1e150;
@@ -72,83 +74,113 @@ pub fn decimate_by(
     let ok = |i: usize| plottable(&point(i));
     let plottable_count = (0..n).filter(|&i| ok(i)).count();
     let thin = plottable_count > max_points;
-    let per_bucket = match keep {
-        Keep::Outline if x_never_decreases(n, &point) => 4,
-        Keep::Outline => 6,
-        Keep::YRange => 2,
-    };
     let buckets = if thin {
-        (max_points / per_bucket).max(1)
+        (max_points / most_kept_per_bucket(keep, n, &point)).max(1)
     } else {
         1
     };
     let mut out = Vec::with_capacity(plottable_count.min(max_points.max(6)) + 16);
-    let mut need_break = false;
     for b in 0..buckets {
-        let (start, end) = (b * n / buckets, (b + 1) * n / buckets);
-        let mut i = start;
-        while i < end {
-            if !ok(i) {
-                need_break = !out.is_empty();
-                i += 1;
-                continue;
-            }
-            let run_start = i;
-            while i < end && ok(i) {
-                i += 1;
-            }
-            if need_break {
+        for run in plottable_runs(b * n / buckets..(b + 1) * n / buckets, ok) {
+            // A gap before the run (possibly at the end of the previous bucket) is a break,
+            // unless nothing has been kept yet.
+            if run.start > 0 && !ok(run.start - 1) && !out.is_empty() {
                 out.push(BREAK);
-                need_break = false;
             }
-            let run = run_start..i;
-            if !thin {
+            if thin {
+                push_kept(&mut out, run, &point, keep);
+            } else {
                 out.extend(run.map(&point));
-                continue;
-            }
-            // Index of the first smallest (or largest) coordinate in the run.
-            let arg = |coord: usize, want_max: bool| {
-                let mut best = run.start;
-                let mut best_v = point(best)[coord];
-                for j in run.clone() {
-                    let v = point(j)[coord];
-                    let better = if want_max { v > best_v } else { v < best_v };
-                    if better {
-                        (best, best_v) = (j, v);
-                    }
-                }
-                best
-            };
-            let mut kept = [0; 6];
-            let count = match keep {
-                Keep::Outline => {
-                    kept = [
-                        run.start,
-                        run.end - 1,
-                        arg(0, false),
-                        arg(0, true),
-                        arg(1, false),
-                        arg(1, true),
-                    ];
-                    6
-                }
-                Keep::YRange => {
-                    kept[..2].copy_from_slice(&[arg(1, false), arg(1, true)]);
-                    2
-                }
-            };
-            let kept = &mut kept[..count];
-            kept.sort_unstable();
-            let mut last = usize::MAX;
-            for &k in kept.iter() {
-                if k != last {
-                    out.push(point(k));
-                    last = k;
-                }
             }
         }
     }
     out
+}
+
+/// The most points one bucket can keep: 6 for [`Keep::Outline`] (4 when x never decreases,
+/// whose x extremes are then the ends), 2 for [`Keep::YRange`].
+fn most_kept_per_bucket(keep: Keep, n: usize, point: impl Fn(usize) -> [f64; 2]) -> usize {
+    match keep {
+        Keep::Outline if x_never_decreases(n, point) => 4,
+        Keep::Outline => 6,
+        Keep::YRange => 2,
+    }
+}
+
+/// The maximal runs of consecutive plottable indices in `range` (`ok` says which are).
+fn plottable_runs(
+    range: Range<usize>,
+    ok: impl Fn(usize) -> bool,
+) -> impl Iterator<Item = Range<usize>> {
+    let mut i = range.start;
+    std::iter::from_fn(move || {
+        while i < range.end && !ok(i) {
+            i += 1;
+        }
+        let start = i;
+        while i < range.end && ok(i) {
+            i += 1;
+        }
+        (start < i).then_some(start..i)
+    })
+}
+
+/// Appends to `out` the points of the unbroken `run` that `keep` keeps, in index order,
+/// each once.
+fn push_kept(
+    out: &mut Vec<[f64; 2]>,
+    run: Range<usize>,
+    point: impl Fn(usize) -> [f64; 2],
+    keep: Keep,
+) {
+    let arg = |coord, want_max| first_extreme(run.clone(), &point, coord, want_max);
+    let mut kept = [0; 6];
+    let count = match keep {
+        Keep::Outline => {
+            kept = [
+                run.start,
+                run.end - 1,
+                arg(0, false),
+                arg(0, true),
+                arg(1, false),
+                arg(1, true),
+            ];
+            6
+        }
+        Keep::YRange => {
+            kept[..2].copy_from_slice(&[arg(1, false), arg(1, true)]);
+            2
+        }
+    };
+    let kept = &mut kept[..count];
+    kept.sort_unstable();
+    let mut last = usize::MAX;
+    for &k in kept.iter() {
+        if k != last {
+            out.push(point(k));
+            last = k;
+        }
+    }
+}
+
+/// Index of the first smallest (or, if `want_max`, largest) coordinate `coord` in the
+/// non-empty `run`.
+fn first_extreme(
+    run: Range<usize>,
+    point: impl Fn(usize) -> [f64; 2],
+    coord: usize,
+    want_max: bool,
+) -> usize {
+    let mut best = run.start;
+    let mut best_v = point(best)[coord];
+    for j in run {
+        let v = point(j)[coord];
+        let better = if want_max { v > best_v } else { v < best_v };
+        if better {
+            (best, best_v) = (j, v);
+        }
+    }
+    best
 }
 
 /// Whether x never decreases over the plottable points among the first `n`.

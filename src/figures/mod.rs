@@ -2,10 +2,13 @@
 //!
 //! Two layers, in their own files:
 //!
-//! * the generic SVG line-plot writer (`svg.rs`, with `panel.rs` drawing one panel and
-//!   `axis.rs` its axes): [`Figure`] (a title, notes, a legend and a grid of [`Panel`]s),
-//!   each panel with axes, "nice" ticks ([`nice_ticks`]), axis titles, [`Line`]s,
-//!   [`Marker`]s and vertical [`Rule`]s. It knows nothing about runs;
+//! * the generic SVG line-plot writer: [`Figure`] (a title, notes, a legend and a grid of
+//!   [`Panel`]s), each panel with axes, "nice" ticks ([`nice_ticks`]), axis titles,
+//!   [`Line`]s, [`Marker`]s and vertical [`Rule`]s. It knows nothing about runs. Its files,
+//!   each using only those listed before it: `xml.rs` (escaping, an infallible text buffer),
+//!   `elements.rs` (the data a figure is drawn from), `axis.rs` (ranges and ticks),
+//!   `decimation.rs`, `path.rs` (clipped polylines), `marker.rs`, `panel.rs` (one panel),
+//!   `legend.rs` and `svg.rs` (the document);
 //! * the paper's figures built on it from a [`RunResult`] (this file): [`paths_svg`]
 //!   (Figure 1a/3a), [`outputs_svg`] (1b–d/3b–d), [`inputs_svg`] (1e–g/3e–g), [`pjm_svg`]
 //!   (2a/4a) and [`errors_svg`] (2b–d/4b–d); [`figure_set`] returns all five with file names.
@@ -15,7 +18,7 @@
 //! ([`decimate_by`] with [`Keep::YRange`]).
 //!
 //! Colours are fixed per controller ([`controller_colour`], from its
-//! [`crate::core::control::registry::ControllerSpec`], the palette the dashboard uses too):
+//! [`crate::core::control::controller::ControllerSpec`], the palette the dashboard uses too):
 //! FMFAPC green, MFAPC blue, MFAC red, PI purple, Smith-PI orange; the reference is black and
 //! dashed. A controller that diverged simply has a shorter series: what there is is drawn,
 //! its legend entry says when it diverged, the time plots mark that instant with a dotted
@@ -33,12 +36,19 @@
 
 mod axis;
 mod decimation;
+mod elements;
+mod legend;
+mod marker;
 mod panel;
+mod path;
 mod svg;
+mod xml;
 
 pub use axis::nice_ticks;
 pub use decimation::{decimate, decimate_by, decimate_keeping, Keep, BREAK};
-pub use svg::{escape_xml, Figure, Line, LineStyle, Marker, MarkerShape, Panel, Rule, MAX_POINTS};
+pub use elements::{Line, LineStyle, Marker, MarkerShape, Panel, Rule};
+pub use svg::{Figure, MAX_POINTS};
+pub use xml::escape_xml;
 
 use crate::core::config::{Config, ControllerKind};
 use crate::core::sim::{LaneResult, RunResult};
@@ -48,7 +58,7 @@ use decimation::plottable;
 pub const REFERENCE_COLOUR: &str = "#000000";
 
 /// The fixed colour of a controller's lines as `#rrggbb`: its registry colour
-/// ([`crate::core::control::registry::ControllerSpec::colour`], sRGB), as on the dashboard.
+/// ([`crate::core::control::controller::ControllerSpec::colour`], sRGB), as on the dashboard.
 pub fn controller_colour(kind: ControllerKind) -> String {
     let [r, g, b] = kind.spec().colour;
     format!("#{r:02x}{g:02x}{b:02x}")
