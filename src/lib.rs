@@ -21,6 +21,7 @@ pub mod figures;
 pub mod lessons;
 pub mod parallel;
 pub mod report;
+pub mod text;
 
 #[cfg(feature = "gui")]
 pub mod app;

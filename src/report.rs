@@ -1,8 +1,6 @@
 //! Reports from results: the paper's tables, metrics JSON and time-series CSV. Shared by the
 //! command line, the wasm API and the dashboard's exports, so all three print the same numbers.
 
-use std::fmt::Write as _;
-
 use serde_json::{json, Map, Value};
 
 use crate::core::batch::{Interval, Neighbourhood, RunMetrics};
@@ -10,6 +8,7 @@ use crate::core::config::{Config, ControllerKind};
 use crate::core::metrics::Metrics;
 use crate::core::sim::{RunResult, Simulation};
 use crate::core::trajectory::Preset;
+use crate::text::Text;
 
 /// One row of the paper's Tables 3–4: STD and MAD of x (m), y (m) and yaw (°).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -186,7 +185,9 @@ pub fn statistics_value(st: &Statistics) -> Value {
 
 /// The statistics as text: mean ± 95 % interval (and the standard deviation) per metric.
 pub fn statistics_text(st: &Statistics) -> String {
-    let mut s = format!(
+    let mut s = Text::default();
+    write!(
+        s,
         "Over {} runs per scenario: Table 2 and a seeded neighbourhood (λ and guidance gains ±{:.0} %, current direction ±{:.0}°, speed ±{:.0} %); mean ± 95 % CI (std)\n",
         st.runs,
         100.0 * Neighbourhood::GAIN_BAND,
@@ -194,41 +195,38 @@ pub fn statistics_text(st: &Statistics) -> String {
         100.0 * Neighbourhood::SPEED_BAND
     );
     for (p, rows) in &st.scenarios {
-        let _ = writeln!(s, "\n{}", preset_key(*p));
-        let _ = writeln!(
+        writeln!(s, "\n{}", preset_key(*p));
+        writeln!(
             s,
             "{:<8} {:>24} {:>24} {:>24} {:>28}",
             "", "MAD_x (m)", "MAD_y (m)", "MAD_yaw (°)", "at limit F_u/F_v/M_r (%)"
         );
         for (kind, iv, diverged) in rows {
-            let _ = write!(s, "{:<8}", kind.name());
+            write!(s, "{:<8}", kind.name());
             for i in iv.iter().take(3) {
                 match i {
                     Some(i) => {
                         if i.ci95.is_finite() {
-                            let _ =
-                                write!(s, " {:>9.3} ± {:>5.3} ({:>5.3})", i.mean, i.ci95, i.std);
+                            write!(s, " {:>9.3} ± {:>5.3} ({:>5.3})", i.mean, i.ci95, i.std);
                         } else {
-                            let _ = write!(s, " {:>9.3}   (one run)  ", i.mean);
+                            write!(s, " {:>9.3}   (one run)  ", i.mean);
                         }
                     }
-                    None => {
-                        let _ = write!(s, " {:>24}", "–");
-                    }
+                    None => write!(s, " {:>24}", "–"),
                 }
             }
             let sat: Vec<String> = iv[6..9]
                 .iter()
                 .map(|i| i.map_or("–".into(), |i| format!("{:.1}", 100.0 * i.mean)))
                 .collect();
-            let _ = write!(s, " {:>28}", sat.join(" / "));
+            write!(s, " {:>28}", sat.join(" / "));
             if *diverged > 0 {
-                let _ = write!(s, "  ({diverged} diverged)");
+                write!(s, "  ({diverged} diverged)");
             }
             s.push('\n');
         }
     }
-    s
+    s.into_string()
 }
 
 fn preset_key(p: Preset) -> &'static str {
@@ -247,7 +245,7 @@ fn metrics_object(m: &Metrics) -> Map<String, Value> {
 }
 
 /// `{"comb": {"FMFAPC": {"std_x": …, …}, …}, "hexagon": {…}}`.
-pub fn tables_json(r: &Reproduction) -> String {
+pub fn tables_value(r: &Reproduction) -> Value {
     let mut top = Map::new();
     for (p, run) in &r.runs {
         let mut scen = Map::new();
@@ -259,40 +257,40 @@ pub fn tables_json(r: &Reproduction) -> String {
         }
         top.insert(preset_key(*p).to_string(), Value::Object(scen));
     }
-    serde_json::to_string_pretty(&Value::Object(top)).unwrap_or_default()
+    Value::Object(top)
 }
 
 /// Tables 3 and 4 as text: our values with the paper's beside them, three decimals.
 pub fn tables_text(r: &Reproduction) -> String {
-    let mut s = String::new();
+    let mut s = Text::default();
     for (p, run) in &r.runs {
         let (title, table) = match p {
             Preset::Comb => ("Table 3 – scenario 1 (comb)", 3),
             Preset::Hexagon => ("Table 4 – scenario 2 (hexagon)", 4),
         };
-        let _ = writeln!(s, "{title}: ours / paper (Table {table})");
-        let _ = writeln!(
+        writeln!(s, "{title}: ours / paper (Table {table})");
+        writeln!(
             s,
             "{:<8} {:>17} {:>17} {:>17} {:>17} {:>17} {:>17}",
             "", "STD_x (m)", "MAD_x (m)", "STD_y (m)", "MAD_y (m)", "STD_yaw (°)", "MAD_yaw (°)"
         );
         for lane in &run.lanes {
             let ours = table_values(&lane.metrics);
-            let _ = write!(s, "{:<8}", lane.controller.name());
+            write!(s, "{:<8}", lane.controller.name());
             match paper_row(*p, lane.controller) {
                 Some(paper) => {
                     for (o, q) in ours.iter().zip(paper) {
-                        let _ = write!(s, " {:>8.3} / {:>6.3}", o, q);
+                        write!(s, " {:>8.3} / {:>6.3}", o, q);
                     }
                 }
                 None => {
                     for o in ours {
-                        let _ = write!(s, " {:>8.3} /      –", o);
+                        write!(s, " {:>8.3} /      –", o);
                     }
                 }
             }
             if let Some(d) = &lane.diverged {
-                let _ = write!(s, "  ({d})");
+                write!(s, "  ({d})");
             }
             s.push('\n');
         }
@@ -301,13 +299,14 @@ pub fn tables_text(r: &Reproduction) -> String {
     s.push_str(
         "STD is eq 35's spread of the output itself; MAD is the mean absolute tracking error.\n",
     );
-    s
+    s.into_string()
 }
 
 /// `{"FMFAPC": {<metric keys>, "diverged": null or "<reason>", …}, …}` for one run, with
 /// RMSE, maxima, cross-track error and control effort as extra keys.
 pub fn metrics_json(r: &RunResult) -> String {
-    serde_json::to_string_pretty(&metrics_value(r)).unwrap_or_default()
+    // A `Value` always serialises; its alternate Display is `to_string_pretty`'s text.
+    format!("{:#}", metrics_value(r))
 }
 
 /// The value behind [`metrics_json`].
@@ -354,7 +353,8 @@ pub fn metrics_value(r: &RunResult) -> Value {
 /// `resets` cells empty.
 pub fn series_csv(r: &RunResult) -> String {
     let with_truth = r.config.recording.true_pjm;
-    let mut s = String::from(
+    let mut s = Text::default();
+    s.push_str(
         "controller,t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,x_ref_m,y_ref_m,psi_ref_rad,\
          u_ref_mps,v_ref_mps,r_ref_radps,F_u_N,F_v_N,M_r_Nm,\
          phi11,phi12,phi13,phi21,phi22,phi23,phi31,phi32,phi33,fd_u,fd_v,fd_r,\
@@ -364,7 +364,7 @@ pub fn series_csv(r: &RunResult) -> String {
     if with_truth {
         for i in 1..=3 {
             for j in 1..=3 {
-                let _ = write!(s, ",phi_true{i}{j}");
+                write!(s, ",phi_true{i}{j}");
             }
         }
     }
@@ -373,7 +373,7 @@ pub fn series_csv(r: &RunResult) -> String {
         let se = &lane.series;
         let name = lane.controller.name();
         for i in 0..se.len() {
-            let _ = write!(s, "{name},{}", se.t[i]);
+            write!(s, "{name},{}", se.t[i]);
             let groups: [&[f64]; 5] = [
                 &se.eta[i],
                 &se.nu[i],
@@ -383,36 +383,34 @@ pub fn series_csv(r: &RunResult) -> String {
             ];
             for g in groups {
                 for v in g {
-                    let _ = write!(s, ",{v}");
+                    write!(s, ",{v}");
                 }
             }
             match (se.phi.get(i), se.f_d.get(i)) {
                 (Some(phi), Some(f_d)) => {
                     for v in phi.iter().chain(f_d) {
-                        let _ = write!(s, ",{v}");
+                        write!(s, ",{v}");
                     }
                 }
                 _ => s.push_str(",,,,,,,,,,,,"),
             }
             for v in se.believed[i].iter().chain(&se.error[i]) {
-                let _ = write!(s, ",{v}");
+                write!(s, ",{v}");
             }
             match se.resets.get(i) {
-                Some(m) => {
-                    let _ = write!(s, ",{m}");
-                }
+                Some(m) => write!(s, ",{m}"),
                 None => s.push(','),
             }
             if with_truth {
                 let truth = se.phi_true.get(i).copied().unwrap_or([f64::NAN; 9]);
                 for v in truth {
-                    let _ = write!(s, ",{v}");
+                    write!(s, ",{v}");
                 }
             }
             s.push('\n');
         }
     }
-    s
+    s.into_string()
 }
 
 #[cfg(test)]

@@ -350,3 +350,74 @@ fn issue_25_stability_json_has_the_delayed_loop_check_per_paper_controller() {
     assert_ne!(code, 0, "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Issue 26: an output that cannot be written fails the command (exit code ≠ 0) with a
+/// message that names the path, for every subcommand with `--out`, and for standard output
+/// when it is closed; nothing is reported as done.
+#[test]
+fn issue_26_an_output_that_cannot_be_written_fails_with_its_path() {
+    let dir = std::env::temp_dir().join(format!("auvlab-cli-26-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (code, cfg, _) = auvlab(&["config", "--preset", "comb"]);
+    assert_eq!(code, 0);
+    let mut v: serde_json::Value = serde_json::from_str(&cfg).unwrap();
+    v["simulation"]["duration"] = serde_json::json!(5.0);
+    let config = dir.join("short.json");
+    std::fs::write(&config, v.to_string()).unwrap();
+    let config = config.to_str().unwrap();
+    // A directory that does not exist: the write (of the .part file) fails.
+    let out = dir.join("no-such-dir").join("out.txt");
+    let out = out.to_str().unwrap();
+    let cases: [&[&str]; 5] = [
+        &["run", "--config", config, "--out", out],
+        &["stability", "--config", config, "--out", out],
+        &[
+            "sweep",
+            "--config",
+            config,
+            "--x",
+            "lambda=0.5:1:2",
+            "--y",
+            "mu=0.5:1:1",
+            "--out",
+            out,
+        ],
+        &[
+            "montecarlo",
+            "--config",
+            config,
+            "--runs",
+            "2",
+            "--out",
+            out,
+        ],
+        &["family", "--runs", "1", "--out", out],
+    ];
+    for args in cases {
+        let (code, stdout, err) = auvlab(args);
+        assert_ne!(code, 0, "{args:?} succeeded: {stdout}");
+        assert!(
+            err.contains(out),
+            "{args:?}: the message names no path: {err}"
+        );
+        assert!(err.starts_with("error: cannot write"), "{args:?}: {err}");
+    }
+
+    // Standard output closed (a pipe whose reader is gone): the error is reported, exit ≠ 0.
+    // 60 s of CSV (≈ 0.7 MB) is more than a pipe buffers, so the write fails whenever the
+    // reader goes.
+    v["simulation"]["duration"] = serde_json::json!(60.0);
+    let long = dir.join("long.json");
+    std::fs::write(&long, v.to_string()).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_auvlab"))
+        .args(["run", "--config", long.to_str().unwrap(), "--format", "csv"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let result = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&result.stderr);
+    assert_ne!(result.status.code(), Some(0), "{err}");
+    assert!(err.contains("cannot write to standard output"), "{err}");
+}

@@ -1,7 +1,7 @@
 //! Batches on the command line: sweep axes, the executor with a progress line, and the
 //! sweep and Monte Carlo reports.
 
-use anyhow::{anyhow, bail};
+use anyhow::{anyhow, bail, Context as _};
 
 use super::BatchFormat;
 use crate::core::batch::{
@@ -121,9 +121,9 @@ pub(super) fn montecarlo_report(
     base: &Config,
     results: &[RunMetrics],
     format: BatchFormat,
-) -> String {
+) -> anyhow::Result<String> {
     let kinds = running(base);
-    match format {
+    Ok(match format {
         BatchFormat::Csv => {
             let mut s = String::from("run,current_speed,current_direction_deg,controller,diverged");
             for m in SweepMetric::ALL {
@@ -163,14 +163,43 @@ pub(super) fn montecarlo_report(
                         .collect();
                     per.insert(
                         m.key().into(),
-                        serde_json::to_value(Spread::of(&vals)).unwrap_or_default(),
+                        serde_json::to_value(Spread::of(&vals))
+                            .context("cannot serialise the spread")?,
                     );
                 }
                 let diverged = results.iter().filter(|r| r.metrics[k].is_none()).count();
                 per.insert("diverged_runs".into(), diverged.into());
                 top.insert(kind.name().into(), per.into());
             }
-            serde_json::to_string_pretty(&top).unwrap_or_default()
+            serde_json::to_string_pretty(&top).context("cannot serialise the study")?
         }
-    }
+    })
+}
+
+/// `auvlab sweep --format json`: the axes, the metric and per cell its coordinates and each
+/// controller's value (`null` where it diverged).
+pub(super) fn sweep_json(
+    spec: &SweepSpec,
+    metric: SweepMetric,
+    kinds: &[(usize, ControllerKind)],
+    results: &[RunMetrics],
+) -> serde_json::Value {
+    let cells: Vec<serde_json::Map<String, serde_json::Value>> = results
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let (ix, iy) = spec.cell(i);
+            let mut cell = serde_json::Map::new();
+            cell.insert("x".into(), spec.x.value(ix).into());
+            cell.insert("y".into(), spec.y.value(iy).into());
+            for &(k, kind) in kinds {
+                cell.insert(
+                    kind.name().into(),
+                    r.metrics[k].map(|m| metric.of(&m)).into(),
+                );
+            }
+            cell
+        })
+        .collect();
+    serde_json::json!({ "x": spec.x, "y": spec.y, "metric": metric.key(), "cells": cells })
 }

@@ -80,6 +80,8 @@ pub(super) fn write_out(path: Option<&Path>, text: &str) -> anyhow::Result<()> {
             std::fs::write(&part, text)
                 .and_then(|_| std::fs::rename(&part, p))
                 .or_else(|e| {
+                    // Best effort: the write's own error is the one to report, and a
+                    // leftover .part file harms nothing.
                     let _ = std::fs::remove_file(&part);
                     Err(e).with_context(|| format!("cannot write {}", p.display()))
                 })

@@ -23,7 +23,7 @@ pub use args::{
     AblationFormat, BatchBase, BatchFormat, BatchOutput, Cli, Command, FamilyFormat, LessonsFormat,
     ParamsFormat, PresetArg, RunFormat, StabilityFormat, TableFormat,
 };
-use batch::{montecarlo_report, parse_range, running, sweep_csv};
+use batch::{montecarlo_report, parse_range, running, sweep_csv, sweep_json};
 pub use batch::{parse_axis, run_parallel};
 pub use files::{read_config, run_config, write_figures};
 use files::{refuse_overwriting, write_out};
@@ -34,7 +34,8 @@ pub fn parse_args() -> Result<Option<Command>, ExitCode> {
     match Cli::try_parse() {
         Ok(c) => Ok(c.command),
         Err(e) => {
-            // --help and --version are "errors" that print to stdout and succeed.
+            // --help and --version are "errors" that print to stdout and succeed. If even
+            // printing the message fails (a closed stream) there is nowhere left to report it.
             let _ = e.print();
             Err(if e.use_stderr() {
                 ExitCode::from(2)
@@ -72,176 +73,39 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
             runs,
             seed,
             threads,
-        } => {
-            check_runs(runs)?;
-            let tables = report::reproduce();
-            let stats = {
-                let nb = Neighbourhood { runs, seed };
-                let mut all = Vec::new();
-                for preset in [Preset::Comb, Preset::Hexagon] {
-                    let base = Config::preset(preset);
-                    all.push((preset, run_parallel(runs, threads, |i| nb.run(&base, i))?));
-                }
-                // The presets run the paper's three controllers.
-                let kinds: Vec<ControllerKind> = Config::preset(Preset::Comb)
-                    .controllers
-                    .enabled
-                    .kinds()
-                    .collect();
-                Some(report::statistics(&all, &kinds))
-            };
-            let text = match format {
-                TableFormat::Text => {
-                    let mut t = report::tables_text(&tables);
-                    if let Some(st) = &stats {
-                        t.push('\n');
-                        t.push_str(&report::statistics_text(st));
-                    }
-                    t
-                }
-                TableFormat::Json => {
-                    let mut v: serde_json::Value =
-                        serde_json::from_str(&report::tables_json(&tables)).unwrap_or_default();
-                    if let (Some(st), Some(obj)) = (&stats, v.as_object_mut()) {
-                        obj.insert("statistics".into(), report::statistics_value(st));
-                    }
-                    serde_json::to_string_pretty(&v).unwrap_or_default()
-                }
-            };
-            write_out(None, &text)
-        }
+        } => reproduce(format, Neighbourhood { runs, seed }, threads),
         Command::Ablation {
             runs,
             seed,
             format,
             out,
             threads,
-        } => {
-            check_runs(runs)?;
-            let nb = Neighbourhood { runs, seed };
-            let results = run_parallel(ablation::job_count(runs), threads, |i| {
-                let (v, s, r) = ablation::job(i, runs);
-                ablation::run_one(&ablation::VARIANTS[v], ablation::SCENARIOS[s], &nb, r)
-            })?;
-            let study = ablation::collect(&results, runs);
-            let text = match format {
-                AblationFormat::Md => ablation::to_markdown(&study),
-                AblationFormat::Json => {
-                    serde_json::to_string_pretty(&ablation::to_json(&study)).unwrap_or_default()
-                }
-            };
-            write_out(out.as_deref(), &text)
-        }
+        } => ablation_study(
+            Neighbourhood { runs, seed },
+            format,
+            out.as_deref(),
+            threads,
+        ),
         Command::Family {
             runs,
             seed,
             format,
             out,
             threads,
-        } => {
-            check_runs(runs)?;
-            let family = Family { runs, seed };
-            let results = run_parallel(runs, threads, |i| family.run(i))?;
-            let studies: Vec<FamilyStudy> = [f64::INFINITY, 1.6, 1.2]
-                .map(|cap| FamilyStudy::of(family, &results, cap))
-                .into();
-            let text = match format {
-                FamilyFormat::Md => studies
-                    .iter()
-                    .map(FamilyStudy::to_markdown)
-                    .collect::<Vec<_>>()
-                    .join("\n"),
-                FamilyFormat::Json => {
-                    serde_json::to_string_pretty(&studies).context("cannot serialise the study")?
-                        + "\n"
-                }
-            };
-            write_out(out.as_deref(), &text)
-        }
-        Command::Lessons { format } => {
-            let lessons = crate::lessons::built_in().map_err(anyhow::Error::msg)?;
-            let text = match format {
-                LessonsFormat::Json => serde_json::to_string_pretty(
-                    &crate::lessons::list_json(&lessons).map_err(anyhow::Error::msg)?,
-                )
-                .unwrap_or_default(),
-                LessonsFormat::Text => lessons
-                    .iter()
-                    .map(|l| format!("{:>2}. {}: {}\n", l.id, l.title, l.question))
-                    .collect(),
-            };
-            write_out(None, &text)
-        }
-        Command::Params { format } => {
-            use crate::core::params;
-            let text = match format {
-                ParamsFormat::Json => {
-                    serde_json::to_string_pretty(&params::rows()).unwrap_or_default() + "\n"
-                }
-                ParamsFormat::Md => params::markdown(),
-                ParamsFormat::Text => params::all()
-                    .iter()
-                    .map(|p| {
-                        let cfg = Config::default();
-                        format!(
-                            "{:<42} {:<8} {:<8} {} (default {})\n",
-                            p.path,
-                            p.symbol,
-                            p.unit,
-                            p.allowed_in(&cfg),
-                            p.default_value().map_or("none".into(), params::short)
-                        )
-                    })
-                    .collect(),
-            };
-            write_out(None, &text)
-        }
+        } => family_study(Family { runs, seed }, format, out.as_deref(), threads),
+        Command::Lessons { format } => list_lessons(format),
+        Command::Params { format } => write_out(None, &params_text(format)?),
         Command::Run {
             config,
             format,
             out,
-        } => {
-            refuse_overwriting(out.as_deref(), Some(&config))?;
-            let cfg = read_config(&config)?;
-            for w in cfg.warnings() {
-                eprintln!("warning: {w}");
-            }
-            let result = run_config(&cfg)?;
-            let text = match format {
-                RunFormat::Json => report::metrics_json(&result),
-                RunFormat::Csv => report::series_csv(&result),
-            };
-            write_out(out.as_deref(), &text)
-        }
+        } => run_file(&config, format, out.as_deref()),
         Command::Stability {
             config,
             preset,
             format,
             out,
-        } => {
-            refuse_overwriting(out.as_deref(), config.as_deref())?;
-            let cfg = match config {
-                Some(path) => read_config(&path)?,
-                None => Config::preset(preset.into()),
-            };
-            cfg.validate()?;
-            let checks = stability_checks(&cfg);
-            let text = match format {
-                StabilityFormat::Json => {
-                    serde_json::to_string_pretty(&serde_json::json!({ "checks": checks }))
-                        .context("cannot serialise the checks")?
-                        + "\n"
-                }
-                StabilityFormat::Text => checks
-                    .iter()
-                    .map(|c| {
-                        let verdict = if c.passed { "PASS" } else { "FAIL" };
-                        format!("{verdict} {}: {}\n", c.name, c.detail)
-                    })
-                    .collect(),
-            };
-            write_out(out.as_deref(), &text)
-        }
+        } => stability(config.as_deref(), preset, format, out.as_deref()),
         Command::Config { preset } => write_out(None, &Config::preset(preset.into()).to_json()),
         Command::Figures { out } => write_figures(&out),
         Command::Sweep {
@@ -249,59 +113,16 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
             x,
             y,
             metric,
-            output:
-                BatchOutput {
-                    format,
-                    out,
-                    threads,
-                },
-        } => {
-            let base = base_config(&base, out.as_deref())?;
-            let spec = SweepSpec {
-                x: parse_axis(&x)?,
-                y: parse_axis(&y)?,
-            };
-            let metric = SweepMetric::from_key(&metric).ok_or_else(|| {
-                let keys: Vec<&str> = SweepMetric::ALL.iter().map(|m| m.key()).collect();
-                anyhow::anyhow!("unknown metric {metric:?}; use one of {}", keys.join(", "))
-            })?;
-            spec.validate(&base)?;
-            let results = run_parallel(spec.runs(), threads, |i| spec.run(&base, i))?;
-            let kinds = running(&base);
-            let text = match format {
-                BatchFormat::Csv => sweep_csv(&spec, metric, &kinds, &results),
-                BatchFormat::Json => serde_json::to_string_pretty(&serde_json::json!({
-                    "x": spec.x, "y": spec.y, "metric": metric.key(),
-                    "cells": results.iter().enumerate().map(|(i, r)| {
-                        let (ix, iy) = spec.cell(i);
-                        let mut cell = serde_json::Map::new();
-                        cell.insert("x".into(), spec.x.value(ix).into());
-                        cell.insert("y".into(), spec.y.value(iy).into());
-                        // null: the controller diverged in this cell.
-                        for &(k, kind) in &kinds {
-                            cell.insert(kind.name().into(), r.metrics[k].map(|m| metric.of(&m)).into());
-                        }
-                        cell
-                    }).collect::<Vec<_>>(),
-                }))
-                .unwrap_or_default(),
-            };
-            write_out(out.as_deref(), &text)
-        }
+            output,
+        } => sweep(&base, &x, &y, &metric, output),
         Command::Montecarlo {
             base,
             runs,
             current_speed,
             delay_jitter,
             seed,
-            output:
-                BatchOutput {
-                    format,
-                    out,
-                    threads,
-                },
+            output,
         } => {
-            let base = base_config(&base, out.as_deref())?;
             let (a, b) = parse_range(&current_speed)?;
             let spec = MonteCarloSpec {
                 runs,
@@ -310,15 +131,230 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
                 delay_jitter,
                 seed,
             };
-            spec.validate(&base)?;
-            let results = run_parallel(spec.runs, threads, |i| spec.run(&base, i))?;
-            let text = montecarlo_report(&spec, &base, &results, format);
-            write_out(out.as_deref(), &text)
+            montecarlo(&base, &spec, output)
         }
     }
 }
 
-/// The config of `path`, or the preset without one.
+/// Pretty JSON of `value`. A failure is reported, never written as an empty document.
+fn pretty_json(value: &impl serde::Serialize, what: &str) -> anyhow::Result<String> {
+    serde_json::to_string_pretty(value).with_context(|| format!("cannot serialise {what}"))
+}
+
+/// `auvlab reproduce`: Tables 3 and 4, and the neighbourhood's statistics.
+fn reproduce(format: TableFormat, nb: Neighbourhood, threads: Option<usize>) -> anyhow::Result<()> {
+    check_runs(nb.runs)?;
+    let tables = report::reproduce();
+    let mut all = Vec::new();
+    for preset in [Preset::Comb, Preset::Hexagon] {
+        let base = Config::preset(preset);
+        all.push((
+            preset,
+            run_parallel(nb.runs, threads, |i| nb.run(&base, i))?,
+        ));
+    }
+    // The presets run the paper's three controllers.
+    let kinds: Vec<ControllerKind> = Config::preset(Preset::Comb)
+        .controllers
+        .enabled
+        .kinds()
+        .collect();
+    let stats = report::statistics(&all, &kinds);
+    let text = match format {
+        TableFormat::Text => {
+            let mut t = report::tables_text(&tables);
+            t.push('\n');
+            t.push_str(&report::statistics_text(&stats));
+            t
+        }
+        TableFormat::Json => {
+            let mut v = report::tables_value(&tables);
+            if let Some(obj) = v.as_object_mut() {
+                obj.insert("statistics".into(), report::statistics_value(&stats));
+            }
+            pretty_json(&v, "the tables")?
+        }
+    };
+    write_out(None, &text)
+}
+
+/// `auvlab ablation`: every variant on both scenarios over the neighbourhood.
+fn ablation_study(
+    nb: Neighbourhood,
+    format: AblationFormat,
+    out: Option<&Path>,
+    threads: Option<usize>,
+) -> anyhow::Result<()> {
+    check_runs(nb.runs)?;
+    let runs = nb.runs;
+    let results = run_parallel(ablation::job_count(runs), threads, |i| {
+        let (v, s, r) = ablation::job(i, runs);
+        ablation::run_one(&ablation::VARIANTS[v], ablation::SCENARIOS[s], &nb, r)
+    })?;
+    let study = ablation::collect(&results, runs);
+    let text = match format {
+        AblationFormat::Md => ablation::to_markdown(&study),
+        AblationFormat::Json => pretty_json(&ablation::to_json(&study), "the ablation study")?,
+    };
+    write_out(out, &text)
+}
+
+/// `auvlab family`: the generated scenarios, over all and the two delay caps.
+fn family_study(
+    family: Family,
+    format: FamilyFormat,
+    out: Option<&Path>,
+    threads: Option<usize>,
+) -> anyhow::Result<()> {
+    check_runs(family.runs)?;
+    let results = run_parallel(family.runs, threads, |i| family.run(i))?;
+    let studies: Vec<FamilyStudy> = [f64::INFINITY, 1.6, 1.2]
+        .map(|cap| FamilyStudy::of(family, &results, cap))
+        .into();
+    let text = match format {
+        FamilyFormat::Md => studies
+            .iter()
+            .map(FamilyStudy::to_markdown)
+            .collect::<Vec<_>>()
+            .join("\n"),
+        FamilyFormat::Json => pretty_json(&studies, "the study")? + "\n",
+    };
+    write_out(out, &text)
+}
+
+/// `auvlab lessons`.
+fn list_lessons(format: LessonsFormat) -> anyhow::Result<()> {
+    let lessons = crate::lessons::built_in().map_err(anyhow::Error::msg)?;
+    let text = match format {
+        LessonsFormat::Json => pretty_json(
+            &crate::lessons::list_json(&lessons).map_err(anyhow::Error::msg)?,
+            "the lessons",
+        )?,
+        LessonsFormat::Text => lessons
+            .iter()
+            .map(|l| format!("{:>2}. {}: {}\n", l.id, l.title, l.question))
+            .collect(),
+    };
+    write_out(None, &text)
+}
+
+/// `auvlab params`: the parameter table.
+fn params_text(format: ParamsFormat) -> anyhow::Result<String> {
+    use crate::core::params;
+    Ok(match format {
+        ParamsFormat::Json => pretty_json(&params::rows(), "the parameter table")? + "\n",
+        ParamsFormat::Md => params::markdown(),
+        ParamsFormat::Text => {
+            let cfg = Config::default();
+            params::all()
+                .iter()
+                .map(|p| {
+                    format!(
+                        "{:<42} {:<8} {:<8} {} (default {})\n",
+                        p.path,
+                        p.symbol,
+                        p.unit,
+                        p.allowed_in(&cfg),
+                        p.default_value().map_or("none".into(), params::short)
+                    )
+                })
+                .collect()
+        }
+    })
+}
+
+/// `auvlab run`: one config file.
+fn run_file(config: &Path, format: RunFormat, out: Option<&Path>) -> anyhow::Result<()> {
+    refuse_overwriting(out, Some(config))?;
+    let cfg = read_config(config)?;
+    for w in cfg.warnings() {
+        eprintln!("warning: {w}");
+    }
+    let result = run_config(&cfg)?;
+    let text = match format {
+        RunFormat::Json => report::metrics_json(&result),
+        RunFormat::Csv => report::series_csv(&result),
+    };
+    write_out(out, &text)
+}
+
+/// `auvlab stability`: the checks of a config file or a preset.
+fn stability(
+    config: Option<&Path>,
+    preset: PresetArg,
+    format: StabilityFormat,
+    out: Option<&Path>,
+) -> anyhow::Result<()> {
+    refuse_overwriting(out, config)?;
+    let cfg = match config {
+        Some(path) => read_config(path)?,
+        None => Config::preset(preset.into()),
+    };
+    cfg.validate()?;
+    let checks = stability_checks(&cfg);
+    let text = match format {
+        StabilityFormat::Json => {
+            pretty_json(&serde_json::json!({ "checks": checks }), "the checks")? + "\n"
+        }
+        StabilityFormat::Text => checks
+            .iter()
+            .map(|c| {
+                let verdict = if c.passed { "PASS" } else { "FAIL" };
+                format!("{verdict} {}: {}\n", c.name, c.detail)
+            })
+            .collect(),
+    };
+    write_out(out, &text)
+}
+
+/// `auvlab sweep`: a grid of runs, one metric per controller and cell.
+fn sweep(
+    base: &BatchBase,
+    x: &str,
+    y: &str,
+    metric: &str,
+    output: BatchOutput,
+) -> anyhow::Result<()> {
+    let BatchOutput {
+        format,
+        out,
+        threads,
+    } = output;
+    let base = base_config(base, out.as_deref())?;
+    let spec = SweepSpec {
+        x: parse_axis(x)?,
+        y: parse_axis(y)?,
+    };
+    let metric = SweepMetric::from_key(metric).ok_or_else(|| {
+        let keys: Vec<&str> = SweepMetric::ALL.iter().map(|m| m.key()).collect();
+        anyhow::anyhow!("unknown metric {metric:?}; use one of {}", keys.join(", "))
+    })?;
+    spec.validate(&base)?;
+    let results = run_parallel(spec.runs(), threads, |i| spec.run(&base, i))?;
+    let kinds = running(&base);
+    let text = match format {
+        BatchFormat::Csv => sweep_csv(&spec, metric, &kinds, &results),
+        BatchFormat::Json => {
+            pretty_json(&sweep_json(&spec, metric, &kinds, &results), "the sweep")?
+        }
+    };
+    write_out(out.as_deref(), &text)
+}
+
+/// `auvlab montecarlo`: seeded runs with a random current and delay jitter.
+fn montecarlo(base: &BatchBase, spec: &MonteCarloSpec, output: BatchOutput) -> anyhow::Result<()> {
+    let BatchOutput {
+        format,
+        out,
+        threads,
+    } = output;
+    let base = base_config(base, out.as_deref())?;
+    spec.validate(&base)?;
+    let results = run_parallel(spec.runs, threads, |i| spec.run(&base, i))?;
+    let text = montecarlo_report(spec, &base, &results, format)?;
+    write_out(out.as_deref(), &text)
+}
+
 /// The config a batch starts from, refusing an `out` that would overwrite its file.
 fn base_config(base: &BatchBase, out: Option<&Path>) -> anyhow::Result<Config> {
     refuse_overwriting(out, base.config.as_deref())?;

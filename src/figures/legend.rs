@@ -3,7 +3,8 @@
 
 use super::elements::{LineStyle, MarkerShape, Panel};
 use super::marker::write_marker;
-use super::xml::{escape_xml, SvgText};
+use super::xml::escape_xml;
+use crate::text::Text as SvgText;
 
 /// What an entry's swatch shows.
 #[derive(Clone, Debug)]

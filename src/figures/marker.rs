@@ -1,7 +1,7 @@
 //! Drawing one marker in px: the shapes of [`MarkerShape`], in a panel and as a legend swatch.
 
 use super::elements::MarkerShape;
-use super::xml::SvgText;
+use crate::text::Text as SvgText;
 
 /// Draws a marker of SVG class `class` centred at `at` (px). `scale` is px per data unit on
 /// each axis (y negative, since px grow downwards), used to point [`MarkerShape::Heading`]

@@ -8,7 +8,8 @@ use super::decimation::{decimate, plottable};
 use super::elements::{Line, Panel};
 use super::marker::write_marker;
 use super::path::clipped_polyline;
-use super::xml::{escape_xml, SvgText};
+use super::xml::escape_xml;
+use crate::text::Text as SvgText;
 
 /// Space around each plot area inside its grid cell, px.
 pub(super) struct Margins {

@@ -1,7 +1,7 @@
 //! The `d` attribute of a polyline in px: segments clipped to a rectangle (Liang–Barsky),
 //! coordinates rounded to 0.1 px, repeated points left out, lone points drawn as dots.
 
-use super::xml::SvgText;
+use crate::text::Text as SvgText;
 
 /// The `d` attribute of the polyline through `points` (px, in order; `None` lifts the pen)
 /// clipped to `rect` ([x0, y0, x1, y1]); empty when nothing of it is inside.

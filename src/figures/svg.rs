@@ -12,7 +12,8 @@
 use super::elements::Panel;
 use super::legend::{legend_entries, write_legend};
 use super::panel::{Margins, PanelLayout};
-use super::xml::{escape_xml, SvgText};
+use super::xml::escape_xml;
+use crate::text::Text as SvgText;
 
 /// Most points kept per line by the figure builders (see [`decimate`](super::decimate)).
 pub const MAX_POINTS: usize = 1500;

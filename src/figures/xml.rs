@@ -1,7 +1,5 @@
-//! XML text for the SVG writer: escaping, and [`SvgText`], a buffer whose `write!` and
-//! `writeln!` cannot fail (so no drawing function returns a `fmt::Result` nobody can act on).
-
-use std::fmt;
+//! XML text for the SVG writer: escaping. The text itself is written into a
+//! [`crate::text::Text`], whose `write!` cannot fail.
 
 /// Escapes `&`, `<`, `>`, `"` and `'` for use in XML text and attribute values.
 pub fn escape_xml(s: &str) -> String {
@@ -21,43 +19,6 @@ pub fn escape_xml(s: &str) -> String {
     out
 }
 
-/// SVG text being written. `write!(text, …)` and `writeln!(text, …)` append to it and
-/// return nothing: appending to a `String` cannot fail.
-#[derive(Clone, Debug, Default)]
-pub(super) struct SvgText(String);
-
-impl SvgText {
-    /// Appends formatted text; the target of `write!` and `writeln!`. Infallible: it goes
-    /// through [`fmt::format`], as `format!` does, rather than through `fmt::Write`, whose
-    /// `Result` a `String` never sets.
-    pub(super) fn write_fmt(&mut self, args: fmt::Arguments<'_>) {
-        match args.as_str() {
-            Some(s) => self.0.push_str(s),
-            None => self.0.push_str(&fmt::format(args)),
-        }
-    }
-
-    /// Appends text as it is.
-    pub(super) fn push_str(&mut self, s: &str) {
-        self.0.push_str(s);
-    }
-
-    /// The text written so far.
-    pub(super) fn as_str(&self) -> &str {
-        &self.0
-    }
-
-    /// Whether nothing has been written.
-    pub(super) fn is_empty(&self) -> bool {
-        self.0.is_empty()
-    }
-
-    /// The finished text.
-    pub(super) fn into_string(self) -> String {
-        self.0
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -68,16 +29,5 @@ mod tests {
             escape_xml(r#"a<b & "c"'"#),
             "a&lt;b &amp; &quot;c&quot;&apos;"
         );
-    }
-
-    #[test]
-    fn writing_appends() {
-        let mut t = SvgText::default();
-        assert!(t.is_empty());
-        write!(t, "a{}", 1);
-        writeln!(t, "<b/>");
-        t.push_str("c");
-        assert_eq!(t.as_str(), "a1<b/>\nc");
-        assert_eq!(t.into_string(), "a1<b/>\nc");
     }
 }
