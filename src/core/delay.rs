@@ -218,7 +218,7 @@ mod tests {
             ..Default::default()
         };
         let m = interpolate(&a, &b, 0.5);
-        assert!((super::super::math::wrap_pi(m.eta.z).abs() - core::f64::consts::PI).abs() < 1e-9);
+        assert!((crate::math::wrap_pi(m.eta.z).abs() - core::f64::consts::PI).abs() < 1e-9);
     }
 
     #[test]

@@ -24,13 +24,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::super::config::{Config, ControllerKind};
-use super::super::error::ConfigError;
-use super::super::math;
-use super::super::metrics::Metrics;
-use super::super::rng::Rng;
-use super::super::trajectory::{Preset, Trajectory, Waypoint};
 use super::{run_metrics, RunMetrics};
+use crate::config::{Config, ControllerKind};
+use crate::error::ConfigError;
+use crate::math;
+use crate::metrics::Metrics;
+use crate::rng::Rng;
+use crate::trajectory::{Preset, Trajectory, Waypoint};
 
 /// Legs per generated path.
 pub const LEGS: usize = 6;

@@ -2,9 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::super::config::Config;
-use super::super::error::{ConfigError, FieldError};
-use super::super::rng::Rng;
+use crate::config::Config;
+use crate::error::{ConfigError, FieldError};
+use crate::rng::Rng;
 
 use super::{run_metrics, RunMetrics, MAX_RUNS};
 

@@ -2,10 +2,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::super::config::Config;
-use super::super::error::{ConfigError, FieldError};
-use super::super::metrics::Metrics;
-use super::super::params::{self, ParamSpec};
+use crate::config::Config;
+use crate::error::{ConfigError, FieldError};
+use crate::metrics::Metrics;
+use crate::params::{self, ParamSpec};
 
 use super::{run_metrics, RunMetrics, MAX_RUNS};
 

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::super::plant::VehicleParams;
+use crate::plant::VehicleParams;
 
 /// The true plant (config key `plant`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

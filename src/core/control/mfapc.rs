@@ -401,7 +401,7 @@ mod tests {
         // The unused channels get a negligible gain (1e-8), so that ‖Φ̂‖² in eq 23 is φ².
         let siso = |law| ControllerParams {
             phi_init: [[1.0, 0.0, 0.0], [0.0, 1e-8, 0.0], [0.0, 0.0, 1e-8]],
-            reset: super::super::ResetParams {
+            reset: crate::control::ResetParams {
                 beta1: 1e-9,
                 alpha: 1e10,
                 learn_couplings: true,
@@ -431,7 +431,7 @@ mod tests {
         for law in [ControlLaw::Eq22, ControlLaw::Eq23] {
             let p = ControllerParams {
                 phi_init: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-                reset: super::super::ResetParams {
+                reset: crate::control::ResetParams {
                     beta1: 0.1,
                     beta2: 0.5,
                     alpha: 30.0,

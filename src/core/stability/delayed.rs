@@ -35,11 +35,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::super::config::Config;
-use super::super::control::ControllerKind;
-use super::super::math;
 use super::poles::{mfac_axis_law, mfapc_axis_law, nominal_axes, AxisLaw, NominalAxis};
 use super::{short, Check};
+use crate::config::Config;
+use crate::control::ControllerKind;
+use crate::math;
 
 /// The paper's controllers, in the order the checks report them.
 const PAPER: [ControllerKind; 3] = [

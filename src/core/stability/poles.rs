@@ -3,11 +3,11 @@
 use nalgebra::SMatrix;
 use serde::{Deserialize, Serialize};
 
-use super::super::config::Config;
-use super::super::control::pjm::EstimatorDisturbance;
-use super::super::control::{DisturbancePrediction, LawDisturbance};
-use super::super::math;
 use super::{check, Check};
+use crate::config::Config;
+use crate::control::pjm::EstimatorDisturbance;
+use crate::control::{DisturbancePrediction, LawDisturbance};
+use crate::math;
 
 /// The dominant closed-loop pole of one law on one nominal axis.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
