@@ -27,7 +27,7 @@ from collections import defaultdict
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 # (crate name as other crates write it, directory, file of the crate root)
 CRATES = [
-    ("auvlab_core", "src/core", "src/core/mod.rs"),
+    ("auvlab_core", "crates/auvlab-core/src", "crates/auvlab-core/src/lib.rs"),
     ("auvlab", "src", "src/lib.rs"),
 ]
 DATA_TABLE_MARK = "structure: data table"
@@ -119,9 +119,6 @@ def discover():
     modules = {}
     for crate, root, root_file in CRATES:
         for dirpath, dirnames, filenames in os.walk(os.path.join(ROOT, root)):
-            rel_dir = os.path.relpath(dirpath, os.path.join(ROOT, root))
-            if crate == "auvlab" and (rel_dir == "core" or rel_dir.startswith("core" + os.sep)):
-                continue
             for f in filenames:
                 if not f.endswith(".rs"):
                     continue

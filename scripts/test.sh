@@ -48,16 +48,16 @@ stage() {
   current=""
 }
 
-# The headless core (src/core/, its own crate, whose Cargo.toml lists no GUI or web crates)
+# The headless core (crates/auvlab-core/, its own crate, whose Cargo.toml lists no GUI or web crates)
 # must also stay free of clocks and threads, so that it runs the same natively, in wasm and in
 # tests.
 core_guard() {
   local pattern='use egui|use eframe|egui_plot|\begui::|\beframe::|web_sys|js_sys|wasm_bindgen|Instant::now|SystemTime::now|std::thread'
-  if grep -rnE "$pattern" src/core/; then
-    echo "src/core/ must not use GUI/web crates, clocks or threads (the lines above match: $pattern)" >&2
+  if grep -rnE "$pattern" crates/auvlab-core/; then
+    echo "crates/auvlab-core/ must not use GUI/web crates, clocks or threads (the lines above match: $pattern)" >&2
     return 1
   fi
-  echo "src/core/ is free of GUI/web crates, clocks and threads"
+  echo "crates/auvlab-core/ is free of GUI/web crates, clocks and threads"
 }
 
 # limit MINUTES COMMAND...: runs the command, failing it (with a message) if it takes longer,

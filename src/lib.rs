@@ -15,7 +15,7 @@
 //! * [`parallel`] runs batches of independent runs on every core (natively), for the CLI and the
 //!   dashboard.
 
-/// The headless numeric core (the `auvlab-core` crate in `src/core/`).
+/// The headless numeric core (the `auvlab-core` crate in `crates/auvlab-core/`).
 pub use auvlab_core as core;
 pub mod figures;
 pub mod lessons;

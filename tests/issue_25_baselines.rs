@@ -1,6 +1,6 @@
 //! Issue 25: baselines a reviewer accepts. The paper's reset rule is the default, and the
 //! claims hold off the presets: on a seeded family of generated scenarios
-//! (src/core/batch/family.rs; `auvlab family` reports it) and on both presets against the
+//! (crates/auvlab-core/src/batch/family.rs; `auvlab family` reports it) and on both presets against the
 //! paper's Tables 3–4.
 
 use auvlab::core::batch::family::{left_the_path, COMPARED};

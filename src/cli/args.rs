@@ -166,7 +166,7 @@ pub enum Command {
     },
     /// The paper's three controllers over a seeded family of generated scenarios (random
     /// six-leg waypoint paths, a current of 0–0.3 m/s from any direction, a delay of 0–2 s;
-    /// src/core/batch/family.rs): how often each left the path, the spread of its MAD_x and
+    /// crates/auvlab-core/src/batch/family.rs): how often each left the path, the spread of its MAD_x and
     /// of its estimate's fit, and in how many scenarios each pairwise ordering of MAD_x holds,
     /// over all scenarios and over those with a delay ≤ 1.6 s and ≤ 1.2 s.
     Family {
@@ -194,7 +194,7 @@ pub enum Command {
         format: LessonsFormat,
     },
     /// Every number of a config with its symbol, unit, valid range, default, equation and
-    /// help (the parameter table, src/core/params): `--format json` gives
+    /// help (the parameter table, crates/auvlab-core/src/params): `--format json` gives
     /// `[{"path", "symbol", "unit", "min", "max", "default", "equation", "help"}, …]`.
     Params {
         /// Output format.

@@ -5,7 +5,7 @@
 //!
 //! # Adding a controller
 //!
-//! 1. Write one file in `src/core/control/` with a `Clone` type that implements
+//! 1. Write one file in `crates/auvlab-core/src/control/` with a `Clone` type that implements
 //!    [`Controller`](super::controller::Controller) and a `pub const SPEC: ControllerSpec`
 //!    that says its name, colour, what it is and how to build it from a
 //!    [`BuildContext`](super::controller::BuildContext) (see `pi.rs`, the PI controller, as
