@@ -15,10 +15,10 @@ use super::Vec2;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CurrentConfig {
-    /// Mean speed in m/s (≥ 0). Default 0.2 (paper §4.2).
+    /// Mean speed in m/s (≥ 0). Default (see the parameter table; paper §4.2).
     pub speed: f64,
     /// Direction the current flows towards, in degrees, measured like the heading ψ: from the
-    /// inertial x axis towards the y axis. Default 90 (along +y, scenario 1).
+    /// inertial x axis towards the y axis. Default (see the parameter table; along +y, scenario 1).
     pub direction_deg: f64,
     /// Optional slow random variation of speed and direction; `null` for a constant current.
     pub variation: Option<CurrentVariation>,
@@ -38,11 +38,11 @@ impl Default for CurrentConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CurrentVariation {
-    /// Stationary standard deviation of the speed in m/s (≥ 0). Default 0.05.
+    /// Stationary standard deviation of the speed in m/s (≥ 0).
     pub speed_std: f64,
-    /// Stationary standard deviation of the direction in degrees (≥ 0). Default 15.
+    /// Stationary standard deviation of the direction in degrees (≥ 0).
     pub direction_std_deg: f64,
-    /// Correlation time of both processes in s (> 0). Default 60.
+    /// Correlation time of both processes in s (> 0).
     pub time_constant_s: f64,
 }
 

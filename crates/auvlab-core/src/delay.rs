@@ -20,13 +20,13 @@ use super::Vec3;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DelayConfig {
-    /// Nominal measurement delay d in s (≥ 0). Default 1.2 (Table 2).
+    /// Nominal measurement delay d in s (≥ 0). Default (see the parameter table; Table 2).
     pub seconds: f64,
-    /// Half-width of the uncertainty band around `seconds`, in s (≥ 0). Default 0.
+    /// Half-width of the uncertainty band around `seconds`, in s (≥ 0).
     pub jitter_seconds: f64,
-    /// How long each drawn delay is held, in s (> 0). Default 1.
+    /// How long each drawn delay is held, in s (> 0).
     pub jitter_period_s: f64,
-    /// Actuation delay in s (≥ 0), rounded to whole samples. Default 0.
+    /// Actuation delay in s (≥ 0), rounded to whole samples.
     pub input_seconds: f64,
 }
 

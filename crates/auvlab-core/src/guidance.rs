@@ -73,27 +73,27 @@ pub enum SwayReference {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct GuidanceConfig {
-    /// Position gain K_p in 1/s (> 0). Default 0.1: a position error of 1 m asks for 0.1 m/s.
+    /// Position gain K_p in 1/s (> 0). The default (parameter table): a position error of 1 m asks for 0.1 m/s.
     pub position_gain: f64,
-    /// Heading gain K_ψ in 1/s (> 0). Default 0.5.
+    /// Heading gain K_ψ in 1/s (> 0).
     pub heading_gain: f64,
-    /// Largest commanded speed over ground U_max in m/s (> 0). Default 1.2 (below the 1.29 m/s
+    /// Largest commanded speed over ground U_max in m/s (> 0). Default (see the parameter table; below the 1.29 m/s
     /// the thruster can reach).
     pub max_speed: f64,
-    /// Largest commanded yaw rate r_max in deg/s (> 0). Default 5 (full yaw moment holds about
+    /// Largest commanded yaw rate r_max in deg/s (> 0). Default (see the parameter table; full yaw moment holds about
     /// 6.8 °/s on the T-SEA I, so the reference stays reachable).
     pub max_yaw_rate_deg_s: f64,
     /// How the sway reference is formed. Default `drift` (path held by heading).
     pub sway_reference: SwayReference,
     /// Share κ in (0, 1] of the thrust left over from drag that the surge reference may ask
-    /// for to speed up or brake (see the module docs). Default 0.5.
+    /// for to speed up or brake (see the module docs).
     pub surge_authority: f64,
     /// With `sway_reference` = `track`: largest sway-speed change Δv_max the reference asks
-    /// for, in m/s, in (0, 5]. Default 0.05 (the sway thrust holds about 0.08 m/s through the
+    /// for, in m/s, in (0, 5]. Default (see the parameter table; the sway thrust holds about 0.08 m/s through the
     /// water).
     pub max_sway_change: f64,
     /// Time constant T_β in s of the low-pass filter on the measured drift angle, in [0, 10⁴];
-    /// 0 switches drift compensation off. Default 10 (slow enough not to chase the sway of a turn).
+    /// 0 switches drift compensation off. Default (see the parameter table; slow enough not to chase the sway of a turn).
     pub drift_time_constant_s: f64,
 }
 

@@ -70,7 +70,9 @@ fn migrate_true_pjm(text: &str) -> Option<String> {
     Some(v.to_string())
 }
 
-/// A complete run configuration. Defaults are scenario 1 of the paper.
+/// A complete run configuration. Defaults are scenario 1 of the paper. The unit, valid range,
+/// default and source of every number in it are in one place, the parameter table
+/// ([`crate::params`], `auvlab params`); the field docs say what each value means.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Config {

@@ -12,10 +12,10 @@ pub struct PlantConfig {
     /// The vehicle's nominal parameters. Default T-SEA I ([`VehicleParams::t_sea_i`]).
     pub vehicle: VehicleParams,
     /// Plant uncertainty: the true plant's added-mass coefficients are the nominal ones × this
-    /// factor, in [0.1, 5]. Default 1.
+    /// factor, in [0.1, 5].
     pub added_mass_scale: f64,
     /// Plant uncertainty: the true plant's damping coefficients are the nominal ones × this
-    /// factor, in [0.1, 5]. Default 1.
+    /// factor, in [0.1, 5].
     pub damping_scale: f64,
 }
 
@@ -45,7 +45,7 @@ pub struct SensorConfig {
     /// m, m, deg, m/s, m/s, deg/s (≥ 0). Default all 0.
     pub noise_std: [f64; 6],
     /// Probability in [0, 1) that a sample is lost; the controller then sees the last
-    /// received value again. Default 0.
+    /// received value again.
     pub dropout_probability: f64,
     /// Quantisation step of [x, y, ψ, u, v, r] in the units of `noise_std` (≥ 0, 0 = none).
     /// Default all 0.
@@ -65,13 +65,12 @@ impl SensorConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SimulationConfig {
-    /// Controller sample time T_s in s, in [0.01, 1]. Default 0.1 (the plant is integrated with
+    /// Controller sample time T_s in s, in [0.01, 1]. Default (see the parameter table; the plant is integrated with
     /// RK4 substeps inside each sample, see [`crate::plant`]).
     pub sample_time: f64,
     /// Run length in s (> 0); `null` = the time of the last waypoint. Default `null`.
     pub duration: Option<f64>,
     /// Seed of every random process (current variation, delay jitter, sensor faults).
-    /// Default 1.
     pub seed: u64,
 }
 

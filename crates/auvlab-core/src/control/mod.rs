@@ -145,11 +145,11 @@ pub enum LawDisturbance {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ResetParams {
-    /// Lower bound β₁ on |φ_ii| (> 0). Default 0.01 (c/10).
+    /// Lower bound β₁ on |φ_ii| (> 0). Default (see the parameter table; c/10).
     pub beta1: f64,
-    /// Upper bound β₂ on |φ_ij|, i ≠ j (> 0). Default 0.05 (c/2).
+    /// Upper bound β₂ on |φ_ij|, i ≠ j (> 0). Default (see the parameter table; c/2).
     pub beta2: f64,
-    /// α ≥ 1: |φ_ii| must stay below αβ₁. Default 30 (upper bound 0.3 = 3c).
+    /// α ≥ 1: |φ_ii| must stay below αβ₁. Default (see the parameter table; upper bound 0.3 = 3c).
     pub alpha: f64,
     /// Whether the rules apply at all (an ablation: `false` keeps every estimate and
     /// prediction as computed, except a non-finite one, which is still put back). Default on.
@@ -231,7 +231,7 @@ pub struct Normalisation {
     /// the defaults).
     pub nu_scale: Option<[f64; 3]>,
     /// c in (0, 10]: the nominal one-sample Jacobian in normalised units when `nu_scale` is
-    /// `null` (the diagonal of Φ̂(1) should match it). Default 0.1 (= 1/N, see the module docs).
+    /// `null` (the diagonal of Φ̂(1) should match it). Default (see the parameter table; = 1/N, see the module docs).
     pub nominal_pjm: f64,
 }
 
@@ -252,24 +252,24 @@ impl Default for Normalisation {
 pub struct ControllerParams {
     /// Which controllers to run.
     pub enabled: Enabled,
-    /// λ > 0, weight on input changes (eqs 21–23, 34). Default 0.56 (Table 2).
+    /// λ > 0, weight on input changes (eqs 21–23, 34). Default (see the parameter table; Table 2).
     pub lambda: f64,
-    /// μ > 0, penalty of the PJM estimator (eqs 16–17). Default 1 (Table 2).
+    /// μ > 0, penalty of the PJM estimator (eqs 16–17). Default (see the parameter table; Table 2).
     pub mu: f64,
-    /// ζ ∈ (0, 2], step of the PJM estimator (eq 17). Default 0.8 (Table 2).
+    /// ζ ∈ (0, 2], step of the PJM estimator (eq 17). Default (see the parameter table; Table 2).
     pub zeta: f64,
     /// ρ ∈ (0, 1], step factor of the control laws: eq 34 for MFAC; eq 24 has none, so for
-    /// MFAPC it scales gᵀΔU, and ρ = 1 is eq 24 as printed. Default 1 (Table 2).
+    /// MFAPC it scales gᵀΔU, and ρ = 1 is eq 24 as printed. Default (see the parameter table; Table 2).
     pub rho: f64,
-    /// Prediction horizon N ≥ N_u (eqs 13–15). Default 10: 1 s at T_s = 0.1 s, about the
+    /// Prediction horizon N ≥ N_u (eqs 13–15). The default (parameter table): 1 s at T_s = 0.1 s, about the
     /// paper's delay (the paper gives no value).
     pub horizon_n: usize,
-    /// Control horizon N_u in 1..=5 (eqs 15, 22). Default 3 (the paper gives no value; with
+    /// Control horizon N_u in 1..=5 (eqs 15, 22). Default (see the parameter table; the paper gives no value; with
     /// N_u = 1 the PJM prediction of eqs 18–20 would not be used at all).
     pub horizon_nu: usize,
-    /// AR order n_p in 1..=7 (eq 18, Remark 3 suggests 2–7). Default 3.
+    /// AR order n_p in 1..=7 (eq 18, Remark 3 suggests 2–7).
     pub ar_order: usize,
-    /// δ ∈ (0, 1], penalty of the AR coefficient update (eqs 19–20). Default 1.
+    /// δ ∈ (0, 1], penalty of the AR coefficient update (eqs 19–20).
     pub delta: f64,
     /// Predict Φ̂(k+1) … Φ̂(k+N_u−1) with the AR model (eqs 18–20); `false` holds Φ̂(k) over
     /// the control horizon (an ablation). Default on.

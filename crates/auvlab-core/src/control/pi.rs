@@ -65,7 +65,7 @@ pub const SPEC: ControllerSpec = ControllerSpec {
 #[serde(default, deny_unknown_fields)]
 pub struct PiParams {
     /// f = τ_c/θ > 0: the SIMC closed-loop time constant τ_c as a multiple of the loop's dead
-    /// time θ. Default 1 (Skogestad's "tight control"); larger is slower and more robust.
+    /// time θ. Default (see the parameter table; Skogestad's "tight control"); larger is slower and more robust.
     pub tau_c_factor: f64,
 }
 

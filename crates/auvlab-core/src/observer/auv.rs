@@ -43,12 +43,11 @@ use crate::{Mat3, Vec3};
 pub struct ObserverConfig {
     /// Relative error δ of the observer's model ([`VehicleParams::mismatched`]): its mass,
     /// I_z, added-mass and damping coefficients are the vehicle's × (1 + δ). In (−0.9, 5].
-    /// Default 0.2.
     pub model_mismatch: f64,
-    /// Pole p of the estimation-error dynamics per sample, in [0, 1). Default 0.7.
+    /// Pole p of the estimation-error dynamics per sample, in [0, 1).
     pub pole: f64,
     /// Premise box: largest surge speed (m/s), |sway speed| (m/s) and |yaw rate| (rad/s)
-    /// at which the local models are built (> 0). Default [1.2, 0.3, 0.3].
+    /// at which the local models are built (> 0).
     pub premise_max: [f64; 3],
     /// Carry the lumped disturbance b as three extra states (see the module docs). `false`
     /// is the paper's eq 25 form (an ablation): velocity states only, their poles at `pole`.

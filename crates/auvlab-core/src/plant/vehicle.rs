@@ -45,9 +45,9 @@ use crate::Vec3;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VehicleParams {
-    /// Mass m in kg. Default 65 (T-SEA I, Table 1).
+    /// Mass m in kg. Default (see the parameter table; T-SEA I, Table 1).
     pub mass: f64,
-    /// Yaw moment of inertia I_z about the centre of gravity in kg·m². Default 19.0.
+    /// Yaw moment of inertia I_z about the centre of gravity in kg·m².
     pub inertia_z: f64,
     /// Surge added mass X_u̇ in kg (≤ 0). Default −2.01.
     pub x_udot: f64,
