@@ -147,6 +147,9 @@ stage "clippy (native)" cargo clippy --all-targets -- -D warnings
 stage "clippy (wasm32)" cargo clippy --lib --bins --target wasm32-unknown-unknown -- -D warnings
 stage "clippy (headless)" cargo clippy --all-targets --no-default-features -- -D warnings
 stage "core guard" core_guard
+# No import loop among sibling modules, no function over 80 lines outside marked data
+# tables, at most 5 cfg(target_arch) lines in src/app/ (issue 26; the script's docs say how).
+stage "structure" python3 scripts/structure.py
 stage "cargo doc" env RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet
 stage "cargo test (native)" native_tests
 # The headless build's tests: the core, the CLI and the figures without the `gui` feature

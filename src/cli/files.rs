@@ -7,8 +7,9 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context as _};
 
 use crate::core::config::Config;
-use crate::core::sim::{RunResult, Simulation};
+use crate::core::sim::{Recording, RunResult, Simulation};
 use crate::core::trajectory::Preset;
+use crate::core::valid::ValidConfig;
 use crate::figures;
 
 /// Runs both paper scenarios and writes their figures under `out/comb` and `out/hexagon`,
@@ -19,7 +20,7 @@ pub fn write_figures(out: &Path) -> anyhow::Result<()> {
         let dir = out.join(name);
         std::fs::create_dir_all(&dir)
             .with_context(|| format!("cannot create directory {}", dir.display()))?;
-        let result = run_config(&Config::preset(preset))?;
+        let result = run_config(&ValidConfig::new(Config::preset(preset))?);
         for (file, svg) in figures::figure_set(&result) {
             let path = dir.join(file);
             std::fs::write(&path, svg)
@@ -30,8 +31,8 @@ pub fn write_figures(out: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Reads and validates a config file, with the file name in every error.
-pub fn read_config(path: &Path) -> anyhow::Result<Config> {
+/// Reads and checks a config file, with the file name in every error.
+pub fn read_config(path: &Path) -> anyhow::Result<ValidConfig> {
     let meta =
         std::fs::metadata(path).with_context(|| format!("cannot read {}", path.display()))?;
     if meta.len() > crate::core::config::MAX_CONFIG_BYTES as u64 {
@@ -43,12 +44,12 @@ pub fn read_config(path: &Path) -> anyhow::Result<Config> {
     }
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    Config::from_json(&text).with_context(|| path.display().to_string())
+    ValidConfig::from_json(&text).with_context(|| path.display().to_string())
 }
 
-/// Runs a validated config to the end.
-pub fn run_config(cfg: &Config) -> anyhow::Result<RunResult> {
-    Ok(Simulation::new(cfg)?.run())
+/// Runs a checked config to the end, recording its time series.
+pub fn run_config(cfg: &ValidConfig) -> RunResult {
+    Simulation::start(cfg, Recording::Series).run()
 }
 
 /// Refuses an output path that is the input config, which writing would destroy.

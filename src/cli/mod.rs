@@ -13,6 +13,7 @@ use crate::core::batch::{
 };
 use crate::core::config::{Config, ControllerKind};
 use crate::core::trajectory::Preset;
+use crate::core::valid::ValidConfig;
 use crate::report;
 
 mod args;
@@ -270,7 +271,7 @@ fn run_file(config: &Path, format: RunFormat, out: Option<&Path>) -> anyhow::Res
     for w in cfg.warnings() {
         eprintln!("warning: {w}");
     }
-    let result = run_config(&cfg)?;
+    let result = run_config(&cfg);
     let text = match format {
         RunFormat::Json => report::metrics_json(&result),
         RunFormat::Csv => report::series_csv(&result),
@@ -288,9 +289,8 @@ fn stability(
     refuse_overwriting(out, config)?;
     let cfg = match config {
         Some(path) => read_config(path)?,
-        None => Config::preset(preset.into()),
+        None => ValidConfig::new(Config::preset(preset.into()))?,
     };
-    cfg.validate()?;
     let checks = stability_checks(&cfg);
     let text = match format {
         StabilityFormat::Json => {
@@ -359,7 +359,8 @@ fn montecarlo(base: &BatchBase, spec: &MonteCarloSpec, output: BatchOutput) -> a
 fn base_config(base: &BatchBase, out: Option<&Path>) -> anyhow::Result<Config> {
     refuse_overwriting(out, base.config.as_deref())?;
     match &base.config {
-        Some(p) => read_config(p),
+        // Each run of a batch checks the config it makes from this one.
+        Some(p) => Ok(read_config(p)?.into_inner()),
         None => Ok(Config::preset(base.preset.into())),
     }
 }

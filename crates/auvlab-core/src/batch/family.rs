@@ -88,7 +88,7 @@ impl Family {
 
     /// The metrics of scenario `i` (no time series).
     pub fn run(&self, i: usize) -> Result<RunMetrics, ConfigError> {
-        run_metrics(&self.config(i))
+        run_metrics(self.config(i))
     }
 }
 

@@ -12,7 +12,8 @@ use super::config::{Config, ControllerKind};
 use super::control::CONTROLLER_COUNT;
 use super::error::ConfigError;
 use super::metrics::Metrics;
-use super::sim::{RunResult, Simulation};
+use super::sim::{Recording, RunResult, Simulation};
+use super::valid::ValidConfig;
 
 pub mod family;
 mod montecarlo;
@@ -48,10 +49,12 @@ impl RunMetrics {
     }
 }
 
-/// The metrics of one run of `cfg` (no time series).
-fn run_metrics(cfg: &Config) -> Result<RunMetrics, ConfigError> {
+/// The metrics of one run of `cfg` (no time series), checked here, once: a batch makes each
+/// run's config itself.
+fn run_metrics(cfg: Config) -> Result<RunMetrics, ConfigError> {
+    let cfg = ValidConfig::new(cfg)?;
     Ok(RunMetrics::of(
-        &Simulation::with_recording(cfg, false)?.run(),
+        &Simulation::start(&cfg, Recording::MetricsOnly).run(),
     ))
 }
 

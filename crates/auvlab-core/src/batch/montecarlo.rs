@@ -80,7 +80,7 @@ impl MonteCarloSpec {
 
     /// Runs number `i`.
     pub fn run(&self, base: &Config, i: usize) -> Result<RunMetrics, ConfigError> {
-        run_metrics(&self.config(base, i))
+        run_metrics(self.config(base, i))
     }
 }
 
@@ -125,6 +125,6 @@ impl Neighbourhood {
 
     /// Runs number `i`.
     pub fn run(&self, base: &Config, i: usize) -> Result<RunMetrics, ConfigError> {
-        run_metrics(&self.config(base, i))
+        run_metrics(self.config(base, i))
     }
 }

@@ -324,7 +324,7 @@ impl SweepSpec {
 
     /// Runs number `i`.
     pub fn run(&self, base: &Config, i: usize) -> Result<RunMetrics, ConfigError> {
-        run_metrics(&self.config(base, i))
+        run_metrics(self.config(base, i))
     }
 }
 

@@ -36,6 +36,7 @@ use super::plant::{Plant, PlantState, VehicleParams};
 use super::rng::Rng;
 use super::stability;
 use super::trajectory::{Reference, TrajectorySampler};
+use super::valid::ValidConfig;
 use super::Vec3;
 use lane::{Sample, Shared};
 
@@ -46,8 +47,9 @@ pub use super::result::{LaneResult, RunResult};
 pub use super::series::{Series, StepRecord};
 pub use lane::{true_pjm, Lane};
 
-/// A running simulation. Build it with [`Simulation::new`], then call [`Simulation::step`]
-/// (one sample, for live animation) or [`Simulation::run`] (to the end).
+/// A running simulation. Build it from a checked config with [`Simulation::start`] (or from
+/// an unchecked one with [`Simulation::new`], which checks it first), then call
+/// [`Simulation::step`] (one sample, for live animation) or [`Simulation::run`] (to the end).
 #[derive(Clone, Debug)]
 pub struct Simulation {
     cfg: Config,
@@ -64,15 +66,44 @@ pub struct Simulation {
     lanes: Vec<Lane>,
 }
 
+/// What a run keeps besides its metrics.
+#[derive(Clone, Debug, Default)]
+pub enum Recording {
+    /// Metrics only (batch runs).
+    #[default]
+    MetricsOnly,
+    /// The time series of every lane, in fresh buffers.
+    Series,
+    /// The time series, in the buffers of an earlier result (see [`Simulation::recycling`]).
+    Into(RunResult),
+}
+
 impl Simulation {
-    /// Validates `cfg` and sets up every enabled controller; records time series.
+    /// Sets up every enabled controller for the checked config `cfg`, recording what
+    /// `recording` says. The config is not checked again: holding a [`ValidConfig`] is the
+    /// proof.
+    pub fn start(cfg: &ValidConfig, recording: Recording) -> Self {
+        let (record, old) = match recording {
+            Recording::MetricsOnly => (false, None),
+            Recording::Series => (true, None),
+            Recording::Into(old) => (true, Some(old)),
+        };
+        Self::build(cfg, record, old)
+    }
+
+    /// Checks `cfg` and sets up every enabled controller; records time series.
     pub fn new(cfg: &Config) -> Result<Self, ConfigError> {
         Self::with_recording(cfg, true)
     }
 
     /// As [`Simulation::new`]; with `record` false only metrics are kept (for batch runs).
     pub fn with_recording(cfg: &Config, record: bool) -> Result<Self, ConfigError> {
-        Self::build(cfg, record, None)
+        let recording = if record {
+            Recording::Series
+        } else {
+            Recording::MetricsOnly
+        };
+        Ok(Self::start(&ValidConfig::new(cfg.clone())?, recording))
     }
 
     /// As [`Simulation::new`], recording into the time-series buffers of an earlier result
@@ -81,11 +112,14 @@ impl Simulation {
     /// need not map and zero fresh pages (natively about 2.5 ms of a 12 ms comb run on this
     /// machine). The results are the same as [`Simulation::new`]'s.
     pub fn recycling(cfg: &Config, old: RunResult) -> Result<Self, ConfigError> {
-        Self::build(cfg, true, Some(old))
+        Ok(Self::start(
+            &ValidConfig::new(cfg.clone())?,
+            Recording::Into(old),
+        ))
     }
 
-    fn build(cfg: &Config, record: bool, old: Option<RunResult>) -> Result<Self, ConfigError> {
-        cfg.validate()?;
+    fn build(cfg: &ValidConfig, record: bool, old: Option<RunResult>) -> Self {
+        let cfg = cfg.config();
         // Without an earlier result there is nothing to recycle: an empty list.
         let mut spare: Vec<(ControllerKind, Series)> = old
             .map(|r| {
@@ -128,7 +162,7 @@ impl Simulation {
             .collect();
         let horizon = p.horizon_n.max(1);
         let seed = cfg.simulation.seed;
-        Ok(Self {
+        Self {
             cfg: cfg.clone(),
             shared: Shared {
                 ts,
@@ -150,7 +184,7 @@ impl Simulation {
             sensor_rng: Rng::stream(seed, 3),
             preview: vec![Reference::default(); horizon + n_in + 1],
             lanes,
-        })
+        }
     }
 
     /// The configuration.
