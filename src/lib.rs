@@ -29,5 +29,8 @@ pub mod app;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 
+#[cfg(all(feature = "gui", not(target_arch = "wasm32")))]
+pub mod desktop;
+
 #[cfg(target_arch = "wasm32")]
 pub mod web;

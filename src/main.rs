@@ -16,7 +16,7 @@ fn main() -> std::process::ExitCode {
 
 #[cfg(all(not(target_arch = "wasm32"), feature = "gui"))]
 fn open_app() -> std::process::ExitCode {
-    match auvlab::app::run_native() {
+    match auvlab::desktop::run_native() {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: could not open the desktop app: {e}");

@@ -7,13 +7,19 @@ use auvlab::app::{AuvLabApp, Tab};
 use auvlab::core::config::{Config, ControllerKind};
 use auvlab::core::control::ControlLaw;
 use auvlab::core::trajectory::{Preset, Trajectory};
+use auvlab::desktop::Desktop;
 use egui::accesskit::Role;
 use egui_kittest::kittest::NodeT as _;
 use egui_kittest::kittest::Queryable as _;
 use egui_kittest::Harness;
 
+/// The app at its defaults, on the desktop platform.
+fn app() -> AuvLabApp {
+    AuvLabApp::from_state(Persisted::default(), Vec::new(), Box::new(Desktop))
+}
+
 fn harness() -> Harness<'static, AuvLabApp> {
-    harness_with(AuvLabApp::default())
+    harness_with(app())
 }
 
 fn harness_with(app: AuvLabApp) -> Harness<'static, AuvLabApp> {
@@ -262,7 +268,11 @@ fn an_invalid_saved_scenario_is_restored_with_its_error() {
         ..Persisted::default()
     };
     let restored = Persisted::restore(&saved.to_storage()).expect("the state was refused");
-    let h = harness_with(AuvLabApp::from_state(restored, Vec::new()));
+    let h = harness_with(AuvLabApp::from_state(
+        restored,
+        Vec::new(),
+        Box::new(Desktop),
+    ));
     let app = h.state();
     assert_eq!(app.state.config, custom, "the user's scenario was dropped");
     assert_eq!(app.state.custom.as_ref(), Some(&custom));
@@ -553,7 +563,7 @@ fn hovering_a_time_plot_shows_the_time_and_each_value() {
 fn random_use_breaks_nothing() {
     use auvlab::core::sim::Simulation;
     use egui::{Event, Key, Modifiers, PointerButton, Pos2};
-    let mut app = AuvLabApp::default();
+    let mut app = app();
     app.state.config.simulation.duration = Some(30.0);
     let mut h = harness_with(app);
     let start = h.state().state.config.clone();
@@ -796,7 +806,7 @@ fn pinning_a_run_and_changing_lambda_shows_the_change() {
     h.snapshot("pinned_inputs");
     // The pin is part of the stored state: a reload re-simulates it.
     let stored = h.state().state.clone();
-    let mut again = harness_with(AuvLabApp::from_state(stored, Vec::new()));
+    let mut again = harness_with(AuvLabApp::from_state(stored, Vec::new(), Box::new(Desktop)));
     again.run_steps(3);
     assert_eq!(again.state().pinned_results().len(), 1);
 }

@@ -17,6 +17,7 @@ pub mod io;
 mod menu;
 mod notices;
 pub mod panels;
+pub mod platform;
 mod playback;
 pub mod runner;
 pub mod scenario;
@@ -34,6 +35,7 @@ use crate::core::sim::RunResult;
 use io::Inbox;
 pub use notices::{Notice, Severity, NOTICE_SECONDS};
 use panels::paths::{waypoint_table_ui, PathEditor};
+pub use platform::Platform;
 use runner::Runner;
 use scenario::Undo;
 use state::{Persisted, Scenario};
@@ -62,67 +64,35 @@ pub struct AuvLabApp {
     /// The runs of `state.pins` (None until re-simulated).
     pinned: Vec<Option<Arc<RunResult>>>,
     inbox: Inbox,
-    #[cfg(target_arch = "wasm32")]
+    /// Where the app runs: workers, files, links and page hooks.
+    platform: Box<dyn Platform>,
+    /// The link fragment last set (to set it only when it changes).
     last_hash: String,
     /// The last result generation published to the page (`window.auvlabShown`).
-    #[cfg(target_arch = "wasm32")]
     published_generation: u64,
 }
 
-impl Default for AuvLabApp {
-    fn default() -> Self {
-        Self::from_state(Persisted::default(), Vec::new())
-    }
-}
-
 impl AuvLabApp {
-    /// Creates the app, restoring saved state (and, on the web, a config from the link).
-    pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+    /// Creates the app on `platform`, restoring saved state and, where the app has a link,
+    /// what the link it was opened with holds.
+    pub fn new(cc: &eframe::CreationContext<'_>, platform: Box<dyn Platform>) -> Self {
         style::install_fonts(&cc.egui_ctx);
         let mut notices = Vec::new();
         let mut state = Persisted::default();
         if let Some(text) = cc.storage.and_then(|s| s.get_string(state::STORAGE_KEY)) {
             match Persisted::restore(&text) {
                 Ok(p) => state = p,
-                Err(msg) => {
-                    notices.push(Notice::error(format!("{msg}; starting from the defaults.")))
-                }
+                Err(e) => notices.push(Notice::error(format!("{e}; starting from the defaults."))),
             }
         }
-        #[cfg(target_arch = "wasm32")]
-        let mut undo = None;
-        #[cfg(target_arch = "wasm32")]
-        let parts = io::page_hash()
-            .map(|h| state::split_hash(&h))
-            .unwrap_or_default();
-        #[cfg(target_arch = "wasm32")]
-        match state::config_from_hash(&parts.main) {
-            Ok(Some(cfg)) => {
-                let before = state.clone();
-                match state.adopt_link(cfg) {
-                    state::LinkOutcome::Unchanged => {}
-                    state::LinkOutcome::Preset(s) => {
-                        notices.push(Notice::info(format!("Opened {} from the link.", s.label())))
-                    }
-                    state::LinkOutcome::Custom { replaced } => {
-                        notices.push(Notice::info("Loaded the configuration from the link."));
-                        if replaced {
-                            undo = Some(Undo {
-                                what: "The link's configuration replaced your previous custom scenario.".into(),
-                                before,
-                            });
-                        }
-                    }
-                }
-            }
-            Ok(None) => {}
-            Err(msg) => notices.push(Notice::error(msg)),
-        }
-        #[allow(unused_mut)]
-        let mut app = Self::from_state(state, notices);
-        #[cfg(target_arch = "wasm32")]
-        {
-            app.undo = undo;
+        let parts = platform.link_fragment().map(|h| state::split_hash(&h));
+        let undo = match &parts {
+            Some(parts) => adopt_link_config(&mut state, &parts.main, &mut notices),
+            None => None,
+        };
+        let mut app = Self::from_state(state, notices, platform);
+        app.undo = undo;
+        if let Some(parts) = parts {
             app.apply_link_parts(&cc.egui_ctx, &parts);
         }
         app
@@ -153,8 +123,8 @@ impl AuvLabApp {
             }
         }
     }
-    /// An app showing `state`, with `notices` to display; starts the first run.
-    pub fn from_state(state: Persisted, notices: Vec<Notice>) -> Self {
+    /// An app on `platform` showing `state`, with `notices` to display; starts the first run.
+    pub fn from_state(state: Persisted, notices: Vec<Notice>, platform: Box<dyn Platform>) -> Self {
         let mut app = Self {
             state,
             runner: Runner::default(),
@@ -169,9 +139,8 @@ impl AuvLabApp {
             lessons: Default::default(),
             pinned: Vec::new(),
             inbox: Inbox::default(),
-            #[cfg(target_arch = "wasm32")]
+            platform,
             last_hash: String::new(),
-            #[cfg(target_arch = "wasm32")]
             published_generation: 0,
         };
         app.rerun();
@@ -325,8 +294,12 @@ impl AuvLabApp {
         let view = self.runner.view.clone();
         let cursor = self.runner.cursor;
         match self.tab {
-            Tab::Sweep => return self.batch.sweep_ui(ui, &self.state.config),
-            Tab::MonteCarlo => return self.batch.monte_carlo_ui(ui, &self.state.config),
+            Tab::Sweep => return self.batch.sweep_ui(ui, &self.state.config, &*self.platform),
+            Tab::MonteCarlo => {
+                return self
+                    .batch
+                    .monte_carlo_ui(ui, &self.state.config, &*self.platform)
+            }
             _ => {}
         }
         let pins = self.pinned_results();
@@ -385,13 +358,11 @@ impl AuvLabApp {
     }
 
     /// Advances the run in progress by a frame's budget; true when it completed now (the
-    /// URL then follows it, on the web).
-    #[cfg_attr(not(target_arch = "wasm32"), allow(unused_variables))]
+    /// link then follows it, where the app has one).
     fn advance_run(&mut self, ctx: &egui::Context) -> bool {
         let completed = self.runner.advance();
-        #[cfg(target_arch = "wasm32")]
         if completed {
-            self.update_hash(ctx);
+            self.update_link(ctx);
         }
         completed
     }
@@ -403,7 +374,7 @@ impl AuvLabApp {
         self.keyboard(&ctx);
         self.advance_run(&ctx);
         // Batch jobs progress whichever tab is open; pinned runs are re-simulated one a frame.
-        self.batch.poll();
+        self.batch.poll(&*self.platform);
         self.refresh_pins(1);
         let dt = ctx.input(|i| i.stable_dt) as f64;
         self.runner.tick(dt.min(0.1), self.state.speed.factor());
@@ -462,10 +433,9 @@ impl AuvLabApp {
             });
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui));
         self.notices_ui(&ctx);
-        #[cfg(target_arch = "wasm32")]
         if self.runner.generation != self.published_generation {
             self.published_generation = self.runner.generation;
-            crate::web::publish_shown(self.published_generation);
+            self.platform.publish_shown(self.published_generation);
         }
     }
 }
@@ -480,19 +450,30 @@ impl eframe::App for AuvLabApp {
     }
 }
 
-/// Opens the dashboard in a native window (blocks until it is closed).
-#[cfg(not(target_arch = "wasm32"))]
-pub fn run_native() -> eframe::Result {
-    let native_options = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default()
-            .with_title("auvlab – data-driven AUV tracking lab")
-            .with_inner_size([1280.0, 800.0])
-            .with_min_inner_size([900.0, 600.0]),
-        ..Default::default()
+/// Shows the config of a link's `main` part (`#cfg=…`) in `state`, with a notice of what
+/// happened; the Undo, if it replaced a different custom scenario.
+fn adopt_link_config(state: &mut Persisted, main: &str, notices: &mut Vec<Notice>) -> Option<Undo> {
+    let cfg = match state::config_from_hash(main) {
+        Ok(Some(cfg)) => cfg,
+        Ok(None) => return None,
+        Err(msg) => {
+            notices.push(Notice::error(msg));
+            return None;
+        }
     };
-    eframe::run_native(
-        "auvlab",
-        native_options,
-        Box::new(|cc| Ok(Box::new(AuvLabApp::new(cc)))),
-    )
+    let before = state.clone();
+    match state.adopt_link(cfg) {
+        state::LinkOutcome::Unchanged => None,
+        state::LinkOutcome::Preset(s) => {
+            notices.push(Notice::info(format!("Opened {} from the link.", s.label())));
+            None
+        }
+        state::LinkOutcome::Custom { replaced } => {
+            notices.push(Notice::info("Loaded the configuration from the link."));
+            replaced.then(|| Undo {
+                what: "The link's configuration replaced your previous custom scenario.".into(),
+                before,
+            })
+        }
+    }
 }

@@ -22,13 +22,15 @@
 //! `{runs, done, place, started, finished, frame_s, refresh_s}`: its size, the runs done (set
 //! at the end), where it runs (e.g. `"in 2 Web Workers"`), `performance.now()` (ms) when it
 //! started and when its results were taken (`null` before), and at the end the time a frame
-//! took and the progress refresh interval chosen from it (s; `ProgressPacer` in
-//! `app/panels/batch`). The browser test times a sweep with it.
+//! took and the progress refresh interval chosen from it (s; the batch panel's progress pacer
+//! in `app/panels/batch`). The browser test times a sweep with it.
 
+pub mod platform;
 pub mod workers;
 
 use wasm_bindgen::prelude::*;
 
+use crate::app::platform::BatchReport;
 use crate::core::batch::RunMetrics;
 use crate::core::config::Config;
 use crate::core::sim::{RunResult, Simulation};
@@ -41,32 +43,55 @@ pub fn start() {
         return;
     }
     wasm_bindgen_futures::spawn_local(async {
-        if let Err(msg) = start_app().await {
+        if let Err(e) = start_app().await {
+            let msg = e.to_string();
             web_sys::console::error_1(&JsValue::from_str(&msg));
             show_error(&msg);
         }
     });
 }
 
-async fn start_app() -> Result<(), String> {
+/// Why the dashboard could not start on the page.
+#[derive(Debug, thiserror::Error)]
+enum StartError {
+    /// No `document` (not a page).
+    #[error("no document")]
+    NoDocument,
+    /// `web/index.html` was changed.
+    #[error("the page has no element with id auvlab_canvas")]
+    NoCanvas,
+    /// The element is something else.
+    #[error("auvlab_canvas is not a canvas")]
+    NotACanvas,
+    /// eframe refused (no WebGL/WebGPU, …).
+    #[error("the dashboard could not start: {0}")]
+    Eframe(String),
+}
+
+async fn start_app() -> Result<(), StartError> {
     use wasm_bindgen::JsCast as _;
     let document = web_sys::window()
         .and_then(|w| w.document())
-        .ok_or("no document")?;
+        .ok_or(StartError::NoDocument)?;
     let canvas = document
         .get_element_by_id("auvlab_canvas")
-        .ok_or("the page has no element with id auvlab_canvas")?
+        .ok_or(StartError::NoCanvas)?
         .dyn_into::<web_sys::HtmlCanvasElement>()
-        .map_err(|_| "auvlab_canvas is not a canvas")?;
+        .map_err(|_| StartError::NotACanvas)?;
     let runner = eframe::WebRunner::new();
     runner
         .start(
             canvas,
             eframe::WebOptions::default(),
-            Box::new(|cc| Ok(Box::new(crate::app::AuvLabApp::new(cc)))),
+            Box::new(|cc| {
+                Ok(Box::new(crate::app::AuvLabApp::new(
+                    cc,
+                    Box::new(platform::Browser),
+                )))
+            }),
         )
         .await
-        .map_err(|e| format!("the dashboard could not start: {e:?}"))?;
+        .map_err(|e| StartError::Eframe(format!("{e:?}")))?;
     if let Some(loading) = document.get_element_by_id("loading") {
         loading.remove();
     }
@@ -135,19 +160,16 @@ pub fn publish_shown(generation: u64) {
     set_on_window("auvlabShown", &info);
 }
 
-/// Publishes `window.auvlabBatch` (see the module docs) when a batch of `runs` starts
-/// (`pacing` `None`) or when its results are taken (`done` of them ran; `pacing` is what
-/// paced its progress frames).
-pub fn publish_batch(
-    runs: usize,
-    done: usize,
-    place: &str,
-    pacing: Option<&crate::app::panels::batch::ProgressPacer>,
-) {
-    let (frame_s, refresh_s) = pacing.map_or((JsValue::NULL, JsValue::NULL), |p| {
-        (p.cost().into(), p.refresh().into())
-    });
-    let (started, finished) = if pacing.is_some() {
+/// Publishes `window.auvlabBatch` (see the module docs) when a batch starts (`pacing`
+/// `None`) or when its results are taken (`pacing` is what paced its progress frames).
+pub fn publish_batch(report: &BatchReport<'_>) {
+    let (frame_s, refresh_s) = report
+        .pacing
+        .map_or((JsValue::NULL, JsValue::NULL), |(cost, refresh)| {
+            (cost.into(), refresh.into())
+        });
+    let (started, finished) = if report.pacing.is_some() {
+        // `undefined` where there is no earlier object: the test then sees no start time.
         let previous = web_sys::window()
             .and_then(|w| js_sys::Reflect::get(&w, &"auvlabBatch".into()).ok())
             .unwrap_or_default();
@@ -157,9 +179,9 @@ pub fn publish_batch(
         (now_ms().into(), JsValue::NULL)
     };
     let info = js_object(&[
-        ("runs", (runs as f64).into()),
-        ("done", (done as f64).into()),
-        ("place", place.into()),
+        ("runs", (report.runs as f64).into()),
+        ("done", (report.done as f64).into()),
+        ("place", report.place.into()),
         ("started", started),
         ("finished", finished),
         ("frame_s", frame_s),
@@ -171,6 +193,7 @@ pub fn publish_batch(
 /// Sets `window[name] = value` (nothing without a window).
 fn set_on_window(name: &str, value: &JsValue) {
     if let Some(window) = web_sys::window() {
+        // Setting a property of `window` fails only if it is frozen; the hooks are for tests.
         let _ = js_sys::Reflect::set(&window, &name.into(), value);
     }
 }

@@ -1,8 +1,8 @@
 //! Sensitivity sweeps (heat maps) and Monte Carlo studies (box plots) over the current
 //! config: the panel's state and its progress line here, the job runner in `job`, the two
-//! views in `sweep` and `montecarlo`. Runs go to rayon's pool on the desktop and to Web
-//! Workers in the browser; where workers cannot start they are stepped a bounded number of
-//! samples per frame, so the window never freezes. Progress is shown and a run can be
+//! views in `sweep` and `montecarlo`. Runs go to the platform's workers (rayon's pool on the
+//! desktop, Web Workers in the browser); where workers cannot start they are stepped a bounded
+//! number of samples per frame, so the window never freezes. Progress is shown and a run can be
 //! cancelled (keeping what is done).
 
 mod job;
@@ -11,6 +11,8 @@ mod sweep;
 
 use egui::Ui;
 
+use crate::app::platform::{BatchReport, Platform};
+use crate::app::runner::SAMPLES_PER_FRAME;
 use crate::core::batch::{Axis, MonteCarloSpec, RunMetrics, SweepMetric, SweepParam, SweepSpec};
 use crate::core::config::{Config, ControllerKind};
 use crate::core::control::CONTROLLER_COUNT;
@@ -172,22 +174,21 @@ impl BatchPanel {
 
     /// Moves a running job on and collects it when done; call every frame, whatever tab is
     /// open (in the browser this is where the work happens).
-    pub fn poll(&mut self) {
+    pub fn poll(&mut self, platform: &dyn Platform) {
         let Some(job) = self.job.as_mut() else {
             return;
         };
-        job.poll();
+        job.poll(SAMPLES_PER_FRAME);
         let Some(results) = job.take_results() else {
             return;
         };
         let n_done = results.iter().filter(|r| r.is_some()).count();
-        #[cfg(target_arch = "wasm32")]
-        crate::web::publish_batch(
-            job.total(),
-            job.counter().done(),
-            job.place(),
-            Some(&self.pacer),
-        );
+        platform.publish_batch(&BatchReport {
+            runs: job.total(),
+            done: job.counter().done(),
+            place: &job.place(),
+            pacing: Some((self.pacer.cost(), self.pacer.refresh())),
+        });
         match job.kind() {
             Kind::Sweep(s) => {
                 self.sweep_result = Some(Finished::new(s.clone(), job.base(), results))
@@ -204,12 +205,16 @@ impl BatchPanel {
     }
 
     /// Starts `kind` over `base` (`total` runs), unless one is running.
-    fn start(&mut self, kind: Kind, base: &Config, total: usize) {
+    fn start(&mut self, platform: &dyn Platform, kind: Kind, base: &Config, total: usize) {
         if self.job.is_none() {
             self.message = None;
-            let job = Job::start(kind, base.clone(), total);
-            #[cfg(target_arch = "wasm32")]
-            crate::web::publish_batch(total, 0, job.place(), None);
+            let job = Job::start(platform, kind, base.clone(), total);
+            platform.publish_batch(&BatchReport {
+                runs: total,
+                done: 0,
+                place: &job.place(),
+                pacing: None,
+            });
             self.job = Some(job);
         }
     }
@@ -227,8 +232,9 @@ impl BatchPanel {
                 if ui.button("Cancel").clicked() {
                     job.counter().cancel();
                 }
-                if !job.place().is_empty() {
-                    ui.weak(job.place());
+                let place = job.place();
+                if !place.is_empty() {
+                    ui.weak(place);
                 }
             });
         }

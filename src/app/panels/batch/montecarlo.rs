@@ -5,13 +5,14 @@ use egui::Ui;
 use egui_plot::{BoxElem, BoxPlot, BoxSpread, Legend, Plot};
 
 use super::{BatchPanel, Finished, Kind, MAX_GUI_RUNS};
+use crate::app::platform::Platform;
 use crate::app::style;
 use crate::core::batch::{Interval, Spread, SweepMetric};
 use crate::core::config::{Config, ControllerKind};
 
 impl BatchPanel {
     /// The Monte Carlo view.
-    pub fn monte_carlo_ui(&mut self, ui: &mut Ui, base: &Config) {
+    pub fn monte_carlo_ui(&mut self, ui: &mut Ui, base: &Config, platform: &dyn Platform) {
         ui.small("Seeded runs of the current configuration with a random current (uniform speed and direction) and delay jitter.");
         let mc = &mut self.monte_carlo;
         ui.horizontal(|ui| {
@@ -60,7 +61,12 @@ impl BatchPanel {
                 match self.monte_carlo.validate(base) {
                     Ok(()) => {
                         let n = self.monte_carlo.runs;
-                        self.start(Kind::MonteCarlo(self.monte_carlo.clone()), base, n);
+                        self.start(
+                            platform,
+                            Kind::MonteCarlo(self.monte_carlo.clone()),
+                            base,
+                            n,
+                        );
                     }
                     Err(e) => self.message = Some(format!("Cannot run this study: {e}")),
                 }

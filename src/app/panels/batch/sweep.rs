@@ -4,6 +4,7 @@ use egui::{Color32, Ui};
 use egui_plot::{Plot, Polygon};
 
 use super::{BatchPanel, Finished, Kind, MAX_GUI_RUNS};
+use crate::app::platform::Platform;
 use crate::app::style;
 use crate::core::batch::{Axis, SweepMetric, SweepParam};
 use crate::core::config::{Config, ControllerKind};
@@ -11,7 +12,7 @@ use crate::core::control::CONTROLLER_COUNT;
 
 impl BatchPanel {
     /// The sweep view.
-    pub fn sweep_ui(&mut self, ui: &mut Ui, base: &Config) {
+    pub fn sweep_ui(&mut self, ui: &mut Ui, base: &Config, platform: &dyn Platform) {
         ui.small("Runs the current configuration over a grid of two parameters, three controllers per run, metrics only.");
         axis_ui(ui, "sweep_x", &mut self.sweep.x);
         axis_ui(ui, "sweep_y", &mut self.sweep.y);
@@ -31,7 +32,7 @@ impl BatchPanel {
                 .clicked()
             {
                 match self.sweep.validate(base) {
-                    Ok(()) => self.start(Kind::Sweep(self.sweep.clone()), base, runs),
+                    Ok(()) => self.start(platform, Kind::Sweep(self.sweep.clone()), base, runs),
                     Err(e) => self.message = Some(format!("Cannot run this sweep: {e}")),
                 }
             }
