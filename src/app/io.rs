@@ -3,47 +3,8 @@
 //! platform's ([`crate::app::platform::Platform`]: threads natively, futures in the
 //! browser); their results come back through an [`Inbox`].
 
-use std::sync::{Arc, Mutex, PoisonError};
-
+use crate::app::platform::{Inbox, IoEvent, Platform};
 use crate::app::{state, style, AuvLabApp, Notice};
-
-/// Something that finished outside the frame loop.
-#[derive(Debug)]
-pub enum IoEvent {
-    /// A config file's text arrived (from a dialog or a dropped file).
-    Imported {
-        /// File name, for messages.
-        name: String,
-        /// Its contents.
-        text: String,
-    },
-    /// A message for the status line (saved, cancelled, failed…).
-    Notice(Notice),
-    /// A screenshot of the window, for PNG export.
-    Screenshot(Arc<egui::ColorImage>),
-}
-
-/// Events from dialogs, file reads and screenshots, drained once per frame.
-#[derive(Clone, Debug, Default)]
-pub struct Inbox(Arc<Mutex<Vec<IoEvent>>>);
-
-impl Inbox {
-    /// Queues an event and wakes the UI.
-    pub fn push(&self, ctx: &egui::Context, e: IoEvent) {
-        // A panic while the queue was held cannot leave it half-changed (push and take are
-        // single steps), so the queue is used as it is.
-        self.0
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .push(e);
-        ctx.request_repaint();
-    }
-
-    /// Takes every queued event.
-    pub fn drain(&self) -> Vec<IoEvent> {
-        std::mem::take(&mut *self.0.lock().unwrap_or_else(PoisonError::into_inner))
-    }
-}
 
 /// Largest file imported, bytes.
 pub const MAX_IMPORT_BYTES: usize = crate::core::config::MAX_CONFIG_BYTES;
@@ -79,7 +40,7 @@ pub fn read_event(name: String, text: Result<String, ReadError>) -> IoEvent {
 }
 
 /// Hands this frame's dropped files to the platform, which queues them as imports.
-pub fn handle_drops(ctx: &egui::Context, inbox: &Inbox, platform: &dyn super::Platform) {
+pub fn handle_drops(ctx: &egui::Context, inbox: &Inbox, platform: &dyn Platform) {
     let dropped = ctx.input(|i| i.raw.dropped_files.clone());
     for f in dropped {
         let name = f.path().file_name().map_or_else(

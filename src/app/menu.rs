@@ -3,7 +3,7 @@
 
 use egui::Ui;
 
-use super::io::IoEvent;
+use super::platform::IoEvent;
 use super::state::{self, Scenario};
 use super::{style, AuvLabApp, Notice};
 

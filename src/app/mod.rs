@@ -32,9 +32,9 @@ use std::sync::Arc;
 
 use crate::core::config::ControllerKind;
 use crate::core::sim::RunResult;
-use io::Inbox;
 pub use notices::{Notice, Severity, NOTICE_SECONDS};
 use panels::paths::{waypoint_table_ui, PathEditor};
+use platform::Inbox;
 pub use platform::Platform;
 use runner::Runner;
 use scenario::Undo;

@@ -8,13 +8,13 @@
 //! Persistence needs no method: eframe's storage is the same interface on both (a file on
 //! the desktop, `localStorage` in the browser).
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, PoisonError};
 
 use crate::core::batch::RunMetrics;
 use crate::core::config::Config;
 use crate::parallel::Progress;
 
-use super::io::Inbox;
+use super::Notice;
 
 /// The config of run `i` of a batch (shared with whichever thread or worker runs it).
 pub type RunConfigs = Arc<dyn Fn(usize) -> Config + Send + Sync>;
@@ -69,6 +69,44 @@ pub struct BatchReport<'a> {
     /// When its results were taken: the time a progress frame took and the refresh interval
     /// chosen from it, s; `None` when it starts.
     pub pacing: Option<(f64, f64)>,
+}
+
+/// Something that finished outside the frame loop.
+#[derive(Debug)]
+pub enum IoEvent {
+    /// A config file's text arrived (from a dialog or a dropped file).
+    Imported {
+        /// File name, for messages.
+        name: String,
+        /// Its contents.
+        text: String,
+    },
+    /// A message for the status line (saved, cancelled, failed…).
+    Notice(Notice),
+    /// A screenshot of the window, for PNG export.
+    Screenshot(Arc<egui::ColorImage>),
+}
+
+/// Events from dialogs, file reads and screenshots, drained once per frame.
+#[derive(Clone, Debug, Default)]
+pub struct Inbox(Arc<Mutex<Vec<IoEvent>>>);
+
+impl Inbox {
+    /// Queues an event and wakes the UI.
+    pub fn push(&self, ctx: &egui::Context, e: IoEvent) {
+        // A panic while the queue was held cannot leave it half-changed (push and take are
+        // single steps), so the queue is used as it is.
+        self.0
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .push(e);
+        ctx.request_repaint();
+    }
+
+    /// Takes every queued event.
+    pub fn drain(&self) -> Vec<IoEvent> {
+        std::mem::take(&mut *self.0.lock().unwrap_or_else(PoisonError::into_inner))
+    }
 }
 
 /// Everything the dashboard needs from where it runs.

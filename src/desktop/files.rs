@@ -3,7 +3,8 @@
 
 use std::sync::Arc;
 
-use crate::app::io::{bytes_to_text, read_event, Inbox, IoEvent, ReadError, MAX_IMPORT_BYTES};
+use crate::app::io::{bytes_to_text, read_event, ReadError, MAX_IMPORT_BYTES};
+use crate::app::platform::{Inbox, IoEvent};
 use crate::app::Notice;
 
 /// Opens a file dialog for a config JSON.

@@ -8,8 +8,7 @@ mod files;
 
 use std::sync::Arc;
 
-use crate::app::io::Inbox;
-use crate::app::platform::{BatchWorkers, Platform, RunConfigs, WorkersUnavailable};
+use crate::app::platform::{BatchWorkers, Inbox, Platform, RunConfigs, WorkersUnavailable};
 use crate::app::AuvLabApp;
 use crate::parallel::Progress;
 

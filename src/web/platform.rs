@@ -6,9 +6,10 @@ use std::sync::Arc;
 
 use wasm_bindgen::JsCast as _;
 
-use crate::app::io::{bytes_to_text, read_event, Inbox, IoEvent, ReadError};
+use crate::app::io::{bytes_to_text, read_event, ReadError};
 use crate::app::platform::{
-    BatchReport, BatchWorkers, Platform, RunConfigs, Runs, WorkerPoll, WorkersUnavailable,
+    BatchReport, BatchWorkers, Inbox, IoEvent, Platform, RunConfigs, Runs, WorkerPoll,
+    WorkersUnavailable,
 };
 use crate::app::Notice;
 use crate::parallel::Progress;
