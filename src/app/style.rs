@@ -94,13 +94,13 @@ pub fn install_fonts(ctx: &egui::Context) {
 }
 
 /// The fixed colour of a controller, used in every plot, table and export.
-pub fn controller_color(kind: ControllerKind) -> Color32 {
+pub fn controller_colour(kind: ControllerKind) -> Color32 {
     let [r, g, b] = kind.spec().colour;
     Color32::from_rgb(r, g, b)
 }
 
 /// Colour of reference curves: the theme's strong text colour.
-pub fn reference_color(ui: &Ui) -> Color32 {
+pub fn reference_colour(ui: &Ui) -> Color32 {
     ui.visuals().strong_text_color()
 }
 
@@ -108,7 +108,7 @@ pub fn reference_color(ui: &Ui) -> Color32 {
 pub fn controller_label(ui: &mut Ui, kind: ControllerKind) {
     let size = egui::vec2(12.0, 12.0);
     let (rect, _) = ui.allocate_exact_size(size, egui::Sense::hover());
-    ui.painter().rect_filled(rect, 2.0, controller_color(kind));
+    ui.painter().rect_filled(rect, 2.0, controller_colour(kind));
     ui.label(kind.name());
 }
 

@@ -77,7 +77,7 @@ impl PathEditor {
                 }
             }
         }
-        let refc = style::reference_color(ui);
+        let refc = style::reference_colour(ui);
         let editing = self.editing;
         let show_vehicles = *show_vehicles;
         let wp: Vec<[f64; 2]> = traj.waypoints.iter().map(|w| [w.x, w.y]).collect();
@@ -94,7 +94,7 @@ impl PathEditor {
                     s.eta.iter().step_by(stride).map(|e| [e[0], e[1]]).collect();
                 lines.push((
                     String::new(),
-                    style::controller_color(l.controller).gamma_multiply(0.35),
+                    style::controller_colour(l.controller).gamma_multiply(0.35),
                     pts,
                 ));
             }
@@ -114,7 +114,7 @@ impl PathEditor {
                     pts.push([e[0], e[1]]);
                     if show_vehicles {
                         poses.push((
-                            style::controller_color(l.controller),
+                            style::controller_colour(l.controller),
                             vehicle_outline(e[0], e[1], e[2], 2.5),
                         ));
                     }
@@ -123,7 +123,7 @@ impl PathEditor {
                     Some(d) => format!("{} (diverged at {:.0} s)", l.controller, d.time),
                     None => l.controller.name().to_string(),
                 };
-                lines.push((name, style::controller_color(l.controller), pts));
+                lines.push((name, style::controller_colour(l.controller), pts));
             }
         }
         let resp = Plot::new("paths")
@@ -165,19 +165,19 @@ impl PathEditor {
                         );
                     }
                 }
-                for (name, color, pts) in lines {
+                for (name, colour, pts) in lines {
                     plot_ui.line(
                         Line::new(name, pts)
-                            .color(color)
+                            .color(colour)
                             .width(1.5)
                             .allow_band(false),
                     );
                 }
-                for (color, outline) in poses {
+                for (colour, outline) in poses {
                     plot_ui.polygon(
                         Polygon::new("", outline)
-                            .fill_color(color)
-                            .stroke(egui::Stroke::new(1.0, color)),
+                            .fill_color(colour)
+                            .stroke(egui::Stroke::new(1.0, colour)),
                     );
                 }
                 (plot_ui.pointer_coordinate(), *plot_ui.transform())

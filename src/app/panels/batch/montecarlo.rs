@@ -141,7 +141,7 @@ impl BatchPanel {
                         ui.monospace(format!("{:.3}", s.median));
                         ui.monospace(format!("{:.3} – {:.3}", s.q1, s.q3));
                         ui.monospace(format!("{:.3} – {:.3}", s.min, s.max));
-                        let c = style::controller_color(kind);
+                        let c = style::controller_colour(kind);
                         boxes.push(
                             BoxPlot::new(
                                 kind.name(),

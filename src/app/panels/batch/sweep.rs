@@ -107,7 +107,7 @@ impl BatchPanel {
                                     metric.key(),
                                     metric.unit()
                                 ),
-                                colormap(if hi > lo { (val - lo) / (hi - lo) } else { 0.5 }),
+                                colour_map(if hi > lo { (val - lo) / (hi - lo) } else { 0.5 }),
                                 rect,
                             ),
                             None => (
@@ -218,7 +218,7 @@ fn cell_extent(a: &Axis, i: usize) -> (f64, f64) {
 }
 
 /// Viridis-like colour for t in [0, 1].
-fn colormap(t: f64) -> Color32 {
+fn colour_map(t: f64) -> Color32 {
     let stops = [
         (68, 1, 84),
         (59, 82, 139),
@@ -250,7 +250,7 @@ fn colour_bar_ui(ui: &mut Ui, metric: SweepMetric, lo: f64, hi: f64) {
                 egui::vec2(w + 0.5, bar.height()),
             );
             ui.painter()
-                .rect_filled(r, 0.0, colormap((i as f64 + 0.5) / steps as f64));
+                .rect_filled(r, 0.0, colour_map((i as f64 + 0.5) / steps as f64));
         }
         let text = ui.visuals().text_color();
         for j in 0..=4 {

@@ -35,7 +35,7 @@ fn pinned_curves(
             let last = ((cursor / ts).floor().max(0.0) as usize).min(s.len().saturating_sub(1));
             out.push(Curve {
                 name: format!("{PIN_PREFIX}{} {}", i + 1, l.controller.name()),
-                color: style::controller_color(l.controller).gamma_multiply(0.4),
+                colour: style::controller_colour(l.controller).gamma_multiply(0.4),
                 points: decimated(&s.t, last, |k| value(s, k)),
                 dashed: true,
             });
@@ -65,7 +65,7 @@ pub fn outputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     let last = view.index_at(cursor);
     // Each plot has its legend row (about 22 px) above it.
     let h = (ui.available_height() / 3.0 - 30.0).max(100.0);
-    let refc = style::reference_color(ui);
+    let refc = style::reference_colour(ui);
     let labels = ["x (m)", "y (m)", "ψ (°)"];
     for (axis, label) in labels.iter().enumerate() {
         let mut curves = pinned_curves(pins, cursor, false, |s, i| scale(axis, s.eta[i][axis]));
@@ -73,7 +73,7 @@ pub fn outputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
             let s = &first.series;
             curves.push(Curve {
                 name: "reference".into(),
-                color: refc,
+                colour: refc,
                 points: decimated(&s.t, last, |i| scale(axis, s.reference[i][axis])),
                 dashed: true,
             });
@@ -82,7 +82,7 @@ pub fn outputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
             let s = &l.series;
             curves.push(Curve {
                 name: l.controller.name().into(),
-                color: style::controller_color(l.controller),
+                colour: style::controller_colour(l.controller),
                 points: decimated(&s.t, last, |i| scale(axis, s.eta[i][axis])),
                 dashed: false,
             });
@@ -109,7 +109,7 @@ pub fn inputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
         let mut curves = pinned_curves(pins, cursor, false, |s, i| s.tau[i][axis]);
         curves.extend(lanes(view).map(|l| Curve {
             name: l.controller.name().into(),
-            color: style::controller_color(l.controller),
+            colour: style::controller_colour(l.controller),
             points: decimated(&l.series.t, last, |i| l.series.tau[i][axis]),
             dashed: false,
         }));
@@ -130,7 +130,7 @@ pub fn errors_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
         let mut curves = pinned_curves(pins, cursor, false, |s, i| scale(axis, s.error[i][axis]));
         curves.extend(lanes(view).map(|l| Curve {
             name: l.controller.name().into(),
-            color: style::controller_color(l.controller),
+            colour: style::controller_colour(l.controller),
             points: decimated(&l.series.t, last, |i| scale(axis, l.series.error[i][axis])),
             dashed: false,
         }));
@@ -147,16 +147,16 @@ pub fn velocities_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
         let mut curves = pinned_curves(pins, cursor, false, |s, i| scale(axis, s.nu[i][axis]));
         for l in lanes(view) {
             let s = &l.series;
-            let c = style::controller_color(l.controller);
+            let c = style::controller_colour(l.controller);
             curves.push(Curve {
                 name: l.controller.name().into(),
-                color: c,
+                colour: c,
                 points: decimated(&s.t, last, |i| scale(axis, s.nu[i][axis])),
                 dashed: false,
             });
             curves.push(Curve {
                 name: format!("{} reference", l.controller.name()),
-                color: c.gamma_multiply(0.6),
+                colour: c.gamma_multiply(0.6),
                 points: decimated(&s.t, last, |i| scale(axis, s.nu_ref[i][axis])),
                 dashed: true,
             });
@@ -216,10 +216,10 @@ pub fn pjm_ui(
                 let mut curves = pinned_curves(pins, cursor, true, |s, i| s.phi[i][e]);
                 // Controllers without a PJM estimate (the PI references) have nothing here.
                 for l in lanes(view).filter(|l| !l.series.phi.is_empty()) {
-                    let color = style::controller_color(l.controller);
+                    let colour = style::controller_colour(l.controller);
                     curves.push(Curve {
                         name: l.controller.name().into(),
-                        color,
+                        colour,
                         points: decimated(&l.series.t, last, |i| l.series.phi[i][e]),
                         dashed: false,
                     });
@@ -228,7 +228,7 @@ pub fn pjm_ui(
                         // estimate, so that an estimate far from it is seen at a glance.
                         curves.push(Curve {
                             name: format!("{} true", l.controller.name()),
-                            color,
+                            colour,
                             points: decimated(
                                 &l.series.t,
                                 last.min(l.series.phi_true.len().saturating_sub(1)),
@@ -240,7 +240,7 @@ pub fn pjm_ui(
                     if *show_predicted && l.controller != ControllerKind::Mfac {
                         curves.push(Curve {
                             name: format!("{} predicted", l.controller.name()),
-                            color: color.gamma_multiply(0.6),
+                            colour: colour.gamma_multiply(0.6),
                             points: decimated(&l.series.t, last, |i| l.series.phi_pred[i][e]),
                             dashed: true,
                         });
@@ -263,7 +263,7 @@ pub fn pjm_ui(
             (0..3).map(move |a| Curve {
                 // One legend entry per controller; the axis is the line style.
                 name: l.controller.name().to_string(),
-                color: style::controller_color(l.controller).gamma_multiply([1.0, 0.7, 0.45][a]),
+                colour: style::controller_colour(l.controller).gamma_multiply([1.0, 0.7, 0.45][a]),
                 points: decimated(&l.series.t, last, |i| l.series.f_d[i][a]),
                 dashed: a > 0,
             })
@@ -290,9 +290,9 @@ pub fn observer_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
     let s = &l.series;
     let last = view.index_at(cursor).min(s.len().saturating_sub(1));
     ui.small("The observer corrects its estimate of the delayed state with the measurement, then predicts the present over the delay with the inputs it sent (module docs of core::observer). Its estimate targets the state when the next command acts.");
-    let green = style::controller_color(ControllerKind::Fmfapc);
+    let green = style::controller_colour(ControllerKind::Fmfapc);
     let gray = Color32::from_gray(150);
-    let refc = style::reference_color(ui);
+    let refc = style::reference_colour(ui);
     let h = ((ui.available_height() - 30.0) / 4.0 - 30.0).max(90.0);
     ui.columns(2, |cols| {
         for (col, (axis, label)) in cols.iter_mut().zip([(3usize, "u (m/s)"), (5, "r (°/s)")]) {
@@ -300,19 +300,19 @@ pub fn observer_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
             let curves = vec![
                 Curve {
                     name: "true".into(),
-                    color: refc,
+                    colour: refc,
                     points: decimated(&s.t, last, |i| sc(s.nu[i][axis - 3])),
                     dashed: false,
                 },
                 Curve {
                     name: "delayed measurement".into(),
-                    color: gray,
+                    colour: gray,
                     points: decimated(&s.t, last, |i| sc(s.measured[i][axis])),
                     dashed: true,
                 },
                 Curve {
                     name: "observer estimate".into(),
-                    color: green,
+                    colour: green,
                     points: decimated(&s.t, last, |i| sc(s.believed[i][axis])),
                     dashed: false,
                 },
@@ -321,13 +321,13 @@ pub fn observer_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
             let err = vec![
                 Curve {
                     name: "estimate − true".into(),
-                    color: green,
+                    colour: green,
                     points: decimated(&s.t, last, |i| sc(s.believed[i][axis] - s.nu[i][axis - 3])),
                     dashed: false,
                 },
                 Curve {
                     name: "measurement − true".into(),
-                    color: gray,
+                    colour: gray,
                     points: decimated(&s.t, last, |i| sc(s.measured[i][axis] - s.nu[i][axis - 3])),
                     dashed: true,
                 },
@@ -347,13 +347,13 @@ pub fn observer_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
     let pos = vec![
         Curve {
             name: "estimate − true".into(),
-            color: green,
+            colour: green,
             points: decimated(&s.t, last, |i| position_error(&s.believed[i], i)),
             dashed: false,
         },
         Curve {
             name: "measurement − true".into(),
-            color: gray,
+            colour: gray,
             points: decimated(&s.t, last, |i| position_error(&s.measured[i], i)),
             dashed: true,
         },
@@ -370,7 +370,7 @@ pub fn observer_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
                     ["low", "high"][(r >> 1) & 1],
                     ["low", "high"][(r >> 2) & 1]
                 ),
-                color: egui_plot::color_from_strength(ui, r as f32 / 7.0),
+                colour: egui_plot::color_from_strength(ui, r as f32 / 7.0),
                 points: decimated(&s.t, last.min(s.weights.len() - 1), |i| s.weights[i][r]),
                 dashed: false,
             })

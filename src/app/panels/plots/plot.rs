@@ -23,7 +23,7 @@ pub struct Curve {
     /// Legend name.
     pub name: String,
     /// Colour.
-    pub color: Color32,
+    pub colour: Color32,
     /// (t, value) points.
     pub points: Vec<[f64; 2]>,
     /// Dashed (references).
@@ -62,7 +62,7 @@ pub fn legend_row_ui(ui: &mut Ui, curves: &[Curve]) {
             seen.push(&c.name);
             let (rect, _) = ui.allocate_exact_size(egui::vec2(18.0, 10.0), egui::Sense::hover());
             let y = rect.center().y;
-            let stroke = egui::Stroke::new(2.0, c.color);
+            let stroke = egui::Stroke::new(2.0, c.colour);
             if c.dashed {
                 for k in 0..3 {
                     let x0 = rect.left() + 7.0 * k as f32;
@@ -205,7 +205,7 @@ pub(super) fn plot_ui(
                         text.push_str(&format!("\n{}: {}", c.name, readout(v)));
                     }
                 }
-                let mut line = Line::new(c.name, c.points).color(c.color).width(w);
+                let mut line = Line::new(c.name, c.points).color(c.colour).width(w);
                 if c.dashed {
                     line = line.style(LineStyle::dashed_dense()).width(w_dashed);
                 }
