@@ -3,155 +3,194 @@
 use egui::{Color32, Ui};
 use egui_plot::{Plot, Polygon};
 
+use super::montecarlo::metric_choice_ui;
 use super::{BatchPanel, Finished, Kind, MAX_GUI_RUNS};
 use crate::app::platform::Platform;
 use crate::app::style;
-use crate::core::batch::{Axis, SweepMetric, SweepParam};
+use crate::core::batch::{Axis, SweepMetric, SweepParam, SweepSpec};
 use crate::core::config::{Config, ControllerKind};
 use crate::core::control::CONTROLLER_COUNT;
 
 impl BatchPanel {
-    /// The sweep view.
+    /// The sweep view: its axes, the run button, and the last sweep's heat maps.
     pub fn sweep_ui(&mut self, ui: &mut Ui, base: &Config, platform: &dyn Platform) {
         ui.small("Runs the current configuration over a grid of two parameters, three controllers per run, metrics only.");
         axis_ui(ui, "sweep_x", &mut self.sweep.x);
         axis_ui(ui, "sweep_y", &mut self.sweep.y);
         ui.horizontal(|ui| {
-            ui.label("metric");
-            egui::ComboBox::from_id_salt("sweep_metric")
-                .selected_text(self.metric.key())
-                .show_ui(ui, |ui| {
-                    for m in SweepMetric::ALL {
-                        ui.selectable_value(&mut self.metric, m, m.key());
-                    }
-                });
-            let runs = self.sweep.runs();
-            let can = self.job.is_none() && runs <= MAX_GUI_RUNS;
-            if ui
-                .add_enabled(can, egui::Button::new(format!("Run sweep ({runs} runs)")))
-                .clicked()
-            {
-                match self.sweep.validate(base) {
-                    Ok(()) => self.start(platform, Kind::Sweep(self.sweep.clone()), base, runs),
-                    Err(e) => self.message = Some(format!("Cannot run this sweep: {e}")),
-                }
-            }
-            if runs > MAX_GUI_RUNS {
-                ui.label(style::warn_text(
-                    ui,
-                    format!("at most {MAX_GUI_RUNS} runs here; use `auvlab sweep` for more"),
-                ));
-            }
+            metric_choice_ui(ui, "sweep_metric", &mut self.metric);
+            self.run_sweep_ui(ui, base, platform);
         });
         self.progress_ui(ui);
         let Some(Finished {
             spec,
             enabled,
-            runs: results,
+            runs,
         }) = &self.sweep_result
         else {
             return;
         };
         let metric = self.metric;
-        let values: Vec<[Option<f64>; CONTROLLER_COUNT]> = results
+        let values: Vec<[Option<f64>; CONTROLLER_COUNT]> = runs
             .iter()
             .map(|r| match r {
                 Some(r) => r.metrics.map(|m| m.map(|m| metric.of(&m))),
                 None => [None; CONTROLLER_COUNT],
             })
             .collect();
-        let finite = values
-            .iter()
-            .flatten()
-            .flatten()
-            .copied()
-            .filter(|v| v.is_finite());
-        let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(v), b.max(v))
-        });
-        if !lo.is_finite() {
+        let Some((lo, hi)) = finite_range(&values) else {
             ui.label("No finished runs.");
             return;
-        }
+        };
         colour_bar_ui(ui, metric, lo, hi);
-        let h = (ui.available_height() - 10.0).max(150.0);
-        // The paper's three always have a column (saying when they were off); the classical
-        // references only when they ran.
-        let shown: Vec<ControllerKind> = ControllerKind::ALL
-            .into_iter()
-            .filter(|k| enabled[k.index()] || k.spec().from_paper)
-            .collect();
-        ui.columns(shown.len(), |cols| {
-            for (col, &kind) in cols.iter_mut().zip(&shown) {
-                let k = kind.index();
-                col.horizontal(|ui| style::controller_label(ui, kind));
-                if !enabled[k] {
-                    col.label("switched off: not run");
-                    continue;
-                }
-                let cells: Vec<(String, Color32, Vec<[f64; 2]>)> = values
-                    .iter()
-                    .enumerate()
-                    .map(|(i, v)| {
-                        let (ix, iy) = spec.cell(i);
-                        let (x, y) = (spec.x.value(ix), spec.y.value(iy));
-                        let ((x0, x1), (y0, y1)) =
-                            (cell_extent(&spec.x, ix), cell_extent(&spec.y, iy));
-                        let rect = vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]];
-                        match v[k] {
-                            Some(val) => (
-                                format!(
-                                    "{} = {x:.3}, {} = {y:.3}: {} = {val:.3} {}",
-                                    spec.x.param.label(),
-                                    spec.y.param.label(),
-                                    metric.key(),
-                                    metric.unit()
-                                ),
-                                colour_map(if hi > lo { (val - lo) / (hi - lo) } else { 0.5 }),
-                                rect,
-                            ),
-                            None => (
-                                "diverged or failed".to_string(),
-                                Color32::from_gray(90),
-                                rect,
-                            ),
-                        }
-                    })
-                    .collect();
-                let resp = Plot::new(format!("heat{k}"))
-                    .height(h)
-                    .x_axis_label(spec.x.param.label())
-                    .y_axis_label(spec.y.param.label())
-                    // The cell readout below replaces egui_plot's coordinates.
-                    .label_formatter(|_| None)
-                    .show(col, move |p| {
-                        let at = p
-                            .response()
-                            .hovered()
-                            .then(|| p.pointer_coordinate())
-                            .flatten();
-                        let mut hovered = None;
-                        for (name, c, rect) in cells {
-                            if let Some(at) = at {
-                                let (x0, y0, x1, y1) =
-                                    (rect[0][0], rect[0][1], rect[2][0], rect[2][1]);
-                                if (x0..=x1).contains(&at.x) && (y0..=y1).contains(&at.y) {
-                                    hovered = Some(format!("{} {name}", kind.name()));
-                                }
-                            }
-                            p.polygon(
-                                Polygon::new(name, rect)
-                                    .fill_color(c)
-                                    .stroke(egui::Stroke::new(0.5, c)),
-                            );
-                        }
-                        hovered
-                    });
-                if let Some(text) = resp.inner {
-                    resp.response.on_hover_text_at_pointer(text);
-                }
+        let heat = Heat {
+            spec,
+            metric,
+            values: &values,
+            lo,
+            hi,
+        };
+        heat_maps_ui(ui, &heat, enabled);
+    }
+
+    /// The button that starts the sweep (a refusal goes to the progress line), and why a
+    /// sweep too large is not offered.
+    fn run_sweep_ui(&mut self, ui: &mut Ui, base: &Config, platform: &dyn Platform) {
+        let runs = self.sweep.runs();
+        let can = self.job.is_none() && runs <= MAX_GUI_RUNS;
+        if ui
+            .add_enabled(can, egui::Button::new(format!("Run sweep ({runs} runs)")))
+            .clicked()
+        {
+            match self.sweep.validate(base) {
+                Ok(()) => self.start(platform, Kind::Sweep(self.sweep.clone()), base, runs),
+                Err(e) => self.message = Some(format!("Cannot run this sweep: {e}")),
             }
+        }
+        if runs > MAX_GUI_RUNS {
+            ui.label(style::warn_text(
+                ui,
+                format!("at most {MAX_GUI_RUNS} runs here; use `auvlab sweep` for more"),
+            ));
+        }
+    }
+}
+
+/// The smallest and largest finite value, if there is one.
+fn finite_range(values: &[[Option<f64>; CONTROLLER_COUNT]]) -> Option<(f64, f64)> {
+    let finite = values
+        .iter()
+        .flatten()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite());
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    lo.is_finite().then_some((lo, hi))
+}
+
+/// A finished sweep's values of one metric, with the colour scale's ends.
+struct Heat<'a> {
+    spec: &'a SweepSpec,
+    metric: SweepMetric,
+    /// Each run's value per controller.
+    values: &'a [[Option<f64>; CONTROLLER_COUNT]],
+    lo: f64,
+    hi: f64,
+}
+
+/// One heat map per controller, side by side.
+fn heat_maps_ui(ui: &mut Ui, heat: &Heat<'_>, enabled: &[bool; CONTROLLER_COUNT]) {
+    let h = (ui.available_height() - 10.0).max(150.0);
+    // The paper's three always have a column (saying when they were off); the classical
+    // references only when they ran.
+    let shown: Vec<ControllerKind> = ControllerKind::ALL
+        .into_iter()
+        .filter(|k| enabled[k.index()] || k.spec().from_paper)
+        .collect();
+    ui.columns(shown.len(), |cols| {
+        for (col, &kind) in cols.iter_mut().zip(&shown) {
+            col.horizontal(|ui| style::controller_label(ui, kind));
+            if enabled[kind.index()] {
+                heat_map_ui(col, heat, kind, h);
+            } else {
+                col.label("switched off: not run");
+            }
+        }
+    });
+}
+
+/// A heat cell: its readout, colour and corners.
+type Cell = (String, Color32, Vec<[f64; 2]>);
+
+/// The cells of `kind`'s heat map.
+fn heat_cells(heat: &Heat<'_>, kind: ControllerKind) -> Vec<Cell> {
+    let (spec, metric, lo, hi) = (heat.spec, heat.metric, heat.lo, heat.hi);
+    heat.values
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let (ix, iy) = spec.cell(i);
+            let (x, y) = (spec.x.value(ix), spec.y.value(iy));
+            let ((x0, x1), (y0, y1)) = (cell_extent(&spec.x, ix), cell_extent(&spec.y, iy));
+            let rect = vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]];
+            match v[kind.index()] {
+                Some(val) => (
+                    format!(
+                        "{} = {x:.3}, {} = {y:.3}: {} = {val:.3} {}",
+                        spec.x.param.label(),
+                        spec.y.param.label(),
+                        metric.key(),
+                        metric.unit()
+                    ),
+                    colour_map(if hi > lo { (val - lo) / (hi - lo) } else { 0.5 }),
+                    rect,
+                ),
+                None => (
+                    "diverged or failed".to_string(),
+                    Color32::from_gray(90),
+                    rect,
+                ),
+            }
+        })
+        .collect()
+}
+
+/// `kind`'s heat map, `h` high, with the hovered cell's readout at the pointer.
+fn heat_map_ui(ui: &mut Ui, heat: &Heat<'_>, kind: ControllerKind, h: f32) {
+    let cells = heat_cells(heat, kind);
+    let spec = heat.spec;
+    let resp = Plot::new(format!("heat{}", kind.index()))
+        .height(h)
+        .x_axis_label(spec.x.param.label())
+        .y_axis_label(spec.y.param.label())
+        // The cell readout below replaces egui_plot's coordinates.
+        .label_formatter(|_| None)
+        .show(ui, move |p| {
+            let at = p
+                .response()
+                .hovered()
+                .then(|| p.pointer_coordinate())
+                .flatten();
+            let mut hovered = None;
+            for (name, c, rect) in cells {
+                if let Some(at) = at {
+                    let (x0, y0, x1, y1) = (rect[0][0], rect[0][1], rect[2][0], rect[2][1]);
+                    if (x0..=x1).contains(&at.x) && (y0..=y1).contains(&at.y) {
+                        hovered = Some(format!("{} {name}", kind.name()));
+                    }
+                }
+                p.polygon(
+                    Polygon::new(name, rect)
+                        .fill_color(c)
+                        .stroke(egui::Stroke::new(0.5, c)),
+                );
+            }
+            hovered
         });
+    if let Some(text) = resp.inner {
+        resp.response.on_hover_text_at_pointer(text);
     }
 }
 
