@@ -10,7 +10,7 @@ use egui_plot::{
 use crate::app::runner::RunView;
 use crate::app::style;
 use crate::core::error::FieldError;
-use crate::core::trajectory::{Trajectory, Waypoint};
+use crate::core::trajectory::{Trajectory, Waypoint, MAX_COORD_M, MAX_TIME_S};
 
 /// Editing state of the x–y view.
 #[derive(Debug, Default)]
@@ -50,6 +50,32 @@ impl PathEditor {
         show_vehicles: &mut bool,
         pins: &[(usize, std::sync::Arc<crate::core::sim::RunResult>)],
     ) -> bool {
+        let mut changed = self.toolbar_ui(ui, traj, show_vehicles);
+        let mut drawing = Drawing {
+            wp: traj.waypoints.iter().map(|w| [w.x, w.y]).collect(),
+            selected: self.selected,
+            refc: style::reference_colour(ui),
+            lines: pinned_lines(pins),
+            poses: Vec::new(),
+        };
+        if let Some(v) = view {
+            let (lines, poses) = (&mut drawing.lines, &mut drawing.poses);
+            live_lines(v, cursor, *show_vehicles, lines, poses);
+        }
+        let resp = paths_plot(self.editing).show(ui, move |plot_ui| {
+            drawing.draw(plot_ui);
+            (plot_ui.pointer_coordinate(), *plot_ui.transform())
+        });
+        let (pointer, transform) = resp.inner;
+        if self.editing {
+            changed |= self.handle_edit(&resp.response, pointer, &transform, traj);
+        }
+        changed
+    }
+
+    /// The switches above the view, the selected waypoint and its Delete (button or key).
+    /// Returns whether a waypoint was deleted.
+    fn toolbar_ui(&mut self, ui: &mut Ui, traj: &mut Trajectory, show_vehicles: &mut bool) -> bool {
         let mut changed = false;
         ui.horizontal(|ui| {
             ui.checkbox(show_vehicles, "vehicles")
@@ -76,115 +102,6 @@ impl PathEditor {
                     changed |= self.delete(traj, i);
                 }
             }
-        }
-        let refc = style::reference_colour(ui);
-        let editing = self.editing;
-        let show_vehicles = *show_vehicles;
-        let wp: Vec<[f64; 2]> = traj.waypoints.iter().map(|w| [w.x, w.y]).collect();
-        let selected = self.selected;
-        let mut lines: Vec<(String, Color32, Vec<[f64; 2]>)> = Vec::new();
-        let mut poses: Vec<(Color32, Vec<[f64; 2]>)> = Vec::new();
-        // Pinned runs first, so that the live ones are drawn over them; no legend entry (an
-        // empty name), the chips above say what each pin is.
-        for (_, r) in pins {
-            for l in &r.lanes {
-                let s = &l.series;
-                let stride = (s.len() / 4000).max(1);
-                let pts: Vec<[f64; 2]> =
-                    s.eta.iter().step_by(stride).map(|e| [e[0], e[1]]).collect();
-                lines.push((
-                    String::new(),
-                    style::controller_colour(l.controller).gamma_multiply(0.35),
-                    pts,
-                ));
-            }
-        }
-        if let Some(v) = view {
-            let last = v.index_at(cursor);
-            for l in &v.result.lanes {
-                let s = &l.series;
-                let n = (last + 1).min(s.len());
-                let stride = (n / 4000).max(1);
-                let mut pts: Vec<[f64; 2]> = s.eta[..n]
-                    .iter()
-                    .step_by(stride)
-                    .map(|e| [e[0], e[1]])
-                    .collect();
-                if let Some(e) = s.eta[..n].last() {
-                    pts.push([e[0], e[1]]);
-                    if show_vehicles {
-                        poses.push((
-                            style::controller_colour(l.controller),
-                            vehicle_outline(e[0], e[1], e[2], 2.5),
-                        ));
-                    }
-                }
-                let name = match &l.diverged {
-                    Some(d) => format!("{} (diverged at {:.0} s)", l.controller, d.time),
-                    None => l.controller.name().to_string(),
-                };
-                lines.push((name, style::controller_colour(l.controller), pts));
-            }
-        }
-        let resp = Plot::new("paths")
-            .data_aspect(1.0)
-            // Controllers in table order, as everywhere else.
-            .legend(Legend::default().follow_insertion_order(true))
-            // Enough tick labels to read a position off (the default spacing left the
-            // hexagon's x axis with 0 and 100 only).
-            .custom_x_axes(vec![AxisHints::new_x()
-                .label("x (m)")
-                .label_spacing(32.0..=48.0)
-                .formatter(super::plots::tick_label)])
-            .custom_y_axes(vec![AxisHints::new_y()
-                .label("y (m)")
-                .label_spacing(24.0..=36.0)
-                .formatter(super::plots::tick_label)])
-            .allow_drag(!editing)
-            .allow_double_click_reset(true)
-            .show(ui, move |plot_ui| {
-                plot_ui.line(
-                    Line::new("reference", wp.clone())
-                        .color(refc)
-                        .style(LineStyle::dashed_loose())
-                        .allow_band(false),
-                );
-                plot_ui.points(
-                    Points::new("waypoints", wp.clone())
-                        .color(refc)
-                        .radius(3.5)
-                        .shape(MarkerShape::Circle),
-                );
-                if let Some(i) = selected {
-                    if let Some(p) = wp.get(i) {
-                        plot_ui.points(
-                            Points::new("selected", vec![*p])
-                                .color(Color32::YELLOW)
-                                .radius(7.0)
-                                .filled(false),
-                        );
-                    }
-                }
-                for (name, colour, pts) in lines {
-                    plot_ui.line(
-                        Line::new(name, pts)
-                            .color(colour)
-                            .width(1.5)
-                            .allow_band(false),
-                    );
-                }
-                for (colour, outline) in poses {
-                    plot_ui.polygon(
-                        Polygon::new("", outline)
-                            .fill_color(colour)
-                            .stroke(egui::Stroke::new(1.0, colour)),
-                    );
-                }
-                (plot_ui.pointer_coordinate(), *plot_ui.transform())
-            });
-        let (pointer, transform) = resp.inner;
-        if editing {
-            changed |= self.handle_edit(&resp.response, pointer, &transform, traj);
         }
         changed
     }
@@ -345,14 +262,22 @@ pub fn waypoint_table_ui(ui: &mut Ui, traj: &mut Trajectory, selected: &mut Opti
                             .add(
                                 egui::DragValue::new(&mut w.t)
                                     .speed(0.5)
-                                    .range(0.0..=7200.0),
+                                    .range(0.0..=MAX_TIME_S),
                             )
                             .changed();
                         changed |= ui
-                            .add(egui::DragValue::new(&mut w.x).speed(0.2).range(-1e5..=1e5))
+                            .add(
+                                egui::DragValue::new(&mut w.x)
+                                    .speed(0.2)
+                                    .range(-MAX_COORD_M..=MAX_COORD_M),
+                            )
                             .changed();
                         changed |= ui
-                            .add(egui::DragValue::new(&mut w.y).speed(0.2).range(-1e5..=1e5))
+                            .add(
+                                egui::DragValue::new(&mut w.y)
+                                    .speed(0.2)
+                                    .range(-MAX_COORD_M..=MAX_COORD_M),
+                            )
                             .changed();
                         if ui
                             .small_button("del")
@@ -387,6 +312,140 @@ pub fn waypoint_table_ui(ui: &mut Ui, traj: &mut Trajectory, selected: &mut Opti
         ui.label(style::error_text(ui, format!("Invalid: {e}")));
     }
     changed
+}
+
+/// A path line: legend name (empty: none), colour, points.
+type PathLine = (String, Color32, Vec<[f64; 2]>);
+
+/// What the x–y view draws.
+struct Drawing {
+    /// The waypoints.
+    wp: Vec<[f64; 2]>,
+    /// The selected waypoint.
+    selected: Option<usize>,
+    /// The reference's colour.
+    refc: Color32,
+    /// The pinned and live paths.
+    lines: Vec<PathLine>,
+    /// The vehicles' outlines at the playback time, with their colours.
+    poses: Vec<(Color32, Vec<[f64; 2]>)>,
+}
+
+impl Drawing {
+    /// Draws it all into the plot.
+    fn draw(self, plot_ui: &mut egui_plot::PlotUi<'_>) {
+        plot_ui.line(
+            Line::new("reference", self.wp.clone())
+                .color(self.refc)
+                .style(LineStyle::dashed_loose())
+                .allow_band(false),
+        );
+        plot_ui.points(
+            Points::new("waypoints", self.wp.clone())
+                .color(self.refc)
+                .radius(3.5)
+                .shape(MarkerShape::Circle),
+        );
+        if let Some(p) = self.selected.and_then(|i| self.wp.get(i)) {
+            plot_ui.points(
+                Points::new("selected", vec![*p])
+                    .color(Color32::YELLOW)
+                    .radius(7.0)
+                    .filled(false),
+            );
+        }
+        for (name, colour, pts) in self.lines {
+            plot_ui.line(
+                Line::new(name, pts)
+                    .color(colour)
+                    .width(1.5)
+                    .allow_band(false),
+            );
+        }
+        for (colour, outline) in self.poses {
+            plot_ui.polygon(
+                Polygon::new("", outline)
+                    .fill_color(colour)
+                    .stroke(egui::Stroke::new(1.0, colour)),
+            );
+        }
+    }
+}
+
+/// The pinned runs' paths, faded. They come first, so that the live ones are drawn over
+/// them; no legend entry (an empty name), the chips above say what each pin is.
+fn pinned_lines(pins: &[(usize, std::sync::Arc<crate::core::sim::RunResult>)]) -> Vec<PathLine> {
+    let mut lines = Vec::new();
+    for (_, r) in pins {
+        for l in &r.lanes {
+            let s = &l.series;
+            let stride = (s.len() / 4000).max(1);
+            let pts: Vec<[f64; 2]> = s.eta.iter().step_by(stride).map(|e| [e[0], e[1]]).collect();
+            lines.push((
+                String::new(),
+                style::controller_colour(l.controller).gamma_multiply(0.35),
+                pts,
+            ));
+        }
+    }
+    lines
+}
+
+/// The run's paths up to the playback time `cursor` (into `lines`) and, if `show_vehicles`,
+/// each vehicle's pose there (into `poses`).
+fn live_lines(
+    v: &RunView,
+    cursor: f64,
+    show_vehicles: bool,
+    lines: &mut Vec<PathLine>,
+    poses: &mut Vec<(Color32, Vec<[f64; 2]>)>,
+) {
+    let last = v.index_at(cursor);
+    for l in &v.result.lanes {
+        let s = &l.series;
+        let n = (last + 1).min(s.len());
+        let stride = (n / 4000).max(1);
+        let mut pts: Vec<[f64; 2]> = s.eta[..n]
+            .iter()
+            .step_by(stride)
+            .map(|e| [e[0], e[1]])
+            .collect();
+        if let Some(e) = s.eta[..n].last() {
+            pts.push([e[0], e[1]]);
+            if show_vehicles {
+                poses.push((
+                    style::controller_colour(l.controller),
+                    vehicle_outline(e[0], e[1], e[2], 2.5),
+                ));
+            }
+        }
+        let name = match &l.diverged {
+            Some(d) => format!("{} (diverged at {:.0} s)", l.controller, d.time),
+            None => l.controller.name().to_string(),
+        };
+        lines.push((name, style::controller_colour(l.controller), pts));
+    }
+}
+
+/// The x–y plot: equal axes, legend in table order, dragging the view only while not
+/// editing.
+fn paths_plot(editing: bool) -> Plot<'static> {
+    Plot::new("paths")
+        .data_aspect(1.0)
+        // Controllers in table order, as everywhere else.
+        .legend(Legend::default().follow_insertion_order(true))
+        // Enough tick labels to read a position off (the default spacing left the
+        // hexagon's x axis with 0 and 100 only).
+        .custom_x_axes(vec![AxisHints::new_x()
+            .label("x (m)")
+            .label_spacing(32.0..=48.0)
+            .formatter(crate::app::panels::plots::tick_label)])
+        .custom_y_axes(vec![AxisHints::new_y()
+            .label("y (m)")
+            .label_spacing(24.0..=36.0)
+            .formatter(crate::app::panels::plots::tick_label)])
+        .allow_drag(!editing)
+        .allow_double_click_reset(true)
 }
 
 #[cfg(test)]
