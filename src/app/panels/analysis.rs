@@ -11,9 +11,30 @@ use crate::core::control::mfac::MfacTrace;
 use crate::core::control::mfapc::MfapcTrace;
 use crate::core::control::pi::{Pi, SimcTuning};
 use crate::core::control::smith::SmithPi;
+use crate::core::control::ControlLaw;
 use crate::core::sim::Simulation;
 use crate::core::stability::{delayed_loop_checks, loop_damping, theorem1, theorem2, Check};
 use crate::core::{Mat3, Vec3};
+
+/// Why the step view cannot show a step.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum StepError {
+    /// The result's config does not run (it did when the result was made).
+    #[error("{0}")]
+    Config(String),
+    /// The controller chosen is not in the run.
+    #[error("that controller is not running")]
+    NotRunning,
+    /// It diverged before the sample.
+    #[error("{0} had diverged before this sample: {1}")]
+    Diverged(ControllerKind, String),
+    /// The run has no sample yet.
+    #[error("no sample yet")]
+    NoSample,
+    /// The re-run was dropped.
+    #[error("no replay")]
+    NoReplay,
+}
 
 /// Titled groups of checks.
 type Sections = Vec<(String, Vec<Check>)>;
@@ -23,7 +44,7 @@ type Sections = Vec<(String, Vec<Check>)>;
 pub struct AnalysisPanel {
     stability: Option<(u64, Sections)>,
     replay: Option<Replay>,
-    teaching: Option<(u64, usize, ControllerKind, Result<Step, String>)>,
+    teaching: Option<(u64, usize, ControllerKind, Result<Step, StepError>)>,
     /// Controller shown in the step view.
     pub teach_kind: Option<ControllerKind>,
 }
@@ -38,10 +59,11 @@ struct Replay {
 }
 
 impl Replay {
-    fn new(cfg: &Config, generation: u64) -> Result<Self, String> {
+    fn new(cfg: &Config, generation: u64) -> Result<Self, StepError> {
         Ok(Self {
             generation,
-            sim: Simulation::with_recording(cfg, true).map_err(|e| e.to_string())?,
+            sim: Simulation::with_recording(cfg, true)
+                .map_err(|e| StepError::Config(e.to_string()))?,
         })
     }
 
@@ -182,7 +204,6 @@ impl AnalysisPanel {
 
     /// One controller step at the playback cursor, recomputed by re-running to that sample.
     pub fn teaching_ui(&mut self, ui: &mut Ui, view: &RunView, cursor: f64, generation: u64) {
-        let cfg = &view.result.config;
         let kinds: Vec<ControllerKind> = view.result.lanes.iter().map(|l| l.controller).collect();
         let Some(&first) = kinds.first() else {
             ui.label("No controller is running.");
@@ -193,124 +214,196 @@ impl AnalysisPanel {
             .filter(|k| kinds.contains(k))
             .unwrap_or(first);
         let k = view.index_at(cursor);
-        ui.horizontal(|ui| {
-            ui.label("controller");
-            for c in &kinds {
-                ui.selectable_value(&mut kind, *c, c.name());
-            }
-            ui.separator();
-            ui.label(format!(
-                "sample k = {k} (t = {:.1} s). Pause and use Step or the time slider to move.",
-                k as f64 * view.sample_time
-            ));
-        });
+        sample_choice_ui(ui, &kinds, &mut kind, k, view.sample_time);
         self.teach_kind = Some(kind);
-        let stale = self
-            .teaching
-            .as_ref()
-            .is_none_or(|(g, kk, kd, _)| *g != generation || *kk != k || *kd != kind);
-        if stale {
-            match self.replay_to(cfg, generation, k, SAMPLES_PER_FRAME) {
-                Ok(false) => {
-                    // Not there yet: show how far, and come back next frame.
-                    if let Some(r) = &self.replay {
-                        let target = r.target(k).max(1);
-                        ui.add(
-                            egui::ProgressBar::new(r.sim.samples_done() as f32 / target as f32)
-                                .desired_width(300.0)
-                                .text(format!("re-running to sample {k}…")),
-                        );
-                    }
-                    ui.ctx().request_repaint();
-                    return;
-                }
-                Ok(true) => {
-                    let step = match &self.replay {
-                        Some(r) => step_of(cfg, &r.sim, kind),
-                        None => Err("no replay".into()),
-                    };
-                    self.teaching = Some((generation, k, kind, step));
-                }
-                Err(e) => self.teaching = Some((generation, k, kind, Err(e))),
-            }
+        let cfg = &view.result.config;
+        if !self.step_ready(ui, cfg, generation, k, kind) {
+            return;
         }
         let Some((_, _, _, result)) = &self.teaching else {
             return;
         };
-        let step = match result {
-            Ok(s) => s.clone(),
+        match result {
+            Ok(step) => {
+                let step = step.clone();
+                egui::ScrollArea::vertical()
+                    .id_salt("teaching")
+                    .show(ui, |ui| step_ui(ui, &step, cfg.controllers.law));
+            }
             Err(e) => {
-                ui.label(style::error_text(ui, e.as_str()));
-                return;
+                ui.label(style::error_text(ui, e.to_string()));
             }
-        };
-        egui::ScrollArea::vertical().id_salt("teaching").show(ui, |ui| {
-            ui.label(format!("All in normalised units (ū = τ ⊘ τ_s, x̄ = ν ⊘ ν_s; see the PJM reset panel). t = {:.1} s.", step.t));
-            ui.label(format!("x̄(k), the state the controller believes: {}", vec_text(&step.x)));
-            ui.label(format!("x̄_d(k+1), from the shared guidance law: {}", vec_text(&step.x_d)));
-            if let Some(tr) = &step.trace {
-                ui.heading("1. PJM estimation (eqs 12, 16–17) and reset (§3.2)");
-                ui.label(format!("Δx̂(k) = {}    Δu(k−1) = {}", vec_text(&tr.dx), vec_text(&tr.du_prev)));
-                ui.label(format!("f̂_d(k) = Δx̂(k) − Φ̂(k−1)Δu(k−1) = {} (eq 12)", vec_text(&tr.update.f_d)));
-                ui.columns(3, |c| {
-                    c[0].label("Φ̂(k−1)");
-                    mat_ui(&mut c[0], &tr.update.phi_before, 0);
-                    c[1].label("after eq 17");
-                    mat_ui(&mut c[1], &tr.update.phi_raw, 0);
-                    c[2].label("Φ̂(k) after reset (resets highlighted)");
-                    mat_ui(&mut c[2], &tr.phis[0], tr.update.reset);
-                });
-                let (n, nu) = tr.horizons;
-                if nu > 1 {
-                    ui.heading("2. AR prediction of future PJMs (eqs 18–20)");
-                    ui.columns(nu - 1, |c| {
-                        for j in 1..nu {
-                            c[j - 1].label(format!("Φ̂(k+{j})"));
-                            mat_ui(&mut c[j - 1], &tr.phis[j], tr.predicted_resets[j]);
-                        }
-                    });
+        }
+    }
+
+    /// Brings the step of sample `k` for `kind` of result `generation` up to date; false
+    /// while the re-run is on its way there (its progress is shown, and the next frame asked
+    /// for).
+    fn step_ready(
+        &mut self,
+        ui: &mut Ui,
+        cfg: &Config,
+        generation: u64,
+        k: usize,
+        kind: ControllerKind,
+    ) -> bool {
+        let stale = self
+            .teaching
+            .as_ref()
+            .is_none_or(|(g, kk, kd, _)| *g != generation || *kk != k || *kd != kind);
+        if !stale {
+            return true;
+        }
+        match self.replay_to(cfg, generation, k, SAMPLES_PER_FRAME) {
+            Ok(false) => {
+                // Not there yet: show how far, and come back next frame.
+                if let Some(r) = &self.replay {
+                    let target = r.target(k).max(1);
+                    ui.add(
+                        egui::ProgressBar::new(r.sim.samples_done() as f32 / target as f32)
+                            .desired_width(300.0)
+                            .text(format!("re-running to sample {k}…")),
+                    );
                 }
-                ui.heading(format!("3. Ξ̂₁ (eq 15): {}×{} blocks, N = {n}, N_u = {nu}", n, nu));
-                ui.label(format!(
-                    "Row i holds Φ̂(k) … Φ̂(k+min(i, {nu})−1); column block j appears in {} rows, so (Ξ̂₁ᵀΞ̂₁)_jl = (N − max(j,l)) Φ̂ᵀ(k+j)Φ̂(k+l).",
-                    (0..nu).map(|j| (n - j).to_string()).collect::<Vec<_>>().join(", ")
-                ));
-                ui.heading(format!("4. ΔU_N_u(k) by eq {}", match cfg.controllers.law {
-                    crate::core::control::ControlLaw::Eq22 => "22 (Cholesky solve)",
-                    crate::core::control::ControlLaw::Eq23 => "23",
-                }));
-                for j in 0..nu {
-                    ui.monospace(format!(
-                        "Δu(k+{j}) = [{:.5}, {:.5}, {:.5}]",
-                        tr.delta_u[3 * j],
-                        tr.delta_u[3 * j + 1],
-                        tr.delta_u[3 * j + 2]
-                    ));
-                }
-                ui.heading("5. Applied input (eq 24, saturated)");
-                ui.label(format!("u(k) = u(k−1) + ρ gᵀΔU = {}", vec_text(&tr.u)));
+                ui.ctx().request_repaint();
+                return false;
             }
-            if let Some(tr) = &step.mfac {
-                ui.heading("1. PJM estimation (eqs 12, 17) and reset (§3.2)");
-                ui.label(format!("Δx̂(k) = {}    Δu(k−1) = {}", vec_text(&tr.dx), vec_text(&tr.du_prev)));
-                ui.columns(2, |c| {
-                    c[0].label("Φ̂(k−1)");
-                    mat_ui(&mut c[0], &tr.update.phi_before, 0);
-                    c[1].label("Φ̂(k) (resets highlighted)");
-                    mat_ui(&mut c[1], &tr.phi, tr.update.reset);
-                });
-                ui.heading("2. MFAC law (eq 34)");
-                ui.label(format!(
-                    "Δu = ρΦ̂ᵀ(k)[x̄_d(k+1) − x̄(k)] / (λ + ‖Φ̂‖²_F) = {} (before saturation)",
-                    vec_text(&tr.du)
-                ));
-                ui.label(format!("u(k) = {}", vec_text(&tr.u)));
+            Ok(true) => {
+                let step = match &self.replay {
+                    Some(r) => step_of(cfg, &r.sim, kind),
+                    None => Err(StepError::NoReplay),
+                };
+                self.teaching = Some((generation, k, kind, step));
             }
-            if let Some(p) = &step.pi {
-                pi_step_ui(ui, p, &step);
+            Err(e) => self.teaching = Some((generation, k, kind, Err(e))),
+        }
+        true
+    }
+}
+
+/// The choice of controller and the sample `k` shown (of `sample_time` s).
+fn sample_choice_ui(
+    ui: &mut Ui,
+    kinds: &[ControllerKind],
+    kind: &mut ControllerKind,
+    k: usize,
+    sample_time: f64,
+) {
+    ui.horizontal(|ui| {
+        ui.label("controller");
+        for c in kinds {
+            ui.selectable_value(kind, *c, c.name());
+        }
+        ui.separator();
+        ui.label(format!(
+            "sample k = {k} (t = {:.1} s). Pause and use Step or the time slider to move.",
+            k as f64 * sample_time
+        ));
+    });
+}
+
+/// The numbers of one step, for whichever controller it is (`law`: the MFAPC law used).
+fn step_ui(ui: &mut Ui, step: &Step, law: ControlLaw) {
+    ui.label(format!(
+        "All in normalised units (ū = τ ⊘ τ_s, x̄ = ν ⊘ ν_s; see the PJM reset panel). t = {:.1} s.",
+        step.t
+    ));
+    ui.label(format!(
+        "x̄(k), the state the controller believes: {}",
+        vec_text(&step.x)
+    ));
+    ui.label(format!(
+        "x̄_d(k+1), from the shared guidance law: {}",
+        vec_text(&step.x_d)
+    ));
+    if let Some(tr) = &step.trace {
+        mfapc_step_ui(ui, tr, law);
+    }
+    if let Some(tr) = &step.mfac {
+        mfac_step_ui(ui, tr);
+    }
+    if let Some(p) = &step.pi {
+        pi_step_ui(ui, p, step);
+    }
+}
+
+/// An MFAPC step: estimation and reset, AR prediction, Ξ̂₁, the law and the input.
+fn mfapc_step_ui(ui: &mut Ui, tr: &MfapcTrace, law: ControlLaw) {
+    ui.heading("1. PJM estimation (eqs 12, 16–17) and reset (§3.2)");
+    ui.label(format!(
+        "Δx̂(k) = {}    Δu(k−1) = {}",
+        vec_text(&tr.dx),
+        vec_text(&tr.du_prev)
+    ));
+    ui.label(format!(
+        "f̂_d(k) = Δx̂(k) − Φ̂(k−1)Δu(k−1) = {} (eq 12)",
+        vec_text(&tr.update.f_d)
+    ));
+    ui.columns(3, |c| {
+        c[0].label("Φ̂(k−1)");
+        mat_ui(&mut c[0], &tr.update.phi_before, 0);
+        c[1].label("after eq 17");
+        mat_ui(&mut c[1], &tr.update.phi_raw, 0);
+        c[2].label("Φ̂(k) after reset (resets highlighted)");
+        mat_ui(&mut c[2], &tr.phis[0], tr.update.reset);
+    });
+    // N and N_u, the prediction and control horizons.
+    let (n, n_u) = tr.horizons;
+    if n_u > 1 {
+        ui.heading("2. AR prediction of future PJMs (eqs 18–20)");
+        ui.columns(n_u - 1, |c| {
+            for j in 1..n_u {
+                c[j - 1].label(format!("Φ̂(k+{j})"));
+                mat_ui(&mut c[j - 1], &tr.phis[j], tr.predicted_resets[j]);
             }
         });
     }
+    ui.heading(format!(
+        "3. Ξ̂₁ (eq 15): {n}×{n_u} blocks, N = {n}, N_u = {n_u}"
+    ));
+    ui.label(format!(
+        "Row i holds Φ̂(k) … Φ̂(k+min(i, {n_u})−1); column block j appears in {} rows, so (Ξ̂₁ᵀΞ̂₁)_jl = (N − max(j,l)) Φ̂ᵀ(k+j)Φ̂(k+l).",
+        (0..n_u).map(|j| (n - j).to_string()).collect::<Vec<_>>().join(", ")
+    ));
+    ui.heading(format!(
+        "4. ΔU_N_u(k) by eq {}",
+        match law {
+            ControlLaw::Eq22 => "22 (Cholesky solve)",
+            ControlLaw::Eq23 => "23",
+        }
+    ));
+    for j in 0..n_u {
+        ui.monospace(format!(
+            "Δu(k+{j}) = [{:.5}, {:.5}, {:.5}]",
+            tr.delta_u[3 * j],
+            tr.delta_u[3 * j + 1],
+            tr.delta_u[3 * j + 2]
+        ));
+    }
+    ui.heading("5. Applied input (eq 24, saturated)");
+    ui.label(format!("u(k) = u(k−1) + ρ gᵀΔU = {}", vec_text(&tr.u)));
+}
+
+/// An MFAC step: estimation and reset, the law.
+fn mfac_step_ui(ui: &mut Ui, tr: &MfacTrace) {
+    ui.heading("1. PJM estimation (eqs 12, 17) and reset (§3.2)");
+    ui.label(format!(
+        "Δx̂(k) = {}    Δu(k−1) = {}",
+        vec_text(&tr.dx),
+        vec_text(&tr.du_prev)
+    ));
+    ui.columns(2, |c| {
+        c[0].label("Φ̂(k−1)");
+        mat_ui(&mut c[0], &tr.update.phi_before, 0);
+        c[1].label("Φ̂(k) (resets highlighted)");
+        mat_ui(&mut c[1], &tr.phi, tr.update.reset);
+    });
+    ui.heading("2. MFAC law (eq 34)");
+    ui.label(format!(
+        "Δu = ρΦ̂ᵀ(k)[x̄_d(k+1) − x̄(k)] / (λ + ‖Φ̂‖²_F) = {} (before saturation)",
+        vec_text(&tr.du)
+    ));
+    ui.label(format!("u(k) = {}", vec_text(&tr.u)));
 }
 
 impl AnalysisPanel {
@@ -323,7 +416,7 @@ impl AnalysisPanel {
         generation: u64,
         k: usize,
         budget: usize,
-    ) -> Result<bool, String> {
+    ) -> Result<bool, StepError> {
         let reusable = self
             .replay
             .as_ref()
@@ -374,13 +467,13 @@ fn pi_step_ui(ui: &mut Ui, p: &PiStep, step: &Step) {
 }
 
 /// The numbers of sample `k` for `kind`, from `sim` just after it processed that sample.
-fn step_of(cfg: &Config, sim: &Simulation, kind: ControllerKind) -> Result<Step, String> {
-    let lane = sim.lane(kind).ok_or("that controller is not running")?;
+fn step_of(cfg: &Config, sim: &Simulation, kind: ControllerKind) -> Result<Step, StepError> {
+    let lane = sim.lane(kind).ok_or(StepError::NotRunning)?;
     if let Some(d) = lane.diverged() {
-        return Err(format!("{kind} had diverged before this sample: {d}"));
+        return Err(StepError::Diverged(kind, d.to_string()));
     }
     let s = lane.series();
-    let i = s.len().checked_sub(1).ok_or("no sample yet")?;
+    let i = s.len().checked_sub(1).ok_or(StepError::NoSample)?;
     let inv_nu = cfg.nu_scale().map(|v| 1.0 / v);
     let b = &s.believed[i];
     let x = Vec3::new(b[3], b[4], b[5]).component_mul(&inv_nu);
@@ -417,8 +510,13 @@ mod tests {
     use crate::core::trajectory::Preset;
 
     /// What the step view showed before it kept its re-run: a fresh one to sample `k`.
-    fn replay_from_scratch(cfg: &Config, k: usize, kind: ControllerKind) -> Result<Step, String> {
-        let mut sim = Simulation::with_recording(cfg, true).map_err(|e| e.to_string())?;
+    fn replay_from_scratch(
+        cfg: &Config,
+        k: usize,
+        kind: ControllerKind,
+    ) -> Result<Step, StepError> {
+        let mut sim =
+            Simulation::with_recording(cfg, true).map_err(|e| StepError::Config(e.to_string()))?;
         for _ in 0..=k {
             if !sim.step() {
                 break;

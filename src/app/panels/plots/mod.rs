@@ -6,7 +6,7 @@ use egui::{Color32, Ui};
 use crate::app::runner::RunView;
 use crate::app::style;
 use crate::core::config::ControllerKind;
-use crate::core::sim::{LaneResult, RunResult};
+use crate::core::sim::{LaneResult, RunResult, Series};
 
 mod plot;
 
@@ -175,7 +175,6 @@ pub fn pjm_ui(
     true_pjm: &mut bool,
     pins: &Pins,
 ) -> bool {
-    let last = view.index_at(cursor);
     let mut rerun = false;
     // Sized to the view, scrolled when the window is too short for all ten plots.
     let avail = ui.available_height();
@@ -183,6 +182,32 @@ pub fn pjm_ui(
         .id_salt("pjm_scroll")
         .auto_shrink([false; 2])
         .show(ui, |ui| {
+            rerun = pjm_header_ui(ui, view, show_predicted, true_pjm);
+            let h = ((avail - 220.0) / 3.0 - 10.0).max(90.0);
+            ui.columns(3, |cols| {
+                for (c, col) in cols.iter_mut().enumerate() {
+                    for r in 0..3 {
+                        let e = 3 * r + c;
+                        let curves = pjm_curves(view, cursor, e, *show_predicted, pins);
+                        let title = format!("φ{}{}", r + 1, c + 1);
+                        plot_ui(col, &format!("phi{e}"), &title, curves, cursor, h);
+                    }
+                }
+            });
+            disturbance_estimate_ui(ui, view, cursor);
+        });
+    rerun
+}
+
+/// The PJM view's switches, its notes and how far each Φ̂ is from the truth. Returns
+/// whether the true-Jacobian switch changed.
+fn pjm_header_ui(
+    ui: &mut Ui,
+    view: &RunView,
+    show_predicted: &mut bool,
+    true_pjm: &mut bool,
+) -> bool {
+    let mut rerun = false;
     ui.horizontal(|ui| {
         ui.checkbox(show_predicted, "AR prediction Φ̂(k+1) (eqs 18–20), dashed, paler");
         rerun = ui
@@ -208,55 +233,58 @@ pub fn pjm_ui(
             style::controller_label(ui, l.controller);
         }
     });
-    let h = ((avail - 220.0) / 3.0 - 10.0).max(90.0);
-    ui.columns(3, |cols| {
-        for (c, col) in cols.iter_mut().enumerate() {
-            for r in 0..3 {
-                let e = 3 * r + c;
-                let mut curves = pinned_curves(pins, cursor, true, |s, i| s.phi[i][e]);
-                // Controllers without a PJM estimate (the PI references) have nothing here.
-                for l in lanes(view).filter(|l| !l.series.phi.is_empty()) {
-                    let colour = style::controller_colour(l.controller);
-                    curves.push(Curve {
-                        name: l.controller.name().into(),
-                        colour,
-                        points: decimated(&l.series.t, last, |i| l.series.phi[i][e]),
-                        dashed: false,
-                    });
-                    if !l.series.phi_true.is_empty() {
-                        // Full colour, dashed: the truth must stand out against the solid
-                        // estimate, so that an estimate far from it is seen at a glance.
-                        curves.push(Curve {
-                            name: format!("{} true", l.controller.name()),
-                            colour,
-                            points: decimated(
-                                &l.series.t,
-                                last.min(l.series.phi_true.len().saturating_sub(1)),
-                                |i| l.series.phi_true[i][e],
-                            ),
-                            dashed: true,
-                        });
-                    }
-                    if *show_predicted && l.controller != ControllerKind::Mfac {
-                        curves.push(Curve {
-                            name: format!("{} predicted", l.controller.name()),
-                            colour: colour.gamma_multiply(0.6),
-                            points: decimated(&l.series.t, last, |i| l.series.phi_pred[i][e]),
-                            dashed: true,
-                        });
-                    }
-                }
-                plot_ui(
-                    col,
-                    &format!("phi{e}"),
-                    &format!("φ{}{}", r + 1, c + 1),
-                    curves,
-                    cursor,
-                    h,
-                );
-            }
+    rerun
+}
+
+/// The curves of Φ̂ element `e` (row-major): the pins', then each estimating controller's
+/// estimate, the truth where recorded and, if `show_predicted`, its AR prediction.
+fn pjm_curves(
+    view: &RunView,
+    cursor: f64,
+    e: usize,
+    show_predicted: bool,
+    pins: &Pins,
+) -> Vec<Curve> {
+    let last = view.index_at(cursor);
+    let mut curves = pinned_curves(pins, cursor, true, |s, i| s.phi[i][e]);
+    // Controllers without a PJM estimate (the PI references) have nothing here.
+    for l in lanes(view).filter(|l| !l.series.phi.is_empty()) {
+        let colour = style::controller_colour(l.controller);
+        curves.push(Curve {
+            name: l.controller.name().into(),
+            colour,
+            points: decimated(&l.series.t, last, |i| l.series.phi[i][e]),
+            dashed: false,
+        });
+        if !l.series.phi_true.is_empty() {
+            // Full colour, dashed: the truth must stand out against the solid
+            // estimate, so that an estimate far from it is seen at a glance.
+            curves.push(Curve {
+                name: format!("{} true", l.controller.name()),
+                colour,
+                points: decimated(
+                    &l.series.t,
+                    last.min(l.series.phi_true.len().saturating_sub(1)),
+                    |i| l.series.phi_true[i][e],
+                ),
+                dashed: true,
+            });
         }
-    });
+        if show_predicted && l.controller != ControllerKind::Mfac {
+            curves.push(Curve {
+                name: format!("{} predicted", l.controller.name()),
+                colour: colour.gamma_multiply(0.6),
+                points: decimated(&l.series.t, last, |i| l.series.phi_pred[i][e]),
+                dashed: true,
+            });
+        }
+    }
+    curves
+}
+
+/// f̂_d (eq 12) of each controller that estimates it, its three axes in one plot.
+fn disturbance_estimate_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
+    let last = view.index_at(cursor);
     let curves: Vec<Curve> = lanes(view)
         .filter(|l| !l.series.f_d.is_empty())
         .flat_map(|l| {
@@ -271,8 +299,6 @@ pub fn pjm_ui(
         .collect();
     ui.small("f̂_d (eq 12), normalised: u solid, v and r dashed and paler.");
     time_plot_ui(ui, "fd", "f̂_d (–)", curves, cursor, 140.0);
-        });
-    rerun
 }
 
 /// What FMFAPC's fuzzy state observer believes, against the delayed measurement MFAC and
@@ -290,76 +316,118 @@ pub fn observer_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
     let s = &l.series;
     let last = view.index_at(cursor).min(s.len().saturating_sub(1));
     ui.small("The observer corrects its estimate of the delayed state with the measurement, then predicts the present over the delay with the inputs it sent (module docs of core::observer). Its estimate targets the state when the next command acts.");
-    let green = style::controller_colour(ControllerKind::Fmfapc);
-    let gray = Color32::from_gray(150);
-    let refc = style::reference_colour(ui);
-    let h = ((ui.available_height() - 30.0) / 4.0 - 30.0).max(90.0);
+    let plots = ObserverPlots {
+        s,
+        last,
+        cursor,
+        h: ((ui.available_height() - 30.0) / 4.0 - 30.0).max(90.0),
+        estimate: style::controller_colour(ControllerKind::Fmfapc),
+        measurement: Color32::from_gray(150),
+        truth: style::reference_colour(ui),
+    };
     ui.columns(2, |cols| {
         for (col, (axis, label)) in cols.iter_mut().zip([(3usize, "u (m/s)"), (5, "r (°/s)")]) {
-            let sc = |v: f64| if axis == 5 { v.to_degrees() } else { v };
-            let curves = vec![
-                Curve {
-                    name: "true".into(),
-                    colour: refc,
-                    points: decimated(&s.t, last, |i| sc(s.nu[i][axis - 3])),
-                    dashed: false,
-                },
-                Curve {
-                    name: "delayed measurement".into(),
-                    colour: gray,
-                    points: decimated(&s.t, last, |i| sc(s.measured[i][axis])),
-                    dashed: true,
-                },
-                Curve {
-                    name: "observer estimate".into(),
-                    colour: green,
-                    points: decimated(&s.t, last, |i| sc(s.believed[i][axis])),
-                    dashed: false,
-                },
-            ];
-            time_plot_ui(col, &format!("obs{axis}"), label, curves, cursor, h);
-            let err = vec![
-                Curve {
-                    name: "estimate − true".into(),
-                    colour: green,
-                    points: decimated(&s.t, last, |i| sc(s.believed[i][axis] - s.nu[i][axis - 3])),
-                    dashed: false,
-                },
-                Curve {
-                    name: "measurement − true".into(),
-                    colour: gray,
-                    points: decimated(&s.t, last, |i| sc(s.measured[i][axis] - s.nu[i][axis - 3])),
-                    dashed: true,
-                },
-            ];
-            time_plot_ui(
-                col,
-                &format!("obserr{axis}"),
-                &format!("error {label}"),
-                err,
-                cursor,
-                h,
-            );
+            plots.axis_ui(col, axis, label);
         }
     });
-    // Horizontal distance (m) of a recorded [x, y, …] from the true position.
-    let position_error = |v: &[f64; 6], i: usize| (v[0] - s.eta[i][0]).hypot(v[1] - s.eta[i][1]);
-    let pos = vec![
-        Curve {
-            name: "estimate − true".into(),
-            colour: green,
-            points: decimated(&s.t, last, |i| position_error(&s.believed[i], i)),
-            dashed: false,
-        },
-        Curve {
-            name: "measurement − true".into(),
-            colour: gray,
-            points: decimated(&s.t, last, |i| position_error(&s.measured[i], i)),
-            dashed: true,
-        },
-    ];
-    time_plot_ui(ui, "obspos", "position error (m)", pos, cursor, h);
-    if !s.weights.is_empty() {
+    plots.position_error_ui(ui);
+    plots.rule_weights_ui(ui);
+}
+
+/// The observer view's run, cursor, plot height and colours.
+struct ObserverPlots<'a> {
+    s: &'a Series,
+    /// The last sample shown.
+    last: usize,
+    cursor: f64,
+    /// Height of each plot.
+    h: f32,
+    estimate: Color32,
+    measurement: Color32,
+    truth: Color32,
+}
+
+impl ObserverPlots<'_> {
+    /// Truth, delayed measurement and estimate of the velocity `axis` (3: u, 5: r) of the
+    /// recorded state, and the estimate's and the measurement's errors.
+    fn axis_ui(&self, ui: &mut Ui, axis: usize, label: &str) {
+        let (s, last) = (self.s, self.last);
+        let sc = |v: f64| if axis == 5 { v.to_degrees() } else { v };
+        let curves = vec![
+            Curve {
+                name: "true".into(),
+                colour: self.truth,
+                points: decimated(&s.t, last, |i| sc(s.nu[i][axis - 3])),
+                dashed: false,
+            },
+            Curve {
+                name: "delayed measurement".into(),
+                colour: self.measurement,
+                points: decimated(&s.t, last, |i| sc(s.measured[i][axis])),
+                dashed: true,
+            },
+            Curve {
+                name: "observer estimate".into(),
+                colour: self.estimate,
+                points: decimated(&s.t, last, |i| sc(s.believed[i][axis])),
+                dashed: false,
+            },
+        ];
+        time_plot_ui(
+            ui,
+            &format!("obs{axis}"),
+            label,
+            curves,
+            self.cursor,
+            self.h,
+        );
+        let err = vec![
+            Curve {
+                name: "estimate − true".into(),
+                colour: self.estimate,
+                points: decimated(&s.t, last, |i| sc(s.believed[i][axis] - s.nu[i][axis - 3])),
+                dashed: false,
+            },
+            Curve {
+                name: "measurement − true".into(),
+                colour: self.measurement,
+                points: decimated(&s.t, last, |i| sc(s.measured[i][axis] - s.nu[i][axis - 3])),
+                dashed: true,
+            },
+        ];
+        let (id, title) = (format!("obserr{axis}"), format!("error {label}"));
+        time_plot_ui(ui, &id, &title, err, self.cursor, self.h);
+    }
+
+    /// The estimate's and the measurement's horizontal distance from the true position.
+    fn position_error_ui(&self, ui: &mut Ui) {
+        let (s, last) = (self.s, self.last);
+        // Horizontal distance (m) of a recorded [x, y, …] from the true position.
+        let position_error =
+            |v: &[f64; 6], i: usize| (v[0] - s.eta[i][0]).hypot(v[1] - s.eta[i][1]);
+        let pos = vec![
+            Curve {
+                name: "estimate − true".into(),
+                colour: self.estimate,
+                points: decimated(&s.t, last, |i| position_error(&s.believed[i], i)),
+                dashed: false,
+            },
+            Curve {
+                name: "measurement − true".into(),
+                colour: self.measurement,
+                points: decimated(&s.t, last, |i| position_error(&s.measured[i], i)),
+                dashed: true,
+            },
+        ];
+        time_plot_ui(ui, "obspos", "position error (m)", pos, self.cursor, self.h);
+    }
+
+    /// The fuzzy rules' weights h_i(z) (eq 7), where recorded.
+    fn rule_weights_ui(&self, ui: &mut Ui) {
+        let (s, last) = (self.s, self.last);
+        if s.weights.is_empty() {
+            return;
+        }
         let names = ["u low", "u high"];
         let curves = (0..s.weights[0].len())
             .map(|r| Curve {
@@ -375,6 +443,6 @@ pub fn observer_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
                 dashed: false,
             })
             .collect();
-        time_plot_ui(ui, "weights", "h_i(z) (eq 7)", curves, cursor, h);
+        time_plot_ui(ui, "weights", "h_i(z) (eq 7)", curves, self.cursor, self.h);
     }
 }
