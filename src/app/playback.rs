@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use egui::Ui;
 
+use super::runner::Runner;
 use super::state::{self, Speed};
 use super::{style, AuvLabApp, Notice};
 use crate::core::sim::{RunResult, Simulation};
@@ -84,55 +85,10 @@ impl AuvLabApp {
         let mut pin = false;
         let pins_full = self.state.pins.len() >= state::MAX_PINS;
         ui.horizontal(|ui| {
+            transport_ui(ui, &mut self.runner);
+            speed_ui(ui, &mut self.state.speed);
             let r = &mut self.runner;
-            if ui
-                .button("Restart")
-                .on_hover_text("Back to t = 0 and play (R)")
-                .clicked()
-            {
-                r.restart();
-            }
-            let play = if r.playing { "Pause" } else { "Play" };
-            if ui
-                .button(play)
-                .on_hover_text("Play / pause (space)")
-                .clicked()
-            {
-                if r.playing {
-                    r.playing = false;
-                } else {
-                    r.play();
-                }
-            }
-            if ui
-                .button("Step")
-                .on_hover_text("One sample forward")
-                .clicked()
-            {
-                r.step_once();
-            }
-            egui::ComboBox::from_id_salt("speed")
-                .width(70.0)
-                .selected_text(self.state.speed.label())
-                .show_ui(ui, |ui| {
-                    for s in Speed::ALL {
-                        ui.selectable_value(&mut self.state.speed, s, s.label());
-                    }
-                })
-                .response
-                .on_hover_text("Playback speed");
-            let duration = r.view.as_ref().map_or(1.0, |v| v.duration);
-            let mut t = r.cursor;
-            let slider = egui::Slider::new(&mut t, 0.0..=duration)
-                .text("time (s)")
-                .fixed_decimals(1);
-            if ui
-                .add_sized([ui.available_width().clamp(150.0, 500.0), 18.0], slider)
-                .changed()
-            {
-                r.cursor = t;
-                r.playing = false;
-            }
+            time_slider_ui(ui, r);
             if let Some(p) = r.progress() {
                 ui.add(
                     egui::ProgressBar::new(p)
@@ -147,17 +103,7 @@ impl AuvLabApp {
                     state::MAX_PINS
                 ))
                 .clicked();
-            if let Some(v) = &r.view {
-                for l in &v.result.lanes {
-                    if let Some(d) = &l.diverged {
-                        ui.label(style::error_text(
-                            ui,
-                            format!("{} diverged at {:.1} s", l.controller, d.time),
-                        ))
-                        .on_hover_text(d.to_string());
-                    }
-                }
-            }
+            divergences_ui(ui, r);
         });
         if pin {
             self.pin_current();
@@ -191,6 +137,82 @@ impl AuvLabApp {
         });
         if let Some(i) = remove {
             self.remove_pin(i);
+        }
+    }
+}
+
+/// Restart, Play / Pause and Step.
+fn transport_ui(ui: &mut Ui, r: &mut Runner) {
+    if ui
+        .button("Restart")
+        .on_hover_text("Back to t = 0 and play (R)")
+        .clicked()
+    {
+        r.restart();
+    }
+    let play = if r.playing { "Pause" } else { "Play" };
+    if ui
+        .button(play)
+        .on_hover_text("Play / pause (space)")
+        .clicked()
+    {
+        if r.playing {
+            r.playing = false;
+        } else {
+            r.play();
+        }
+    }
+    if ui
+        .button("Step")
+        .on_hover_text("One sample forward")
+        .clicked()
+    {
+        r.step_once();
+    }
+}
+
+/// The playback speed.
+fn speed_ui(ui: &mut Ui, speed: &mut Speed) {
+    egui::ComboBox::from_id_salt("speed")
+        .width(70.0)
+        .selected_text(speed.label())
+        .show_ui(ui, |ui| {
+            for s in Speed::ALL {
+                ui.selectable_value(speed, s, s.label());
+            }
+        })
+        .response
+        .on_hover_text("Playback speed");
+}
+
+/// The time slider over the run shown; moving it pauses.
+fn time_slider_ui(ui: &mut Ui, r: &mut Runner) {
+    let duration = r.view.as_ref().map_or(1.0, |v| v.duration);
+    let mut t = r.cursor;
+    let slider = egui::Slider::new(&mut t, 0.0..=duration)
+        .text("time (s)")
+        .fixed_decimals(1);
+    if ui
+        .add_sized([ui.available_width().clamp(150.0, 500.0), 18.0], slider)
+        .changed()
+    {
+        r.cursor = t;
+        r.playing = false;
+    }
+}
+
+/// Which controllers of the run shown diverged, and when.
+fn divergences_ui(ui: &mut Ui, r: &Runner) {
+    let Some(v) = &r.view else {
+        return;
+    };
+    for l in &v.result.lanes {
+        if let Some(d) = &l.diverged {
+            ui.label(style::error_text(
+                ui,
+                format!("{} diverged at {:.1} s", l.controller, d.time),
+            ))
+            .on_hover_text(d.to_string());
         }
     }
 }
