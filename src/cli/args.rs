@@ -3,9 +3,12 @@
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand, ValueEnum};
+use serde::{Deserialize, Serialize};
 
 use crate::core::batch::SweepParam;
 use crate::core::trajectory::Preset;
+
+pub use super::journal::Shard;
 
 /// Interactive laboratory for data-driven AUV trajectory tracking (Wu et al., JMSE 2023,
 /// doi 10.3390/jmse11010207). Without a subcommand, opens the dashboard.
@@ -27,7 +30,8 @@ pub enum RunFormat {
 }
 
 /// Output format of `reproduce`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum TableFormat {
     /// Tables 3 and 4 as text, ours beside the paper's.
     Text,
@@ -45,7 +49,8 @@ pub enum LessonsFormat {
 }
 
 /// Output format of `family`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum FamilyFormat {
     /// The README's Markdown tables, for all scenarios and for delay ≤ 1.6 s and ≤ 1.2 s.
     Md,
@@ -88,7 +93,8 @@ fn axis_help(which: &str) -> String {
 }
 
 /// Output format of `ablation`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum AblationFormat {
     /// A Markdown table (as in the README).
     Md,
@@ -97,7 +103,8 @@ pub enum AblationFormat {
 }
 
 /// Output format of `sweep` and `montecarlo`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum BatchFormat {
     /// One row per run (and per controller).
     Csv,
@@ -139,9 +146,15 @@ pub enum Command {
         /// Seed of the neighbourhood.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Write here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// Shards, resume and progress.
+        #[command(flatten)]
+        sharding: Sharding,
     },
     /// Where FMFAPC's gain comes from: the full method, each ablation, MFAPC, MFAC, PI and
     /// Smith-PI, each alone on both paper scenarios over a seeded neighbourhood; mean and 95 %
@@ -163,6 +176,9 @@ pub enum Command {
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// Shards, resume and progress.
+        #[command(flatten)]
+        sharding: Sharding,
     },
     /// The paper's three controllers over a seeded family of generated scenarios (random
     /// six-leg waypoint paths, a current of 0–0.3 m/s from any direction, a delay of 0–2 s;
@@ -185,6 +201,9 @@ pub enum Command {
         /// Worker threads (default: all cores).
         #[arg(long)]
         threads: Option<usize>,
+        /// Shards, resume and progress.
+        #[command(flatten)]
+        sharding: Sharding,
     },
     /// The guided lessons (assets/lessons/): `--format json` gives
     /// `[{"id", "title", "question", "config"}, …]` with each lesson's full config.
@@ -256,6 +275,9 @@ pub enum Command {
         /// Where its report goes.
         #[command(flatten)]
         output: BatchOutput,
+        /// Shards, resume and progress.
+        #[command(flatten)]
+        sharding: Sharding,
     },
     /// Monte Carlo study on all cores: seeded runs with a random current and delay jitter;
     /// prints mean and spread of each metric per controller.
@@ -278,6 +300,20 @@ pub enum Command {
         /// Where its report goes.
         #[command(flatten)]
         output: BatchOutput,
+        /// Shards, resume and progress.
+        #[command(flatten)]
+        sharding: Sharding,
+    },
+    /// Combine the parts of a sharded study (`--shard K/N --out PART`) into the report the
+    /// unsharded command writes, byte for byte, in the format the parts were run with. Every
+    /// run must be in exactly one part, and all parts must be of the same study.
+    Merge {
+        /// The part files (JSON lines), in any order.
+        #[arg(required = true)]
+        parts: Vec<PathBuf>,
+        /// Write here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Run both paper scenarios and write the analogues of Figures 1–4 as SVG files:
     /// `OUT/comb/*.svg` and `OUT/hexagon/*.svg` (paths, outputs, inputs, pjm, errors).
@@ -311,4 +347,20 @@ pub struct BatchOutput {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+}
+
+/// How a batch study is split and continued, and whether it reports progress.
+#[derive(clap::Args, Debug, Clone, Copy, Default)]
+pub struct Sharding {
+    /// Run only share K of N of the study (runs i with i mod N = K − 1, K from 1) and write
+    /// each finished run to `--out PART` as a JSON line; `auvlab merge` combines the parts.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<Shard>,
+    /// Keep the runs already in `--out` (a part with `--shard`, else the journal
+    /// `OUT.partial` of an interrupted run) and run only the missing ones.
+    #[arg(long)]
+    pub resume: bool,
+    /// No progress on standard error.
+    #[arg(long)]
+    pub quiet: bool,
 }

@@ -1,8 +1,9 @@
-//! Batches on the command line: sweep axes, the executor with a progress line, and the
-//! sweep and Monte Carlo reports.
+//! Batches on the command line: sweep axes, the executor with its progress, and the sweep
+//! and Monte Carlo reports.
 
 use anyhow::{anyhow, bail, Context as _};
 
+use super::progress::{Meter, Mode};
 use super::BatchFormat;
 use crate::core::batch::{
     Axis, MonteCarloSpec, RunMetrics, Spread, SweepMetric, SweepParam, SweepSpec,
@@ -46,37 +47,56 @@ pub(super) fn parse_range(text: &str) -> anyhow::Result<(f64, f64)> {
 }
 
 /// Runs `n` independent jobs on `threads` workers (default: all cores) through
-/// [`crate::parallel`], with a progress line on standard error; results are in job order
-/// whatever thread ran them, and the first error in job order is the one reported.
+/// [`crate::parallel`], with progress on standard error when it is a terminal; results are in
+/// job order whatever thread ran them, and the first error in job order is the one reported.
 pub fn run_parallel<T: Send>(
     n: usize,
     threads: Option<usize>,
     job: impl Fn(usize) -> Result<T, ConfigError> + Sync,
 ) -> anyhow::Result<Vec<T>> {
-    let show = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let meter = Meter::new("runs", n, 0, Mode::for_stderr(false, false));
+    let all: Vec<usize> = (0..n).collect();
+    run_jobs(&all, threads, &meter, |i| Ok(job(i)?))
+}
+
+/// Runs `job(i)` for every `i` of `indices` on `threads` workers, ticking `meter`; the
+/// results in the order of `indices`. A run's own error (an invalid config) lets the others
+/// finish and the first in order is reported; any other error (a part that cannot be
+/// written) stops the runs not yet started.
+pub(super) fn run_jobs<T: Send>(
+    indices: &[usize],
+    threads: Option<usize>,
+    meter: &Meter,
+    job: impl Fn(usize) -> anyhow::Result<T> + Sync,
+) -> anyhow::Result<Vec<T>> {
     let progress = crate::parallel::Progress::default();
     let results = crate::parallel::run_indexed(
-        n,
+        indices.len(),
         threads,
         &progress,
-        |d| {
-            if show && (d.is_multiple_of(10) || d == n) {
-                eprint!("\r{d}/{n} runs ({:.0} %)", 100.0 * d as f64 / n as f64);
+        |d| meter.tick(d),
+        |j| {
+            let r = job(indices[j]);
+            if matches!(&r, Err(e) if e.downcast_ref::<ConfigError>().is_none()) {
+                progress.cancel();
             }
+            r
         },
-        job,
     );
-    if show {
-        eprintln!();
+    meter.finish(progress.done());
+    let mut out = Vec::with_capacity(results.len());
+    let mut skipped = false;
+    for r in results {
+        match r {
+            Some(r) => out.push(r?),
+            // Skipped after the error that a later slot holds.
+            None => skipped = true,
+        }
     }
-    results
-        .into_iter()
-        .map(|r| match r {
-            Some(r) => Ok(r?),
-            // Nothing cancels a command-line batch.
-            None => bail!("a run was skipped"),
-        })
-        .collect()
+    if skipped {
+        bail!("a run was skipped");
+    }
+    Ok(out)
 }
 
 /// The controllers a batch runs (switched-off ones are left out of its reports rather than

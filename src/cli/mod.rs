@@ -7,27 +7,32 @@ use std::process::ExitCode;
 use anyhow::{bail, Context as _};
 use clap::Parser as _;
 
-use crate::core::ablation;
 use crate::core::batch::{
-    Family, FamilyStudy, MonteCarloSpec, Neighbourhood, SweepMetric, SweepSpec, MAX_RUNS,
+    Family, MonteCarloSpec, Neighbourhood, SweepMetric, SweepSpec, MAX_RUNS,
 };
 use crate::core::config::{Config, ControllerKind};
-use crate::core::trajectory::Preset;
 use crate::core::valid::ValidConfig;
 use crate::report;
 
 mod args;
 mod batch;
 mod files;
+mod journal;
+mod merge_report;
+mod progress;
+mod study;
 
 pub use args::{
     AblationFormat, BatchBase, BatchFormat, BatchOutput, Cli, Command, FamilyFormat, LessonsFormat,
-    ParamsFormat, PresetArg, RunFormat, StabilityFormat, TableFormat,
+    ParamsFormat, PresetArg, RunFormat, Shard, Sharding, StabilityFormat, TableFormat,
 };
-use batch::{montecarlo_report, parse_range, running, sweep_csv, sweep_json};
+use batch::parse_range;
 pub use batch::{parse_axis, run_parallel};
 pub use files::{read_config, run_config, write_figures};
 use files::{refuse_overwriting, write_out};
+use study::{
+    AblationStudy, FamilyRuns, MonteCarloStudy, Plan, ReproduceStudy, Study, SweepStudy,
+};
 
 /// Parses the process arguments: `Ok(None)` without a subcommand (the binary then opens
 /// the desktop app), `Err(code)` after printing help, the version or a usage error.
@@ -73,27 +78,51 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
             format,
             runs,
             seed,
+            out,
             threads,
-        } => reproduce(format, Neighbourhood { runs, seed }, threads),
+            sharding,
+        } => {
+            check_runs(runs)?;
+            let neighbourhood = Neighbourhood { runs, seed };
+            let study = Study::Reproduce(ReproduceStudy {
+                neighbourhood,
+                format,
+            });
+            study.execute(&plan(out.as_deref(), threads, &sharding))
+        }
         Command::Ablation {
             runs,
             seed,
             format,
             out,
             threads,
-        } => ablation_study(
-            Neighbourhood { runs, seed },
-            format,
-            out.as_deref(),
-            threads,
-        ),
+            sharding,
+        } => {
+            check_runs(runs)?;
+            let study = Study::Ablation(AblationStudy::new(Neighbourhood { runs, seed }, format));
+            study.execute(&plan(out.as_deref(), threads, &sharding))
+        }
         Command::Family {
             runs,
             seed,
             format,
             out,
             threads,
-        } => family_study(Family { runs, seed }, format, out.as_deref(), threads),
+            sharding,
+        } => {
+            check_runs(runs)?;
+            let family = Family { runs, seed };
+            let study = Study::Family(FamilyRuns { family, format });
+            study.execute(&plan(out.as_deref(), threads, &sharding))
+        }
+        Command::Merge { parts, out } => study::merge(&parts, out.as_deref()),
+        other => run_single(other),
+    }
+}
+
+/// The commands that are not batch studies, and the sweep and Monte Carlo studies.
+fn run_single(cmd: Command) -> anyhow::Result<()> {
+    match cmd {
         Command::Lessons { format } => list_lessons(format),
         Command::Params { format } => write_out(None, &params_text(format)?),
         Command::Run {
@@ -115,7 +144,8 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
             y,
             metric,
             output,
-        } => sweep(&base, &x, &y, &metric, output),
+            sharding,
+        } => sweep(&base, &x, &y, &metric, output, &sharding),
         Command::Montecarlo {
             base,
             runs,
@@ -123,6 +153,7 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
             delay_jitter,
             seed,
             output,
+            sharding,
         } => {
             let (a, b) = parse_range(&current_speed)?;
             let spec = MonteCarloSpec {
@@ -132,95 +163,28 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
                 delay_jitter,
                 seed,
             };
-            montecarlo(&base, &spec, output)
+            montecarlo(&base, spec, output, &sharding)
         }
+        Command::Reproduce { .. }
+        | Command::Ablation { .. }
+        | Command::Family { .. }
+        // Handled there; each function forwards only what the other matches.
+        | Command::Merge { .. } => run_command(cmd),
+    }
+}
+
+/// How a study runs: `out`, `threads` and the sharding flags.
+fn plan<'a>(out: Option<&'a Path>, threads: Option<usize>, sharding: &'a Sharding) -> Plan<'a> {
+    Plan {
+        out,
+        threads,
+        sharding,
     }
 }
 
 /// Pretty JSON of `value`. A failure is reported, never written as an empty document.
 fn pretty_json(value: &impl serde::Serialize, what: &str) -> anyhow::Result<String> {
     serde_json::to_string_pretty(value).with_context(|| format!("cannot serialise {what}"))
-}
-
-/// `auvlab reproduce`: Tables 3 and 4, and the neighbourhood's statistics.
-fn reproduce(format: TableFormat, nb: Neighbourhood, threads: Option<usize>) -> anyhow::Result<()> {
-    check_runs(nb.runs)?;
-    let tables = report::reproduce();
-    let mut all = Vec::new();
-    for preset in [Preset::Comb, Preset::Hexagon] {
-        let base = Config::preset(preset);
-        all.push((
-            preset,
-            run_parallel(nb.runs, threads, |i| nb.run(&base, i))?,
-        ));
-    }
-    // The presets run the paper's three controllers.
-    let kinds: Vec<ControllerKind> = Config::preset(Preset::Comb)
-        .controllers
-        .enabled
-        .kinds()
-        .collect();
-    let stats = report::statistics(&all, &kinds);
-    let text = match format {
-        TableFormat::Text => {
-            let mut t = report::tables_text(&tables);
-            t.push('\n');
-            t.push_str(&report::statistics_text(&stats));
-            t
-        }
-        TableFormat::Json => {
-            let mut v = report::tables_value(&tables);
-            if let Some(obj) = v.as_object_mut() {
-                obj.insert("statistics".into(), report::statistics_value(&stats));
-            }
-            pretty_json(&v, "the tables")?
-        }
-    };
-    write_out(None, &text)
-}
-
-/// `auvlab ablation`: every variant on both scenarios over the neighbourhood.
-fn ablation_study(
-    nb: Neighbourhood,
-    format: AblationFormat,
-    out: Option<&Path>,
-    threads: Option<usize>,
-) -> anyhow::Result<()> {
-    check_runs(nb.runs)?;
-    let runs = nb.runs;
-    let results = run_parallel(ablation::job_count(runs), threads, |i| {
-        let (v, s, r) = ablation::job(i, runs);
-        ablation::run_one(&ablation::VARIANTS[v], ablation::SCENARIOS[s], &nb, r)
-    })?;
-    let study = ablation::collect(&results, runs);
-    let text = match format {
-        AblationFormat::Md => ablation::to_markdown(&study),
-        AblationFormat::Json => pretty_json(&ablation::to_json(&study), "the ablation study")?,
-    };
-    write_out(out, &text)
-}
-
-/// `auvlab family`: the generated scenarios, over all and the two delay caps.
-fn family_study(
-    family: Family,
-    format: FamilyFormat,
-    out: Option<&Path>,
-    threads: Option<usize>,
-) -> anyhow::Result<()> {
-    check_runs(family.runs)?;
-    let results = run_parallel(family.runs, threads, |i| family.run(i))?;
-    let studies: Vec<FamilyStudy> = [f64::INFINITY, 1.6, 1.2]
-        .map(|cap| FamilyStudy::of(family, &results, cap))
-        .into();
-    let text = match format {
-        FamilyFormat::Md => studies
-            .iter()
-            .map(FamilyStudy::to_markdown)
-            .collect::<Vec<_>>()
-            .join("\n"),
-        FamilyFormat::Json => pretty_json(&studies, "the study")? + "\n",
-    };
-    write_out(out, &text)
 }
 
 /// `auvlab lessons`.
@@ -291,10 +255,15 @@ fn stability(
         Some(path) => read_config(path)?,
         None => ValidConfig::new(Config::preset(preset.into()))?,
     };
+    use crate::core::stability;
     let checks = stability_checks(&cfg);
     let text = match format {
         StabilityFormat::Json => {
-            pretty_json(&serde_json::json!({ "checks": checks }), "the checks")? + "\n"
+            // Theorem 2's certificate, checkable with numpy (README, Stability checks).
+            let observer_lmi =
+                stability::certificate(&cfg, &stability::build_observer(&cfg));
+            let doc = serde_json::json!({ "checks": checks, "observer_lmi": observer_lmi });
+            pretty_json(&doc, "the checks")? + "\n"
         }
         StabilityFormat::Text => checks
             .iter()
@@ -314,6 +283,7 @@ fn sweep(
     y: &str,
     metric: &str,
     output: BatchOutput,
+    sharding: &Sharding,
 ) -> anyhow::Result<()> {
     let BatchOutput {
         format,
@@ -330,19 +300,22 @@ fn sweep(
         anyhow::anyhow!("unknown metric {metric:?}; use one of {}", keys.join(", "))
     })?;
     spec.validate(&base)?;
-    let results = run_parallel(spec.runs(), threads, |i| spec.run(&base, i))?;
-    let kinds = running(&base);
-    let text = match format {
-        BatchFormat::Csv => sweep_csv(&spec, metric, &kinds, &results),
-        BatchFormat::Json => {
-            pretty_json(&sweep_json(&spec, metric, &kinds, &results), "the sweep")?
-        }
-    };
-    write_out(out.as_deref(), &text)
+    let study = Study::Sweep(SweepStudy {
+        base,
+        spec,
+        metric,
+        format,
+    });
+    study.execute(&plan(out.as_deref(), threads, sharding))
 }
 
 /// `auvlab montecarlo`: seeded runs with a random current and delay jitter.
-fn montecarlo(base: &BatchBase, spec: &MonteCarloSpec, output: BatchOutput) -> anyhow::Result<()> {
+fn montecarlo(
+    base: &BatchBase,
+    spec: MonteCarloSpec,
+    output: BatchOutput,
+    sharding: &Sharding,
+) -> anyhow::Result<()> {
     let BatchOutput {
         format,
         out,
@@ -350,9 +323,8 @@ fn montecarlo(base: &BatchBase, spec: &MonteCarloSpec, output: BatchOutput) -> a
     } = output;
     let base = base_config(base, out.as_deref())?;
     spec.validate(&base)?;
-    let results = run_parallel(spec.runs, threads, |i| spec.run(&base, i))?;
-    let text = montecarlo_report(spec, &base, &results, format)?;
-    write_out(out.as_deref(), &text)
+    let study = Study::Montecarlo(MonteCarloStudy { base, spec, format });
+    study.execute(&plan(out.as_deref(), threads, sharding))
 }
 
 /// The config a batch starts from, refusing an `out` that would overwrite its file.
