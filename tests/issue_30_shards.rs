@@ -81,7 +81,15 @@ fn shards_merge_to_the_unsharded_bytes(
         let part = dir.join(format!("part-{k}.jsonl"));
         let shard = format!("{k}/{n}");
         let threads = if k % 2 == 0 { "2" } else { "1" };
-        let args = ["--shard", &shard, "--out", s(&part), "--threads", threads, "--quiet"];
+        let args = [
+            "--shard",
+            &shard,
+            "--out",
+            s(&part),
+            "--threads",
+            threads,
+            "--quiet",
+        ];
         ok(&[study, &args].concat());
         parts.push(part);
     }
@@ -89,9 +97,15 @@ fn shards_merge_to_the_unsharded_bytes(
     let mut args = vec!["merge", "--out", s(&merged)];
     args.extend(parts.iter().rev().map(|p| s(p)));
     ok(&args);
-    let (a, b) = (std::fs::read(&full).unwrap(), std::fs::read(&merged).unwrap());
+    let (a, b) = (
+        std::fs::read(&full).unwrap(),
+        std::fs::read(&merged).unwrap(),
+    );
     assert!(!a.is_empty());
-    assert!(a == b, "{study:?}: merged output differs from the unsharded one");
+    assert!(
+        a == b,
+        "{study:?}: merged output differs from the unsharded one"
+    );
     assert!(!dir.join("full.partial").exists(), "the journal is removed");
     if !stdout {
         return;
@@ -107,21 +121,54 @@ fn shards_merge_to_the_unsharded_bytes(
 fn n_shards_merged_give_the_unsharded_output_byte_for_byte() {
     let dir = scratch("merge");
     let cfg = short_config(&dir, 15.0);
-    let sweep = ["sweep", "--config", &cfg, "--x", "delay=0:2:4", "--y", "lambda=0.1:3:3"];
+    let sweep = [
+        "sweep",
+        "--config",
+        &cfg,
+        "--x",
+        "delay=0:2:4",
+        "--y",
+        "lambda=0.1:3:3",
+    ];
     let check = |name, study: &[&str], n, stdout| {
         shards_merge_to_the_unsharded_bytes(&dir, name, study, n, stdout)
     };
     check("sweep", &sweep, 3, true);
-    check("sweep-json", &[&sweep[..], &["--format", "json"]].concat(), 5, true);
+    check(
+        "sweep-json",
+        &[&sweep[..], &["--format", "json"]].concat(),
+        5,
+        true,
+    );
     let mc = ["montecarlo", "--config", &cfg, "--runs", "7", "--seed", "4"];
     check("mc", &mc, 3, true);
-    check("mc-json", &[&mc[..], &["--format", "json"]].concat(), 2, true);
+    check(
+        "mc-json",
+        &[&mc[..], &["--format", "json"]].concat(),
+        2,
+        true,
+    );
     // More shards than runs: some parts hold no run at all.
-    check("mc-empty", &["montecarlo", "--config", &cfg, "--runs", "2"], 4, false);
+    check(
+        "mc-empty",
+        &["montecarlo", "--config", &cfg, "--runs", "2"],
+        4,
+        false,
+    );
     // The paper scenarios in full (about 15 s a study in a debug build): JSON, which has every
     // digit of the means, rather than the Markdown table.
-    check("ablation", &["ablation", "--runs", "1", "--format", "json"], 3, false);
-    check("family", &["family", "--runs", "3", "--format", "json"], 2, false);
+    check(
+        "ablation",
+        &["ablation", "--runs", "1", "--format", "json"],
+        3,
+        false,
+    );
+    check(
+        "family",
+        &["family", "--runs", "3", "--format", "json"],
+        2,
+        false,
+    );
     check("reproduce", &["reproduce", "--runs", "2"], 2, false);
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -143,23 +190,45 @@ fn kill_after(part: &Path, runs: usize) -> Vec<u8> {
 fn a_study_killed_halfway_and_resumed_gives_the_same_output() {
     let dir = scratch("resume");
     let cfg = short_config(&dir, 12.0);
-    let sweep = ["sweep", "--config", &cfg, "--x", "mu=0.5:2:4", "--y", "lambda=0.2:2:3"];
+    let sweep = [
+        "sweep",
+        "--config",
+        &cfg,
+        "--x",
+        "mu=0.5:2:4",
+        "--y",
+        "lambda=0.2:2:3",
+    ];
     let full = dir.join("full.csv");
     ok(&[&sweep[..], &["--out", s(&full), "--quiet"]].concat());
 
     // A shard: cut after 2 of its 6 runs, inside the third line.
     let part = dir.join("part-1.jsonl");
-    let shard = [&sweep[..], &["--shard", "1/2", "--out", s(&part), "--quiet"]].concat();
+    let shard = [
+        &sweep[..],
+        &["--shard", "1/2", "--out", s(&part), "--quiet"],
+    ]
+    .concat();
     ok(&shard);
     let whole = kill_after(&part, 2);
     let err = fails(&shard);
-    assert!(err.contains("--resume") && err.contains("2 finished runs"), "{err}");
+    assert!(
+        err.contains("--resume") && err.contains("2 finished runs"),
+        "{err}"
+    );
     ok(&[&shard[..], &["--resume"]].concat());
     let resumed = std::fs::read(&part).unwrap();
-    assert!(resumed.starts_with(&whole), "the finished runs are kept as they were");
+    assert!(
+        resumed.starts_with(&whole),
+        "the finished runs are kept as they were"
+    );
     assert_eq!(resumed.iter().filter(|&&b| b == b'\n').count(), 1 + 6);
     let part2 = dir.join("part-2.jsonl");
-    ok(&[&sweep[..], &["--shard", "2/2", "--out", s(&part2), "--quiet"]].concat());
+    ok(&[
+        &sweep[..],
+        &["--shard", "2/2", "--out", s(&part2), "--quiet"],
+    ]
+    .concat());
     let merged = dir.join("merged.csv");
     ok(&["merge", s(&part), s(&part2), "--out", s(&merged)]);
     assert!(std::fs::read(&merged).unwrap() == std::fs::read(&full).unwrap());
@@ -168,7 +237,11 @@ fn a_study_killed_halfway_and_resumed_gives_the_same_output() {
     // and `--out OUT --resume` finishes OUT and removes it.
     let out = dir.join("resumed.csv");
     let journal = dir.join("resumed.csv.partial");
-    ok(&[&sweep[..], &["--shard", "1/1", "--out", s(&journal), "--quiet"]].concat());
+    ok(&[
+        &sweep[..],
+        &["--shard", "1/1", "--out", s(&journal), "--quiet"],
+    ]
+    .concat());
     kill_after(&journal, 5);
     let unsharded = [&sweep[..], &["--out", s(&out), "--quiet"]].concat();
     let err = fails(&unsharded);
@@ -185,10 +258,33 @@ fn a_study_killed_halfway_and_resumed_gives_the_same_output() {
     assert!(std::fs::read(&out).unwrap() == std::fs::read(&full).unwrap());
 
     // A part of another study or shard is not resumed into.
-    let other = ["sweep", "--config", &cfg, "--x", "mu=0.5:2:4", "--y", "lambda=0.2:2:2"];
-    let err = fails(&[&other[..], &["--shard", "1/2", "--out", s(&part), "--resume"]].concat());
-    assert!(err.contains("another study") && err.contains("study.spec"), "{err}");
-    let err = fails(&[&sweep[..], &["--shard", "2/2", "--out", s(&part), "--resume"]].concat());
+    let other = [
+        "sweep",
+        "--config",
+        &cfg,
+        "--x",
+        "mu=0.5:2:4",
+        "--y",
+        "lambda=0.2:2:2",
+    ];
+    let err = fails(
+        &[
+            &other[..],
+            &["--shard", "1/2", "--out", s(&part), "--resume"],
+        ]
+        .concat(),
+    );
+    assert!(
+        err.contains("another study") && err.contains("study.spec"),
+        "{err}"
+    );
+    let err = fails(
+        &[
+            &sweep[..],
+            &["--shard", "2/2", "--out", s(&part), "--resume"],
+        ]
+        .concat(),
+    );
     assert!(err.contains("holds shard 1/2, not 2/2"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -198,7 +294,15 @@ fn merge_refuses_other_studies_and_names_missing_and_duplicated_runs() {
     let dir = scratch("refuse");
     let cfg = short_config(&dir, 10.0);
     let mc = |seed: &str, shard: &str, part: &Path| {
-        let args = ["montecarlo", "--config", &cfg, "--runs", "9", "--seed", seed];
+        let args = [
+            "montecarlo",
+            "--config",
+            &cfg,
+            "--runs",
+            "9",
+            "--seed",
+            seed,
+        ];
         ok(&[&args[..], &["--shard", shard, "--out", s(part), "--quiet"]].concat());
     };
     let [a1, a2, a3, b2] = ["a1", "a2", "a3", "b2"].map(|n| dir.join(format!("{n}.jsonl")));
@@ -227,15 +331,24 @@ fn merge_refuses_other_studies_and_names_missing_and_duplicated_runs() {
     let cut = dir.join("cut.jsonl");
     kill_after(&cut, 1);
     let err = fails(&["merge", s(&a1), s(&cut), s(&a3)]);
-    assert!(err.contains("2 of 9 runs") && err.contains("incomplete"), "{err}");
+    assert!(
+        err.contains("2 of 9 runs") && err.contains("incomplete"),
+        "{err}"
+    );
     assert!(err.contains("torn line"), "{err}");
 
     let err = fails(&["merge", s(&a1), s(&a2), s(&a3), s(&a2)]);
-    assert!(err.contains("3 runs are in more than one part: 1 (twice in"), "{err}");
+    assert!(
+        err.contains("3 runs are in more than one part: 1 (twice in"),
+        "{err}"
+    );
 
     let config = dir.join("short.json");
     let err = fails(&["merge", s(&a1), s(&config)]);
-    assert!(err.contains(s(&config)) && err.contains("not a part"), "{err}");
+    assert!(
+        err.contains(s(&config)) && err.contains("not a part"),
+        "{err}"
+    );
     let err = fails(&["merge", s(&a1), s(&a2), s(&a3), "--out", s(&a1)]);
     assert!(err.contains("is one of the parts"), "{err}");
     assert!(!out.exists(), "nothing written by a refused merge");
@@ -244,7 +357,15 @@ fn merge_refuses_other_studies_and_names_missing_and_duplicated_runs() {
     assert!(err.contains("--shard needs --out"), "{err}");
     let err = fails(&["montecarlo", "--runs", "2", "--resume"]);
     assert!(err.contains("--resume needs --out"), "{err}");
-    let err = fails(&["montecarlo", "--runs", "2", "--shard", "3/2", "--out", s(&out)]);
+    let err = fails(&[
+        "montecarlo",
+        "--runs",
+        "2",
+        "--shard",
+        "3/2",
+        "--out",
+        s(&out),
+    ]);
     assert!(err.contains("K/N"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -253,7 +374,15 @@ fn merge_refuses_other_studies_and_names_missing_and_duplicated_runs() {
 fn progress_goes_to_standard_error_as_plain_lines_and_never_into_the_report() {
     let dir = scratch("progress");
     let cfg = short_config(&dir, 10.0);
-    let args = ["montecarlo", "--config", &cfg, "--runs", "6", "--threads", "1"];
+    let args = [
+        "montecarlo",
+        "--config",
+        &cfg,
+        "--runs",
+        "6",
+        "--threads",
+        "1",
+    ];
     let quiet = auvlab_env(&[&args[..], &["--quiet"]].concat(), &[]);
     assert_eq!(quiet.code, 0);
     assert_eq!(quiet.stderr, "", "--quiet");
@@ -272,10 +401,15 @@ fn progress_goes_to_standard_error_as_plain_lines_and_never_into_the_report() {
     let part = dir.join("p.jsonl");
     let shard = [&args[..], &["--shard", "2/2", "--out", s(&part)]].concat();
     assert_eq!(auvlab_env(&shard, &[]).code, 0);
-    let resumed = auvlab_env(&[&shard[..], &["--resume"]].concat(), &[("AUVLAB_PROGRESS_SECS", "0")]);
+    let resumed = auvlab_env(
+        &[&shard[..], &["--resume"]].concat(),
+        &[("AUVLAB_PROGRESS_SECS", "0")],
+    );
     assert_eq!(resumed.code, 0, "{}", resumed.stderr);
     assert!(
-        resumed.stderr.starts_with("montecarlo shard 2/2: 3/3 runs in "),
+        resumed
+            .stderr
+            .starts_with("montecarlo shard 2/2: 3/3 runs in "),
         "{}",
         resumed.stderr
     );

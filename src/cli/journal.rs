@@ -326,8 +326,16 @@ mod tests {
 
     #[test]
     fn a_different_study_is_told_apart_by_its_fields() {
-        let a = Header::new(serde_json::json!({"command": "sweep", "metric": "mad_x"}), 4, Shard::WHOLE);
-        let b = Header::new(serde_json::json!({"command": "sweep", "metric": "mad_y"}), 4, Shard::WHOLE);
+        let a = Header::new(
+            serde_json::json!({"command": "sweep", "metric": "mad_x"}),
+            4,
+            Shard::WHOLE,
+        );
+        let b = Header::new(
+            serde_json::json!({"command": "sweep", "metric": "mad_y"}),
+            4,
+            Shard::WHOLE,
+        );
         assert_eq!(a.differences(&a.clone()), None);
         assert_eq!(a.differences(&b).as_deref(), Some("study.metric"));
         assert_ne!(a.fingerprint, b.fingerprint);

@@ -20,7 +20,13 @@ fn ranges(sorted: &[usize]) -> String {
     let mut text: Vec<String> = groups
         .iter()
         .take(LISTED)
-        .map(|&(a, b)| if a == b { a.to_string() } else { format!("{a}-{b}") })
+        .map(|&(a, b)| {
+            if a == b {
+                a.to_string()
+            } else {
+                format!("{a}-{b}")
+            }
+        })
         .collect();
     if groups.len() > LISTED {
         text.push(format!("… ({} more ranges)", groups.len() - LISTED));
@@ -98,7 +104,10 @@ pub(super) fn missing(
         }
     }
     if !torn.is_empty() {
-        let names: Vec<String> = torn.iter().map(|&f| parts[f].display().to_string()).collect();
+        let names: Vec<String> = torn
+            .iter()
+            .map(|&f| parts[f].display().to_string())
+            .collect();
         msg.push_str(&format!(
             "; {} ended in a torn line (a run killed while writing)",
             names.join(", ")
@@ -115,6 +124,10 @@ mod tests {
     fn ranges_are_compressed() {
         assert_eq!(ranges(&[0, 1, 2, 5, 7, 8]), "0-2, 5, 7-8");
         let many: Vec<usize> = (0..40).map(|i| i * 2).collect();
-        assert!(ranges(&many).ends_with("… (28 more ranges)"), "{}", ranges(&many));
+        assert!(
+            ranges(&many).ends_with("… (28 more ranges)"),
+            "{}",
+            ranges(&many)
+        );
     }
 }

@@ -7,9 +7,7 @@ use std::process::ExitCode;
 use anyhow::{bail, Context as _};
 use clap::Parser as _;
 
-use crate::core::batch::{
-    Family, MonteCarloSpec, Neighbourhood, SweepMetric, SweepSpec, MAX_RUNS,
-};
+use crate::core::batch::{Family, MonteCarloSpec, Neighbourhood, SweepMetric, SweepSpec, MAX_RUNS};
 use crate::core::config::{Config, ControllerKind};
 use crate::core::valid::ValidConfig;
 use crate::report;
@@ -30,9 +28,7 @@ use batch::parse_range;
 pub use batch::{parse_axis, run_parallel};
 pub use files::{read_config, run_config, write_figures};
 use files::{refuse_overwriting, write_out};
-use study::{
-    AblationStudy, FamilyRuns, MonteCarloStudy, Plan, ReproduceStudy, Study, SweepStudy,
-};
+use study::{AblationStudy, FamilyRuns, MonteCarloStudy, Plan, ReproduceStudy, Study, SweepStudy};
 
 /// Parses the process arguments: `Ok(None)` without a subcommand (the binary then opens
 /// the desktop app), `Err(code)` after printing help, the version or a usage error.
@@ -255,15 +251,10 @@ fn stability(
         Some(path) => read_config(path)?,
         None => ValidConfig::new(Config::preset(preset.into()))?,
     };
-    use crate::core::stability;
     let checks = stability_checks(&cfg);
     let text = match format {
         StabilityFormat::Json => {
-            // Theorem 2's certificate, checkable with numpy (README, Stability checks).
-            let observer_lmi =
-                stability::certificate(&cfg, &stability::build_observer(&cfg));
-            let doc = serde_json::json!({ "checks": checks, "observer_lmi": observer_lmi });
-            pretty_json(&doc, "the checks")? + "\n"
+            pretty_json(&serde_json::json!({ "checks": checks }), "the checks")? + "\n"
         }
         StabilityFormat::Text => checks
             .iter()

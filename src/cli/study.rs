@@ -317,7 +317,10 @@ impl Study {
         let header = Header::new(value, runs.count(), shard.unwrap_or(Shard::WHOLE));
         let (mut kept, journal) = open_journal::<R::Out>(&path, &header, resume)?;
         let whole = shard.unwrap_or(Shard::WHOLE);
-        let todo: Vec<usize> = whole.indices(runs.count()).filter(|&i| kept[i].is_none()).collect();
+        let todo: Vec<usize> = whole
+            .indices(runs.count())
+            .filter(|&i| kept[i].is_none())
+            .collect();
         let label = match shard {
             Some(s) => format!("{} shard {s}", R::NAME),
             None => R::NAME.to_string(),
@@ -415,7 +418,10 @@ fn open_journal<T: DeserializeOwned>(
 pub(super) fn merge(parts: &[PathBuf], out: Option<&Path>) -> anyhow::Result<()> {
     if let Some(out) = out {
         if parts.iter().any(|p| same_file(p, out)) {
-            bail!("--out {} is one of the parts; choose another file", out.display());
+            bail!(
+                "--out {} is one of the parts; choose another file",
+                out.display()
+            );
         }
     }
     let mut headers = Vec::with_capacity(parts.len());
@@ -494,7 +500,9 @@ fn merge_runs<R: Runs>(
     }
     let missing: Vec<usize> = (0..n).filter(|&i| slots[i].is_none()).collect();
     if !missing.is_empty() {
-        bail!(super::merge_report::missing(&missing, n, parts, headers, &torn));
+        bail!(super::merge_report::missing(
+            &missing, n, parts, headers, &torn
+        ));
     }
     let results = slots.into_iter().flatten().map(|(r, _)| r).collect();
     write_out(out, &runs.render(results)?)
