@@ -69,9 +69,13 @@ fn stepping_allocates_nothing() {
         cfg.delay.jitter_seconds = 0.3;
         cfg.sensors.noise_std = [0.1; 6];
         cfg.controllers.law = auvlab::core::control::ControlLaw::Eq22;
-        // Every controller of the list, the classical references included.
-        cfg.controllers.enabled =
-            auvlab::core::control::Enabled::only(&auvlab::core::config::ControllerKind::ALL);
+        // Every built-in controller of the list, the classical references included (a script
+        // controller allocates by design: control/script).
+        let built_in: Vec<_> = auvlab::core::config::ControllerKind::ALL
+            .into_iter()
+            .filter(|k| !k.is_script())
+            .collect();
+        cfg.controllers.enabled = auvlab::core::control::Enabled::only(&built_in);
         assert_eq!(
             allocations_while_stepping(&cfg, true),
             0,

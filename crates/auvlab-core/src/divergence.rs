@@ -77,6 +77,18 @@ pub fn check_divergence(
     None
 }
 
+/// A lane stopped by its controller at time `t` (s) for `reason` (a script controller's
+/// error, [`crate::control::controller::Controller::failure`]): no bound was broken, so
+/// `bound` is empty and `value` NaN, and the text is the reason.
+pub fn script_error(t: f64, reason: &str) -> Divergence {
+    Divergence {
+        time: t,
+        quantity: reason.to_string(),
+        value: f64::NAN,
+        bound: String::new(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -88,6 +88,10 @@ pub struct Divergence {
 
 impl fmt::Display for Divergence {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // A controller's own failure (a script error) broke no bound: its reason alone.
+        if self.bound.is_empty() {
+            return write!(f, "stopped at t = {:.1} s: {}", self.time, self.quantity);
+        }
         write!(
             f,
             "diverged at t = {:.1} s: {} = {} ({})",

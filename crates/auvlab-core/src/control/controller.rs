@@ -69,6 +69,13 @@ pub trait Controller: ControllerBase + std::fmt::Debug + Send + Sync {
     /// Told, after [`Controller::step`], the input ū(k) the lane commands (normalised, after
     /// the actuator clamp): for controllers that keep a model of the plant.
     fn commanded(&mut self, _u: &Vec3) {}
+
+    /// Why it cannot go on, once it cannot (a script controller's runtime error, say "script
+    /// controller 'X': runtime error at sample k: …"): the lane then stops with that reason
+    /// ([`crate::divergence::script_error`]). Built-ins never fail.
+    fn failure(&self) -> Option<&str> {
+        None
+    }
 }
 
 impl Clone for Box<dyn Controller> {

@@ -54,6 +54,7 @@ pub mod mfapc;
 pub mod pi;
 pub mod pjm;
 pub mod registry;
+pub mod script;
 pub mod smith;
 
 pub use registry::{ControllerKind, Enabled, CONTROLLER_COUNT};
@@ -298,6 +299,10 @@ pub struct ControllerParams {
     pub normalisation: Normalisation,
     /// Tuning rule of the PI references (PI and Smith-PI; not used by the paper's three).
     pub pi: pi::PiParams,
+    /// The script controllers' laws, entry i for `script{i+1}` (at most 3; see
+    /// [`script`]). Empty by default, and then not written.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub scripts: Vec<script::ScriptSpec>,
 }
 
 impl Default for ControllerParams {
@@ -326,6 +331,7 @@ impl Default for ControllerParams {
             detune_for_delay: false,
             normalisation: Normalisation::default(),
             pi: pi::PiParams::default(),
+            scripts: Vec::new(),
         }
     }
 }

@@ -56,6 +56,12 @@ impl ControllerKind {
         self.spec().name
     }
 
+    /// Whether it is one of the script controllers (`script1` … `script3`, whose law is in
+    /// the config: [`super::script`]).
+    pub fn is_script(self) -> bool {
+        super::script::slot(self).is_some()
+    }
+
     /// Position in [`ControllerKind::ALL`].
     pub fn index(self) -> usize {
         self as usize
@@ -78,7 +84,8 @@ impl std::fmt::Display for ControllerKind {
 /// Which controllers run (config key `controllers.enabled`): an object with one boolean per
 /// controller key (`{"fmfapc": true, "mfapc": true, "mfac": true, "pi": false,
 /// "smith_pi": false}`); a key left out takes the controller's default
-/// ([`ControllerSpec::enabled_by_default`]).
+/// ([`ControllerSpec::enabled_by_default`]). The script controllers' keys (`script1` …
+/// `script3`) are written only when on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Enabled([bool; CONTROLLER_COUNT]);
 
@@ -119,9 +126,12 @@ impl Default for Enabled {
 impl Serialize for Enabled {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeMap;
-        let mut m = s.serialize_map(Some(CONTROLLER_COUNT))?;
-        for k in ControllerKind::ALL {
-            m.serialize_entry(k.spec().key, &self.includes(k))?;
+        // A script controller's switch only when on, so that configs without scripts read
+        // as before issue 29.
+        let shown = |k: &ControllerKind| self.includes(*k) || super::script::slot(*k).is_none();
+        let mut m = s.serialize_map(Some(ControllerKind::ALL.iter().filter(|k| shown(k)).count()))?;
+        for k in ControllerKind::ALL.iter().filter(|k| shown(k)) {
+            m.serialize_entry(k.spec().key, &self.includes(*k))?;
         }
         m.end()
     }
@@ -159,4 +169,10 @@ controllers! {
     Pi = "PI" => super::pi::SPEC,
     /// The same PI with a Smith predictor on the observer's nominal model.
     SmithPi = "Smith-PI" => super::smith::SPEC,
+    /// Script controller 1 (`controllers.scripts[0]`; named by its script).
+    Script1 = "Script 1" => super::script::SPEC1,
+    /// Script controller 2 (`controllers.scripts[1]`).
+    Script2 = "Script 2" => super::script::SPEC2,
+    /// Script controller 3 (`controllers.scripts[2]`).
+    Script3 = "Script 3" => super::script::SPEC3,
 }

@@ -146,6 +146,10 @@ impl Lane {
         let nu_ref = self.plan_references(&cfg.guidance, sh, s, &believed, offset, horizon);
         let x = believed.nu.component_mul(&sh.inv_nu_scale);
         let (tau_cmd, pjm, phi) = self.command(sh, &x, horizon);
+        if let Some(reason) = self.controller.failure() {
+            self.diverged = Some(crate::divergence::script_error(s.t, reason));
+            return;
+        }
         let tau_applied = self.input_delay.push(tau_cmd);
 
         let reference = s.preview[0];

@@ -351,7 +351,8 @@ fn new_lane(
         ..*context
     });
     let with_pjm = controller.pjm().is_some();
-    let observer = spec.uses_observer.then(|| {
+    let uses_observer = cfg.controllers.uses_observer(kind);
+    let observer = uses_observer.then(|| {
         AuvObserver::new(
             nominal,
             &cfg.observer,
@@ -377,7 +378,7 @@ fn new_lane(
             Some(mut s) => {
                 s.prepare(
                     steps + 1,
-                    spec.uses_observer,
+                    uses_observer,
                     with_pjm,
                     cfg.recording.true_pjm,
                 );

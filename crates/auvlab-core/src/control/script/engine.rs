@@ -1,0 +1,168 @@
+//! The sandboxed Rhai engine every script controller runs in: its limits, the functions it
+//! offers (libm's math) and what it switches off.
+
+use rhai::{Dynamic, Engine, EvalAltResult, Position, Scope, AST};
+
+use super::{ScriptError, MAX_SOURCE_BYTES};
+
+/// Most operations (Rhai's count: roughly one per expression node or statement) one sample,
+/// or `init`, may take. The MFAC template takes about 1 500; an endless loop stops here, in
+/// a few milliseconds.
+pub const MAX_OPERATIONS: u64 = 200_000;
+
+/// The engine's other limits (`unchecked` is off, so Rhai enforces them).
+pub mod limits {
+    /// Deepest chain of function calls (recursion).
+    pub const CALL_LEVELS: usize = 32;
+    /// Deepest expression at the top level; in functions.
+    pub const EXPR_DEPTHS: (usize, usize) = (64, 32);
+    /// Longest string, in bytes.
+    pub const STRING_BYTES: usize = 4096;
+    /// Most elements of an array, counting those of arrays inside it (and blob bytes).
+    pub const ARRAY_ELEMENTS: usize = 4096;
+    /// Most entries of an object map, counting those of maps inside it.
+    pub const MAP_ENTRIES: usize = 256;
+    /// Most variables alive at once.
+    pub const VARIABLES: usize = 256;
+    /// Most functions a script defines.
+    pub const FUNCTIONS: usize = 64;
+}
+
+/// The variables a script body sees (see the module docs), in the order they are pushed.
+pub(super) const FIXED: [&str; 6] = ["ts", "u_limit", "nu_scale", "tau_scale", "p", "state"];
+/// The per-sample variables, pushed after [`FIXED`] each sample.
+pub(super) const PER_SAMPLE: [&str; 5] = ["k", "t", "x", "refs", "u_prev"];
+
+/// A sandboxed engine: limits set, libm's math registered over Rhai's, `**`, `eval`,
+/// `print` and `debug` off, undeclared variables refused. Only the packages a law needs
+/// (the language core, arithmetic, logic, math, arrays, maps, ranges, basic strings): the
+/// blob, bit-field and further string functions stay out of the binary.
+pub(super) fn engine() -> Engine {
+    use rhai::packages::{
+        BasicArrayPackage, BasicMapPackage, BasicMathPackage, CorePackage, LogicPackage, Package,
+    };
+    let mut e = Engine::new_raw();
+    e.register_global_module(CorePackage::new().as_shared_module())
+        .register_global_module(LogicPackage::new().as_shared_module())
+        .register_global_module(BasicMathPackage::new().as_shared_module())
+        .register_global_module(BasicArrayPackage::new().as_shared_module())
+        .register_global_module(BasicMapPackage::new().as_shared_module());
+    e.set_max_operations(MAX_OPERATIONS)
+        .set_max_call_levels(limits::CALL_LEVELS)
+        .set_max_expr_depths(limits::EXPR_DEPTHS.0, limits::EXPR_DEPTHS.1)
+        .set_max_string_size(limits::STRING_BYTES)
+        .set_max_array_size(limits::ARRAY_ELEMENTS)
+        .set_max_map_size(limits::MAP_ENTRIES)
+        .set_max_variables(limits::VARIABLES)
+        .set_max_functions(limits::FUNCTIONS)
+        .set_strict_variables(true);
+    // print/debug would write to stdout (corrupting `auvlab run --format json`).
+    e.on_print(|_| {});
+    e.on_debug(|_, _, _| {});
+    for symbol in ["eval", "**", "**="] {
+        e.disable_symbol(symbol);
+    }
+    register_math(&mut e);
+    e
+}
+
+/// libm's functions under Rhai's names (the engine's own namespace is searched before its
+/// packages, whose versions call the platform's libm and may differ in the last bit).
+fn register_math(e: &mut Engine) {
+    let unary: [(&str, fn(f64) -> f64); 15] = [
+        ("sin", libm::sin),
+        ("cos", libm::cos),
+        ("tan", libm::tan),
+        ("asin", libm::asin),
+        ("acos", libm::acos),
+        ("atan", libm::atan),
+        ("sinh", libm::sinh),
+        ("cosh", libm::cosh),
+        ("tanh", libm::tanh),
+        ("asinh", libm::asinh),
+        ("acosh", libm::acosh),
+        ("atanh", libm::atanh),
+        ("exp", libm::exp),
+        ("ln", libm::log),
+        ("sqrt", libm::sqrt),
+    ];
+    for (name, f) in unary {
+        e.register_fn(name, f);
+    }
+    e.register_fn("log", libm::log10);
+    e.register_fn("log", |x: f64, base: f64| libm::log(x) / libm::log(base));
+    e.register_fn("atan", libm::atan2);
+    e.register_fn("hypot", libm::hypot);
+    e.register_fn("pow", libm::pow);
+    // f64::clamp panics on lo > hi; this returns lo then, and NaN stays NaN.
+    e.register_fn("clamp", |x: f64, lo: f64, hi: f64| {
+        if x < lo {
+            lo
+        } else if x > hi {
+            hi
+        } else {
+            x
+        }
+    });
+}
+
+/// Compiles `source` against the variables a body sees (so that strict variables accept
+/// them), checking its size first.
+pub(super) fn compile(engine: &Engine, source: &str) -> Result<AST, ScriptError> {
+    if source.len() > MAX_SOURCE_BYTES {
+        return Err(ScriptError {
+            line: None,
+            column: None,
+            message: format!("the script has {} bytes, at most {MAX_SOURCE_BYTES}", source.len()),
+        });
+    }
+    // Plain (not constant) variables: the optimiser must not fold their compile-time values.
+    let mut scope = Scope::new();
+    for name in FIXED.iter().chain(PER_SAMPLE.iter()) {
+        scope.push(*name, Dynamic::UNIT);
+    }
+    engine
+        .compile_with_scope(&scope, source)
+        .map_err(|err| located(err.1, err.0.to_string()))
+}
+
+/// A [`ScriptError`] at `pos`.
+pub(super) fn located(pos: Position, message: String) -> ScriptError {
+    ScriptError {
+        line: pos.line(),
+        column: pos.position(),
+        message,
+    }
+}
+
+/// The text of a runtime error: Rhai's message, with a clearer word for the limits.
+pub(super) fn runtime_message(err: Box<EvalAltResult>) -> String {
+    let at = |pos: Position| match (pos.line(), pos.position()) {
+        (Some(l), Some(c)) => format!(" (line {l}, column {c})"),
+        (Some(l), None) => format!(" (line {l})"),
+        _ => String::new(),
+    };
+    match *err {
+        EvalAltResult::ErrorTooManyOperations(pos) => format!(
+            "operation limit reached ({MAX_OPERATIONS} per sample; an endless loop?){}",
+            at(pos)
+        ),
+        EvalAltResult::ErrorStackOverflow(pos) => format!(
+            "call depth limit reached ({} levels; endless recursion?){}",
+            limits::CALL_LEVELS,
+            at(pos)
+        ),
+        EvalAltResult::ErrorDataTooLarge(ref what, pos) => format!(
+            "{what} over its limit (arrays {} elements, strings {} bytes, maps {} entries){}",
+            limits::ARRAY_ELEMENTS,
+            limits::STRING_BYTES,
+            limits::MAP_ENTRIES,
+            at(pos)
+        ),
+        mut text => {
+            let pos = text.position();
+            text.clear_position();
+            format!("{text}{}", at(pos))
+        }
+    }
+}
