@@ -267,7 +267,7 @@ fn an_invalid_saved_scenario_is_restored_with_its_error() {
         custom: Some(custom.clone()),
         ..Persisted::default()
     };
-    let restored = Persisted::restore(&saved.to_storage()).expect("the state was refused");
+    let restored = Persisted::restore(&saved.to_storage().unwrap()).expect("the state was refused");
     let h = harness_with(AuvLabApp::from_state(
         restored,
         Vec::new(),

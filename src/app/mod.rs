@@ -119,7 +119,7 @@ impl AuvLabApp {
                     self.state.pins = pins;
                     self.pinned.clear();
                 }
-                Err(e) => self.notify(Notice::error(e)),
+                Err(e) => self.notify(Notice::error(e.to_string())),
             }
         }
     }
@@ -212,7 +212,7 @@ impl AuvLabApp {
                 self.notify(Notice::info(format!("Imported {name}.")));
                 self.offer_undo(undo);
             }
-            Err(e) => self.notify(Notice::error(e)),
+            Err(e) => self.notify(Notice::error(e.to_string())),
         }
     }
 
@@ -233,7 +233,7 @@ impl AuvLabApp {
                 self.lessons.set_open(index);
                 self.offer_undo(undo);
             }
-            Err(e) => self.notify(Notice::error(e)),
+            Err(e) => self.notify(Notice::error(e.to_string())),
         }
     }
 
@@ -446,7 +446,14 @@ impl eframe::App for AuvLabApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        storage.set_string(state::STORAGE_KEY, self.state.to_storage());
+        // On failure the state saved before stays (rather than an empty one), and the user
+        // hears of it (the app saves every half minute while it runs).
+        match self.state.to_storage() {
+            Ok(text) => storage.set_string(state::STORAGE_KEY, text),
+            Err(e) => self.notify(Notice::error(format!(
+                "Could not save the dashboard's state: {e}"
+            ))),
+        }
     }
 }
 
@@ -456,8 +463,8 @@ fn adopt_link_config(state: &mut Persisted, main: &str, notices: &mut Vec<Notice
     let cfg = match state::config_from_hash(main) {
         Ok(Some(cfg)) => cfg,
         Ok(None) => return None,
-        Err(msg) => {
-            notices.push(Notice::error(msg));
+        Err(e) => {
+            notices.push(Notice::error(e.to_string()));
             return None;
         }
     };

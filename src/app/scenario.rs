@@ -93,18 +93,30 @@ pub enum Import {
 
 /// Reads file `name`: a lesson if it has a question, a config otherwise. The error is the
 /// notice to show, naming the file.
-pub fn read_import(name: &str, text: &str) -> Result<Import, String> {
+pub fn read_import(name: &str, text: &str) -> Result<Import, ImportError> {
+    // Text that is not JSON is read as a config below, whose error says why.
     let is_lesson =
         serde_json::from_str::<serde_json::Value>(text).is_ok_and(|v| v.get("question").is_some());
     if is_lesson {
         Lesson::from_json(text)
             .map(|l| Import::Lesson(Box::new(l)))
-            .map_err(|e| format!("{name} was not opened: {e}"))
+            .map_err(|e| ImportError::Lesson(name.to_string(), e.to_string()))
     } else {
         Config::from_json(text)
             .map(|c| Import::Config(Box::new(c)))
-            .map_err(|e| format!("{name} was not imported: {e}"))
+            .map_err(|e| ImportError::Config(name.to_string(), e.to_string()))
     }
+}
+
+/// Why an imported file was refused (the file's name, the reason).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ImportError {
+    /// A lesson that does not read.
+    #[error("{0} was not opened: {1}")]
+    Lesson(String, String),
+    /// A config that does not read or is not valid.
+    #[error("{0} was not imported: {1}")]
+    Config(String, String),
 }
 
 /// Makes `cfg` the shown custom scenario; the state before it, if it replaced a custom
@@ -221,6 +233,7 @@ mod tests {
         assert!(undo.what.contains("custom scenario was cleared"));
         assert!(reset(&mut s).is_none(), "already at the defaults");
         let err = read_import("bad.json", "{").unwrap_err();
+        let err = err.to_string();
         assert!(err.starts_with("bad.json was not imported: "), "{err}");
     }
 }

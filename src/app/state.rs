@@ -142,16 +142,16 @@ impl Persisted {
     /// Configs that fail validation are kept: they are the user's work (say, a trajectory
     /// left half-edited at quit), so the app shows them in the editor with the validation
     /// error instead of dropping them.
-    pub fn restore(text: &str) -> Result<Self, String> {
+    pub fn restore(text: &str) -> Result<Self, RestoreError> {
         if text.len() > 4 * MAX_CONFIG_BYTES {
-            return Err("the saved state is too large".into());
+            return Err(RestoreError::TooLarge);
         }
-        serde_json::from_str(text).map_err(|e| format!("the saved state could not be read ({e})"))
+        serde_json::from_str(text).map_err(RestoreError::Unreadable)
     }
 
     /// JSON for storage.
-    pub fn to_storage(&self) -> String {
-        serde_json::to_string(self).unwrap_or_default()
+    pub fn to_storage(&self) -> Result<String, serde_json::Error> {
+        serde_json::to_string(self)
     }
 
     /// Shows a config that came with the page's link (see [`LinkOutcome`]). A link that
@@ -218,6 +218,8 @@ pub fn preset_of(cfg: &Config) -> Option<Preset> {
 
 /// The URL fragment (`#cfg=…`) that carries `cfg`: compact JSON, base64url without padding.
 pub fn config_to_hash(cfg: &Config) -> String {
+    // A config is plain numbers, strings and enums (no map with non-string keys), which
+    // serde_json always writes: the default is never taken.
     let json = serde_json::to_string(cfg).unwrap_or_default();
     format!(
         "{HASH_PREFIX}{}",
@@ -257,6 +259,7 @@ pub fn pins_to_hash(pins: &[Config]) -> String {
     if pins.is_empty() {
         return String::new();
     }
+    // Configs always serialise (see `config_to_hash`): the default is never taken.
     let json = serde_json::to_string(pins).unwrap_or_default();
     format!(
         "&pins={}",
@@ -265,27 +268,24 @@ pub fn pins_to_hash(pins: &[Config]) -> String {
 }
 
 /// The pinned configs of a `pins=` payload (each validated), at most [`MAX_PINS`].
-pub fn pins_from_hash(payload: &str) -> Result<Vec<Config>, String> {
+pub fn pins_from_hash(payload: &str) -> Result<Vec<Config>, LinkError> {
     if payload.len() > MAX_HASH_BYTES {
-        return Err(format!("the link's pins are over {MAX_HASH_BYTES} bytes"));
+        return Err(LinkError::PinsTooLarge);
     }
     let bytes = base64::engine::general_purpose::URL_SAFE_NO_PAD
         .decode(payload.trim_end_matches('='))
-        .map_err(|e| format!("the link's pins are damaged (not base64: {e})"))?;
+        .map_err(LinkError::PinsNotBase64)?;
     let values: Vec<serde_json::Value> =
-        serde_json::from_slice(&bytes).map_err(|e| format!("the link's pins are damaged: {e}"))?;
+        serde_json::from_slice(&bytes).map_err(LinkError::PinsDamaged)?;
     if values.len() > MAX_PINS {
-        return Err(format!(
-            "the link has {} pins; at most {MAX_PINS}",
-            values.len()
-        ));
+        return Err(LinkError::TooManyPins(values.len()));
     }
     values
         .iter()
         .enumerate()
         .map(|(i, v)| {
             Config::from_json(&v.to_string())
-                .map_err(|e| format!("the link's pin {} was refused: {e}", i + 1))
+                .map_err(|e| LinkError::PinRefused(i + 1, e.to_string()))
         })
         .collect()
 }
@@ -317,6 +317,7 @@ pub fn pin_label(pin: &Config, live: &Config) -> String {
         }
     }
     let (mut a, mut b) = (Vec::new(), Vec::new());
+    // Configs always serialise (see `config_to_hash`): the defaults are never taken.
     leaves(&serde_json::to_value(pin).unwrap_or_default(), "", &mut a);
     leaves(&serde_json::to_value(live).unwrap_or_default(), "", &mut b);
     let (a, b): (
@@ -348,26 +349,65 @@ pub fn pin_label(pin: &Config, live: &Config) -> String {
 
 /// Reads a config from a URL fragment. `Ok(None)` when the fragment carries no config;
 /// `Err` with a message for a broken, oversized or invalid one.
-pub fn config_from_hash(hash: &str) -> Result<Option<Config>, String> {
+pub fn config_from_hash(hash: &str) -> Result<Option<Config>, LinkError> {
     let Some(payload) = hash.strip_prefix(HASH_PREFIX) else {
         return Ok(None);
     };
     // Further parts (`&pins=…`, `&present`) are not the config's.
     let payload = payload.split('&').next().unwrap_or(payload);
     if hash.len() > MAX_HASH_BYTES {
-        return Err(format!(
-            "the link's config is {} bytes; at most {MAX_HASH_BYTES} are accepted",
-            hash.len()
-        ));
+        return Err(LinkError::ConfigTooLarge(hash.len()));
     }
     let bytes = base64::engine::general_purpose::URL_SAFE_NO_PAD
         .decode(payload.trim_end_matches('='))
-        .map_err(|e| format!("the link is damaged (not base64: {e})"))?;
-    let text =
-        String::from_utf8(bytes).map_err(|_| "the link is damaged (not UTF-8 text)".to_string())?;
+        .map_err(LinkError::ConfigNotBase64)?;
+    let text = String::from_utf8(bytes).map_err(|_| LinkError::NotUtf8)?;
     Config::from_json(&text)
         .map(Some)
-        .map_err(|e| format!("the link's config was refused: {e}"))
+        .map_err(|e| LinkError::ConfigRefused(e.to_string()))
+}
+
+/// Why stored state was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum RestoreError {
+    /// Over four times the largest config.
+    #[error("the saved state is too large")]
+    TooLarge,
+    /// Not JSON of the state.
+    #[error("the saved state could not be read ({0})")]
+    Unreadable(serde_json::Error),
+}
+
+/// Why a link's config or pins were refused.
+#[derive(Debug, thiserror::Error)]
+pub enum LinkError {
+    /// The pins' payload is over [`MAX_HASH_BYTES`].
+    #[error("the link's pins are over {MAX_HASH_BYTES} bytes")]
+    PinsTooLarge,
+    /// The pins' payload is not base64.
+    #[error("the link's pins are damaged (not base64: {0})")]
+    PinsNotBase64(base64::DecodeError),
+    /// The pins' payload is not a JSON list.
+    #[error("the link's pins are damaged: {0}")]
+    PinsDamaged(serde_json::Error),
+    /// Over [`MAX_PINS`] pins.
+    #[error("the link has {0} pins; at most {MAX_PINS}")]
+    TooManyPins(usize),
+    /// Pin number `.0` (from 1) is not a valid config.
+    #[error("the link's pin {0} was refused: {1}")]
+    PinRefused(usize, String),
+    /// The fragment (this many bytes) is over [`MAX_HASH_BYTES`].
+    #[error("the link's config is {0} bytes; at most {MAX_HASH_BYTES} are accepted")]
+    ConfigTooLarge(usize),
+    /// The config's payload is not base64.
+    #[error("the link is damaged (not base64: {0})")]
+    ConfigNotBase64(base64::DecodeError),
+    /// The config's payload is not text.
+    #[error("the link is damaged (not UTF-8 text)")]
+    NotUtf8,
+    /// The config is not valid.
+    #[error("the link's config was refused: {0}")]
+    ConfigRefused(String),
 }
 
 #[cfg(test)]
@@ -390,7 +430,10 @@ mod tests {
         );
         let with_cfg = format!("{}{}", config_to_hash(&b), pins_to_hash(&pins));
         assert_eq!(config_from_hash(&with_cfg).unwrap(), Some(b.clone()));
-        assert!(pins_from_hash("!!").unwrap_err().contains("damaged"));
+        assert!(pins_from_hash("!!")
+            .unwrap_err()
+            .to_string()
+            .contains("damaged"));
         let live = Config::preset(Preset::Comb);
         assert_eq!(pin_label(&a, &live), "delay.seconds 0.6 → 1.2");
         assert_eq!(pin_label(&live, &live), "same as the live run");
@@ -406,6 +449,7 @@ mod tests {
         assert_eq!(config_from_hash("#other").unwrap(), None);
         assert!(config_from_hash("#cfg=!!!")
             .unwrap_err()
+            .to_string()
             .contains("damaged"));
         let bad = format!(
             "{HASH_PREFIX}{}",
@@ -414,18 +458,25 @@ mod tests {
         );
         assert!(config_from_hash(&bad)
             .unwrap_err()
+            .to_string()
             .contains("controllers.zeta"));
         let huge = format!("{HASH_PREFIX}{}", "A".repeat(MAX_HASH_BYTES));
-        assert!(config_from_hash(&huge).unwrap_err().contains("at most"));
+        assert!(config_from_hash(&huge)
+            .unwrap_err()
+            .to_string()
+            .contains("at most"));
     }
 
     #[test]
     fn stored_state_keeps_invalid_configs_and_refuses_unreadable_text() {
         let p = Persisted::default();
-        assert_eq!(Persisted::restore(&p.to_storage()).unwrap(), p);
+        assert_eq!(Persisted::restore(&p.to_storage().unwrap()).unwrap(), p);
         assert!(Persisted::restore("not json").is_err());
         let huge = format!("\"{}\"", "x".repeat(4 * MAX_CONFIG_BYTES));
-        assert!(Persisted::restore(&huge).unwrap_err().contains("too large"));
+        assert!(Persisted::restore(&huge)
+            .unwrap_err()
+            .to_string()
+            .contains("too large"));
         // A custom scenario left with two waypoints at the same t, and an invalid active
         // config: both survive, for the editor to show with their errors.
         let mut broken = p;
@@ -434,7 +485,10 @@ mod tests {
         custom.trajectory.waypoints[2].t = custom.trajectory.waypoints[1].t;
         assert!(custom.validate().is_err());
         broken.custom = Some(custom);
-        assert_eq!(Persisted::restore(&broken.to_storage()).unwrap(), broken);
+        assert_eq!(
+            Persisted::restore(&broken.to_storage().unwrap()).unwrap(),
+            broken
+        );
     }
 
     #[test]

@@ -173,6 +173,7 @@ pub fn publish_batch(report: &BatchReport<'_>) {
         let previous = web_sys::window()
             .and_then(|w| js_sys::Reflect::get(&w, &"auvlabBatch".into()).ok())
             .unwrap_or_default();
+        // Likewise `undefined` for an object without a start time.
         let started = js_sys::Reflect::get(&previous, &"started".into()).unwrap_or_default();
         (started, now_ms().into())
     } else {

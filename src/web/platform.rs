@@ -27,7 +27,8 @@ impl Platform for Browser {
         configs: RunConfigs,
         progress: Arc<Progress>,
     ) -> Result<Box<dyn BatchWorkers>, WorkersUnavailable> {
-        let workers = WorkerBatch::start(total, move |i| configs(i)).map_err(WorkersUnavailable)?;
+        let workers = WorkerBatch::start(total, move |i| configs(i))
+            .map_err(|e| WorkersUnavailable(e.to_string()))?;
         Ok(Box::new(WorkerJob {
             place: format!("in {} Web Workers", workers.workers()),
             workers,

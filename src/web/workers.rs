@@ -114,6 +114,7 @@ impl Shared {
 
     /// Handles one message of worker `w`.
     fn on_message(&mut self, w: usize, data: &JsValue) {
+        // A missing field reads as `undefined`, which the match below treats as unknown.
         let field = |name: &str| js_sys::Reflect::get(data, &name.into()).unwrap_or_default();
         match field("type").as_string().as_deref() {
             Some("ready") => {
@@ -121,7 +122,10 @@ impl Shared {
                 self.feed(w);
             }
             Some("failed") => {
-                let why = field("error").as_string().unwrap_or_default();
+                // The worker's script always sends a text; without one the reason is unknown.
+                let why = field("error")
+                    .as_string()
+                    .unwrap_or_else(|| "no reason given".into());
                 self.kill(w, format!("a worker could not load the wasm: {why}"));
             }
             Some("done") => {
@@ -135,7 +139,9 @@ impl Shared {
                 self.done[i] = true;
                 self.finished.push((i, metrics));
                 if field("fatal").is_truthy() {
-                    let why = field("error").as_string().unwrap_or_default();
+                    let why = field("error")
+                        .as_string()
+                        .unwrap_or_else(|| "no reason given".into());
                     self.kill(w, format!("a worker's wasm instance trapped: {why}"));
                 } else {
                     self.feed(w);
@@ -157,9 +163,12 @@ pub struct WorkerBatch {
 impl WorkerBatch {
     /// Starts `total` runs, the config of run `i` being `config(i)`, on one worker per core
     /// (at most [`MAX_WORKERS`], at most `total`); an error says why workers are not used.
-    pub fn start(total: usize, config: impl Fn(usize) -> Config + 'static) -> Result<Self, String> {
-        let window = web_sys::window().ok_or("no window")?;
-        let glue = glue_url(&window).ok_or("the page names no wasm-bindgen script")?;
+    pub fn start(
+        total: usize,
+        config: impl Fn(usize) -> Config + 'static,
+    ) -> Result<Self, WorkerError> {
+        let window = web_sys::window().ok_or(WorkerError::NoWindow)?;
+        let glue = glue_url(&window).ok_or(WorkerError::NoGlue)?;
         let cores = window.navigator().hardware_concurrency() as usize;
         let count = cores.clamp(1, MAX_WORKERS).min(total.max(1));
         let url = worker_url()?;
@@ -172,12 +181,14 @@ impl WorkerBatch {
                 Ok(worker) => workers.push(worker),
                 Err(e) => {
                     workers.iter().for_each(web_sys::Worker::terminate);
+                    // Revoking only frees the script's memory early; it goes with the page.
                     let _ = web_sys::Url::revoke_object_url(&url);
-                    return Err(format!("cannot start a worker: {}", js_message(&e)));
+                    return Err(WorkerError::Start(js_message(&e)));
                 }
             }
         }
-        // The workers have fetched the script by the time they run it; the URL can go.
+        // The workers have fetched the script by the time they run it; the URL can go (failing
+        // to revoke it only keeps its memory until the page closes).
         let _ = web_sys::Url::revoke_object_url(&url);
         let shared = Rc::new(RefCell::new(Shared {
             states: vec![WorkerState::Starting; workers.len()],
@@ -200,6 +211,7 @@ impl WorkerBatch {
             let on_message = {
                 let shared = shared.clone();
                 Closure::<dyn FnMut(JsValue)>::new(move |event: JsValue| {
+                    // A message event always has `data`; `undefined` reads as an unknown message.
                     let data = js_sys::Reflect::get(&event, &"data".into()).unwrap_or_default();
                     shared.borrow_mut().on_message(w, &data);
                 })
@@ -219,7 +231,11 @@ impl WorkerBatch {
             let s = shared.borrow();
             s.workers[w].set_onmessage(Some(on_message.as_ref().unchecked_ref()));
             s.workers[w].set_onerror(Some(on_error.as_ref().unchecked_ref()));
-            let _ = s.workers[w].post_message(&init);
+            if let Err(e) = s.workers[w].post_message(&init) {
+                // Cannot happen for plain data; should it, the worker never loads and the
+                // batch falls back as for any worker that does not start.
+                web_sys::console::warn_1(&e);
+            }
             handlers.push(on_message);
             handlers.push(on_error);
         }
@@ -258,7 +274,9 @@ impl WorkerBatch {
         let why = if stuck {
             format!("no worker loaded within {} s", START_TIMEOUT_MS / 1000.0)
         } else {
-            s.last_error.clone().unwrap_or_default()
+            s.last_error
+                .clone()
+                .unwrap_or_else(|| "every worker stopped".into())
         };
         s.workers.iter().for_each(web_sys::Worker::terminate);
         s.states.fill(WorkerState::Dead);
@@ -299,14 +317,34 @@ fn glue_url(window: &web_sys::Window) -> Option<String> {
 }
 
 /// A `blob:` URL of the worker's script.
-fn worker_url() -> Result<String, String> {
+fn worker_url() -> Result<String, WorkerError> {
     let parts = js_sys::Array::of1(&WORKER_JS.into());
     let options = web_sys::BlobPropertyBag::new();
     options.set_type("text/javascript");
     let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &options)
-        .map_err(|e| format!("cannot make the worker's script: {}", js_message(&e)))?;
+        .map_err(|e| WorkerError::Script(js_message(&e)))?;
     web_sys::Url::create_object_url_with_blob(&blob)
-        .map_err(|e| format!("cannot make the worker's script URL: {}", js_message(&e)))
+        .map_err(|e| WorkerError::ScriptUrl(js_message(&e)))
+}
+
+/// Why a batch's workers could not start (the batch then runs in frames).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum WorkerError {
+    /// Not on a page.
+    #[error("no window")]
+    NoWindow,
+    /// The page does not preload the wasm-bindgen glue the workers import.
+    #[error("the page names no wasm-bindgen script")]
+    NoGlue,
+    /// `new Worker` threw.
+    #[error("cannot start a worker: {0}")]
+    Start(String),
+    /// The script's Blob could not be made.
+    #[error("cannot make the worker's script: {0}")]
+    Script(String),
+    /// The script's URL could not be made.
+    #[error("cannot make the worker's script URL: {0}")]
+    ScriptUrl(String),
 }
 
 /// The message of a thrown JS value (an `Error`'s `message`, or the value as text).

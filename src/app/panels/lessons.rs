@@ -25,7 +25,7 @@ pub struct LessonPanel {
     /// The open lesson (0-based), if any.
     pub open: Option<usize>,
     /// The answer of the open lesson, once its run has finished: (run generation, text).
-    answer: Option<(u64, Result<String, String>)>,
+    answer: Option<(u64, Result<String, AnswerError>)>,
     /// Whether the answer is unfolded.
     pub show_answer: bool,
     /// The open lesson's config, worked out once when it opens (compared with the run shown
@@ -33,11 +33,16 @@ pub struct LessonPanel {
     config: Option<crate::core::config::Config>,
 }
 
+/// Why a lesson's answer could not be worked out from its run.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct AnswerError(pub String);
+
 impl Default for LessonPanel {
     fn default() -> Self {
         let (lessons, error) = match crate::lessons::built_in() {
             Ok(l) => (l, None),
-            Err(e) => (Vec::new(), Some(e)),
+            Err(e) => (Vec::new(), Some(e.to_string())),
         };
         Self {
             lessons,
@@ -76,7 +81,7 @@ impl LessonPanel {
         view: Option<&RunView>,
         generation: u64,
         busy: bool,
-    ) -> Option<&Result<String, String>> {
+    ) -> Option<&Result<String, AnswerError>> {
         let view = view?;
         let fresh = self.answer.as_ref().is_none_or(|(g, _)| *g != generation);
         if fresh {
@@ -85,7 +90,9 @@ impl LessonPanel {
                 // The run shown is not (or not yet) the lesson's.
                 return None;
             }
-            let text = lesson.answer(&view.result);
+            let text = lesson
+                .answer(&view.result)
+                .map_err(|e| AnswerError(e.to_string()));
             self.answer = Some((generation, text));
         }
         self.answer.as_ref().map(|(_, a)| a)
@@ -147,7 +154,7 @@ impl LessonPanel {
                 }
                 Some(Ok(_)) => {}
                 Some(Err(e)) => {
-                    ui.label(crate::app::style::error_text(ui, e.as_str()));
+                    ui.label(crate::app::style::error_text(ui, e.to_string()));
                 }
             }
             ui.add_space(8.0);
