@@ -1,5 +1,6 @@
 //! Benchmarks (run with `cargo bench`): one full comb run (420 s at T_s = 0.1 s, all three
-//! controllers) with and without recording the time series, and the hexagon run.
+//! controllers) with and without recording the time series, the hexagon run, and the
+//! observer's LMI design (Theorem 2).
 //! Prints the median and minimum of repeated runs; the README quotes these numbers.
 
 use std::hint::black_box;
@@ -31,10 +32,33 @@ fn time_runs(name: &str, reps: usize, mut f: impl FnMut()) {
     );
 }
 
+/// Theorem 2's LMI design for the default premise box (issue 27: ≤ 50 ms in wasm), alone
+/// and inside the observer's construction, and the design of the other preset's box.
+fn lmi_design(reps: usize) {
+    use auvlab::core::observer::lmi;
+    use auvlab::core::stability::build_observer;
+    for preset in [Preset::Comb, Preset::Hexagon] {
+        let cfg = Config::preset(preset);
+        let (models, c) = build_observer(&cfg).certificate_models();
+        time_runs(
+            &format!("{preset:?}: observer LMI design (a = 0.7)"),
+            reps,
+            || {
+                black_box(lmi::design(black_box(&models), &c, cfg.observer.decay_rate).unwrap());
+            },
+        );
+    }
+    let cfg = Config::default();
+    time_runs("AuvObserver::new with the LMI design", reps, || {
+        black_box(build_observer(black_box(&cfg)));
+    });
+}
+
 fn main() {
     // `cargo test --benches` runs this with --bench absent; keep that quick.
     let quick = !std::env::args().any(|a| a == "--bench");
     let reps = if quick { 3 } else { 50 };
+    lmi_design(reps);
     for preset in [Preset::Comb, Preset::Hexagon] {
         let cfg = Config::preset(preset);
         time_runs(

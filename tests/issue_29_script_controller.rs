@@ -125,7 +125,10 @@ fn bad_script_entries_and_switches_are_named() {
     cfg.controllers.enabled.set(ControllerKind::Script3, true);
     let msg = ValidConfig::new(cfg).unwrap_err().to_string();
     assert!(msg.contains("controllers.scripts[0].name"), "{msg}");
-    assert!(msg.contains("controllers.scripts[0].source = 65537 bytes"), "{msg}");
+    assert!(
+        msg.contains("controllers.scripts[0].source = 65537 bytes"),
+        "{msg}"
+    );
     assert!(msg.contains("controllers.enabled.script3"), "{msg}");
     let mut four = with_script(Preset::Comb, "[0.0, 0.0, 0.0]");
     four.controllers.scripts = vec![ScriptSpec::default(); 4];
@@ -181,11 +184,20 @@ fn hostile_scripts_end_their_own_lane_with_a_clear_error() {
     fails_with("42", "must be an array of three numbers, got a i64");
     fails_with("[1.0, \"a\", 0.0]", "[1] must be a number");
     fails_with("let a = 1 / 0; [0.0, 0.0, 0.0]", "line 1");
-    fails_with("fn init(c) { 3 }\n[0.0, 0.0, 0.0]", "init must return an object map");
+    fails_with(
+        "fn init(c) { 3 }\n[0.0, 0.0, 0.0]",
+        "init must return an object map",
+    );
     fails_with(
         "fn init(c) { #{ phi: c.p.phi_init } }\nstate.phi = 1;\n[0.0, 0.0, 0.0]",
         "state.phi must be a 3×3 array",
     );
+    // The native helpers refuse wrong shapes with an error, never a panic.
+    fails_with("mat_vec([1.0], [1.0])", "mat_vec: a matrix row is a");
+    fails_with("mat_t_vec([[1.0], [2.0, 3.0]], [1.0, 2.0])", "not a matrix");
+    fails_with("dot([], [])", "dot: lengths 0 and 0");
+    fails_with("vec_add([1.0], [1.0, 2.0])", "vec_add: lengths 1 and 2");
+    fails_with("frobenius_sq([[]]) + clamp(1.0, 2.0, 0.0); 7", "got a i64");
     let text = fails_with("let m = #{}; m.x.y = 1; [0.0, 0.0, 0.0]", "line 1");
     assert!(text.contains("runtime error at sample 0"), "{text}");
 }
@@ -201,7 +213,11 @@ fn a_script_has_no_clock_files_or_modules() {
             let cfg = with_script(Preset::Comb, source);
             let mut cfg = cfg;
             cfg.simulation.duration = Some(1.0);
-            run(&cfg).lane(ControllerKind::Script1).unwrap().diverged.is_some()
+            run(&cfg)
+                .lane(ControllerKind::Script1)
+                .unwrap()
+                .diverged
+                .is_some()
         };
         assert!(bad, "{source} ran");
     }
@@ -224,7 +240,12 @@ fn the_same_script_config_gives_bit_identical_results() {
     assert_eq!(a.lanes.len(), 3);
     assert!(a.lanes.iter().all(|l| l.diverged.is_none()));
     // The observer's lane records the rule weights; the script with uses_observer has them.
-    assert!(!a.lane(ControllerKind::Script2).unwrap().series.weights.is_empty());
+    assert!(!a
+        .lane(ControllerKind::Script2)
+        .unwrap()
+        .series
+        .weights
+        .is_empty());
 }
 
 #[test]
@@ -236,5 +257,9 @@ fn every_template_parses_and_the_partial_one_runs() {
     assert!(partial.contains("TODO"));
     let mut cfg = with_script(Preset::Comb, partial);
     cfg.simulation.duration = Some(10.0);
-    assert!(run(&cfg).lane(ControllerKind::Script1).unwrap().diverged.is_none());
+    assert!(run(&cfg)
+        .lane(ControllerKind::Script1)
+        .unwrap()
+        .diverged
+        .is_none());
 }

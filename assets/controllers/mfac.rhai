@@ -22,32 +22,8 @@ fn init(c) {
     }
 }
 
-// A v, summed left to right as the built-in's matrix product is.
-fn mat_vec(a, v) {
-    [
-        a[0][0] * v[0] + a[0][1] * v[1] + a[0][2] * v[2],
-        a[1][0] * v[0] + a[1][1] * v[1] + a[1][2] * v[2],
-        a[2][0] * v[0] + a[2][1] * v[1] + a[2][2] * v[2],
-    ]
-}
-
-// Aᵀ v.
-fn mat_t_vec(a, v) {
-    [
-        a[0][0] * v[0] + a[1][0] * v[1] + a[2][0] * v[2],
-        a[0][1] * v[0] + a[1][1] * v[1] + a[2][1] * v[2],
-        a[0][2] * v[0] + a[1][2] * v[1] + a[2][2] * v[2],
-    ]
-}
-
-// ‖A‖²_F, column by column.
-fn frobenius_sq(a) {
-    let n = 0.0;
-    for j in 0..3 {
-        n += a[0][j] * a[0][j] + a[1][j] * a[1][j] + a[2][j] * a[2][j];
-    }
-    n
-}
+// The vector helpers (dot, mat_vec, mat_t_vec, frobenius_sq, vec_add, vec_sub, vec_mul,
+// vec_scale) sum in the order of the built-in's matrix products, and run natively.
 
 // Eqs 12 and 17 and §3.2's reset on the state (called as `state.estimate(dx, p)`, so
 // `this` is the state): updates phi, f_d, resets and the trend dx_prev.
@@ -55,32 +31,33 @@ fn estimate(dx, p) {
     let du = this.du_prev;
     let predicted = mat_vec(this.phi, du);
     let disturbance = if p.estimator_disturbance == "trend" { this.dx_prev } else { this.f_d };
-    let innovation = [0.0, 0.0, 0.0];
-    let f_d = [0.0, 0.0, 0.0];
-    for i in 0..3 {
-        f_d[i] = dx[i] - predicted[i];
-        innovation[i] = dx[i] - predicted[i] - disturbance[i];
-    }
-    let gain = p.zeta / (p.mu + (du[0] * du[0] + du[1] * du[1] + du[2] * du[2]));
+    let f_d = vec_sub(dx, predicted);                                   // eq 12
+    let innovation = vec_sub(f_d, disturbance);
+    let gain = p.zeta / (p.mu + dot(du, du));
     let phi = this.phi;
     let phi1 = p.phi_init;
+    let beta1 = p.beta1;
+    let upper = p.alpha * p.beta1;
+    let beta2 = p.beta2;
     let resets = 0;
     for i in 0..3 {
+        let row = phi[i];
         for j in 0..3 {
-            let v = phi[i][j] + innovation[i] * du[j] * gain;
+            let v = row[j] + innovation[i] * du[j] * gain;                // eq 17
             // The reset rule, with sign(0) = 0 as printed.
             let v1 = phi1[i][j];
             let a = abs(v);
             let sign_differs = (v > 0.0) != (v1 > 0.0) || (v < 0.0) != (v1 < 0.0);
             let sign_flipped = sign_differs && !(p.learn_couplings && v1 == 0.0);
-            let out = if i == j { a <= p.beta1 || a >= p.alpha * p.beta1 } else { a >= p.beta2 };
+            let out = if i == j { a <= beta1 || a >= upper } else { a >= beta2 };
             if !is_finite(a) || (p.reset_enabled && (out || sign_flipped)) {
-                phi[i][j] = v1;
+                row[j] = v1;
                 resets += 1 << (3 * i + j);
             } else {
-                phi[i][j] = v;
+                row[j] = v;
             }
         }
+        phi[i] = row;
     }
     this.phi = phi;
     this.dx_prev = dx;
@@ -89,22 +66,15 @@ fn estimate(dx, p) {
 }
 
 // One sample: Δx(k) (zero at the first sample), the estimate, then eq 34 with the clamp.
-let dx = [0.0, 0.0, 0.0];
-if k > 0 {
-    for i in 0..3 { dx[i] = x[i] - state.x_prev[i]; }
-}
+let dx = if k > 0 { vec_sub(x, state.x_prev) } else { [0.0, 0.0, 0.0] };
 state.x_prev = x;
 state.estimate(dx, p);
 
-let error = [0.0, 0.0, 0.0];
-for i in 0..3 { error[i] = refs[0][i] - x[i]; }
+let error = vec_sub(refs[0], x);
 let gain = 1.0 / (p.lambda + frobenius_sq(state.phi));
-let step = mat_t_vec(state.phi, error);
-let u = [0.0, 0.0, 0.0];
-for i in 0..3 {
-    let du = step[i] * gain * p.rho[i];
-    u[i] = clamp(state.u[i] + du, -u_limit[i], u_limit[i]);
-    state.du_prev[i] = u[i] - state.u[i];
-}
+let du = vec_mul(vec_scale(mat_t_vec(state.phi, error), gain), p.rho);   // eq 34
+let u = vec_add(state.u, du);
+for i in 0..3 { u[i] = clamp(u[i], -u_limit[i], u_limit[i]); }
+state.du_prev = vec_sub(u, state.u);
 state.u = u;
 u

@@ -251,10 +251,15 @@ fn stability(
         Some(path) => read_config(path)?,
         None => ValidConfig::new(Config::preset(preset.into()))?,
     };
+    use crate::core::stability;
     let checks = stability_checks(&cfg);
     let text = match format {
         StabilityFormat::Json => {
-            pretty_json(&serde_json::json!({ "checks": checks }), "the checks")? + "\n"
+            // Theorem 2's certificate, checkable with numpy (README, Stability checks).
+            let observer_lmi =
+                stability::certificate(&cfg, &stability::build_observer(&cfg));
+            let doc = serde_json::json!({ "checks": checks, "observer_lmi": observer_lmi });
+            pretty_json(&doc, "the checks")? + "\n"
         }
         StabilityFormat::Text => checks
             .iter()

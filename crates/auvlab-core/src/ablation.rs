@@ -10,7 +10,7 @@ use super::config::{Config, ControllerKind};
 use super::control::{DisturbancePrediction, Enabled, LawDisturbance};
 use super::error::ConfigError;
 use super::metrics::Metrics;
-use super::observer::ObserverModel;
+use super::observer::{ObserverGains, ObserverModel};
 use super::sim::Simulation;
 use super::trajectory::Preset;
 
@@ -38,7 +38,7 @@ impl Variant {
 }
 
 /// Every variant, the full method first.
-pub const VARIANTS: [Variant; 18] = [
+pub const VARIANTS: [Variant; 19] = [
     Variant {
         name: "FMFAPC",
         description: "the full method (defaults)",
@@ -56,6 +56,12 @@ pub const VARIANTS: [Variant; 18] = [
         description: "observer.model = single (one rule at the premise box centre)",
         kind: ControllerKind::Fmfapc,
         apply: |c| c.observer.model = ObserverModel::Single,
+    },
+    Variant {
+        name: "FMFAPC, LMI gains",
+        description: "observer.gains = lmi (Theorem 2's LMI design at observer.decay_rate instead of pole placement)",
+        kind: ControllerKind::Fmfapc,
+        apply: |c| c.observer.gains = ObserverGains::Lmi,
     },
     Variant {
         name: "FMFAPC, assumed delay ½",

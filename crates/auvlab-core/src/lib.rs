@@ -25,6 +25,7 @@ pub mod delay;
 pub mod divergence;
 pub mod error;
 pub mod guidance;
+pub mod lmi;
 pub mod math;
 pub mod metrics;
 pub mod observer;

@@ -59,7 +59,7 @@ impl ValidConfig {
 
         // Every number against its entry in the parameter table (range, dependencies).
         params::validate(cfg, &mut e);
-        crate::control::script::validate(&cfg.controllers, &mut e);
+        cfg.controllers.validate_scripts(&mut e);
 
         let v = &cfg.plant.vehicle;
         if v.x_u + v.x_uu >= 0.0 || v.y_v + v.y_vv >= 0.0 || v.n_r + v.n_rr >= 0.0 {

@@ -337,6 +337,62 @@ impl Default for ControllerParams {
 }
 
 impl ControllerParams {
+    /// The name controller `kind` goes by in tables, legends and JSON: a script's own name
+    /// (`controllers.scripts[i].name`) when it has one, the built-in name otherwise.
+    pub fn name_of(&self, kind: ControllerKind) -> &str {
+        match kind.script_slot() {
+            Some(i) => script::name_in(self, i),
+            None => kind.spec().name,
+        }
+    }
+
+    /// Whether the lane of `kind` feeds it the fuzzy observer's estimate: the spec's
+    /// `uses_observer`, or a script's own.
+    pub fn uses_observer(&self, kind: ControllerKind) -> bool {
+        match kind.script_slot() {
+            Some(i) => self.scripts.get(i).is_some_and(|s| s.uses_observer),
+            None => kind.spec().uses_observer,
+        }
+    }
+
+    /// The script of controller `kind`, if it is a script controller with one.
+    pub fn script(&self, kind: ControllerKind) -> Option<&script::ScriptSpec> {
+        kind.script_slot().and_then(|i| self.scripts.get(i))
+    }
+
+    /// Checks `scripts` ([`script::validate`]) and that no script controller is switched on
+    /// without its entry (the config check calls this).
+    pub fn validate_scripts(&self, e: &mut Vec<crate::error::FieldError>) {
+        use crate::error::FieldError;
+        if self.scripts.len() > script::MAX_SCRIPTS {
+            e.push(FieldError::new(
+                "controllers.scripts",
+                format!("{} scripts", self.scripts.len()),
+                format!("at most {} scripts", script::MAX_SCRIPTS),
+            ));
+        }
+        for (i, s) in self.scripts.iter().enumerate().take(script::MAX_SCRIPTS) {
+            let others: Vec<&str> = ControllerKind::ALL
+                .into_iter()
+                .filter(|k| k.script_slot() != Some(i))
+                .map(|k| self.name_of(k))
+                .collect();
+            script::validate_entry(i, s, &others, e);
+        }
+        for kind in ControllerKind::ALL {
+            let Some(i) = kind.script_slot() else {
+                continue;
+            };
+            if self.enabled.includes(kind) && i >= self.scripts.len() {
+                e.push(FieldError::new(
+                    format!("controllers.enabled.{}", kind.spec().key),
+                    "true",
+                    format!("false, or a script in controllers.scripts[{i}]"),
+                ));
+            }
+        }
+    }
+
     /// Φ̂(1) as a matrix.
     pub fn phi_init_matrix(&self) -> Mat3 {
         let p = &self.phi_init;

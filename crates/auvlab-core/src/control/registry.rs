@@ -59,7 +59,18 @@ impl ControllerKind {
     /// Whether it is one of the script controllers (`script1` … `script3`, whose law is in
     /// the config: [`super::script`]).
     pub fn is_script(self) -> bool {
-        super::script::slot(self).is_some()
+        self.script_slot().is_some()
+    }
+
+    /// Which script slot (0-based, the entry of `controllers.scripts`) it is, if it is a
+    /// script controller.
+    pub fn script_slot(self) -> Option<usize> {
+        match self {
+            Self::Script1 => Some(0),
+            Self::Script2 => Some(1),
+            Self::Script3 => Some(2),
+            _ => None,
+        }
     }
 
     /// Position in [`ControllerKind::ALL`].
@@ -128,8 +139,10 @@ impl Serialize for Enabled {
         use serde::ser::SerializeMap;
         // A script controller's switch only when on, so that configs without scripts read
         // as before issue 29.
-        let shown = |k: &ControllerKind| self.includes(*k) || super::script::slot(*k).is_none();
-        let mut m = s.serialize_map(Some(ControllerKind::ALL.iter().filter(|k| shown(k)).count()))?;
+        let shown = |k: &ControllerKind| self.includes(*k) || !k.is_script();
+        let mut m = s.serialize_map(Some(
+            ControllerKind::ALL.iter().filter(|k| shown(k)).count(),
+        ))?;
         for k in ControllerKind::ALL.iter().filter(|k| shown(k)) {
             m.serialize_entry(k.spec().key, &self.includes(*k))?;
         }

@@ -25,13 +25,26 @@
 //! prediction could hold against a cross-current. The paper's 2×2 local models cannot describe
 //! a 3-DOF vehicle, so they are used only for the paper's own example.
 //!
-//! Gains: per rule L_i places all six poles of the error dynamics Φ_i(I − L_iC) at the
-//! configured `pole` p (closed form: L_ν = I − p² Φ_i⁻¹, L_b = (1 − p)² Γ_i⁻¹). The premise is
-//! evaluated once per sample on the delayed measurement and held over the prediction.
+//! Gains (`observer.gains`):
+//! * `lmi`: Theorem 2's design ([`super::lmi`]): predictor gains G_i with one
+//!   common Lyapunov matrix P for decay rate a = `decay_rate`, smallest ‖G_i‖. The observer
+//!   runs the filter-form correction L = Φ_a(h)⁻¹ Σ h_i G_i, i.e. L_ν = Φ⁻¹(G_ν − Γ G_b),
+//!   L_b = G_b, so that its error matrix Φ_a(h)(I − L C) = Σ h_i h_j (Φ_a,i − G_j C) is the
+//!   one the certificate covers. If the LMIs cannot be solved (or the solution fails its
+//!   eigenvalue check) the observer falls back to pole placement and
+//!   [`AuvObserver::lmi_design`] says why.
+//! * `pole_placement` (default): per rule L_i places all six poles of Φ_i(I − L_iC) at the configured
+//!   `pole` p (closed form: L_ν = I − p² Φ_i⁻¹, L_b = (1 − p)² Γ_i⁻¹), blended linearly.
+//!
+//! The premise is evaluated once per sample on the delayed measurement and held over the
+//! prediction.
 
+use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
+use super::lmi::{self, ErrorMatrix, LmiDesign};
 use super::ts::{discretize, Gaussian};
+use crate::lmi::LmiError;
 use crate::math;
 use crate::plant::{PlantState, VehicleParams};
 use crate::ring::Ring;
@@ -44,8 +57,14 @@ pub struct ObserverConfig {
     /// Relative error δ of the observer's model ([`VehicleParams::mismatched`]): its mass,
     /// I_z, added-mass and damping coefficients are the vehicle's × (1 + δ). In (−0.9, 5].
     pub model_mismatch: f64,
-    /// Pole p of the estimation-error dynamics per sample, in [0, 1).
+    /// Pole p of the estimation-error dynamics per sample with `gains = pole_placement`, in
+    /// [0, 1).
     pub pole: f64,
+    /// How the gains are designed: `lmi` (Theorem 2) or `pole_placement` (default).
+    pub gains: ObserverGains,
+    /// Decay rate a per sample of the `lmi` design, in (0, 1): V(e(k+1)) < a² V(e(k)) with
+    /// V = eᵀPe, for any rule weights.
+    pub decay_rate: f64,
     /// Premise box: largest surge speed (m/s), |sway speed| (m/s) and |yaw rate| (rad/s)
     /// at which the local models are built (> 0).
     pub premise_max: [f64; 3],
@@ -72,11 +91,25 @@ pub enum ObserverModel {
     Single,
 }
 
+/// How the AUV observer's gains are designed (config key `observer.gains`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObserverGains {
+    /// Theorem 2's LMIs (eqs 31, 33): one common Lyapunov matrix, smallest gains.
+    Lmi,
+    /// Every rule's poles at `observer.pole`, in closed form (the default until the README's
+    /// result tables are re-measured with the LMI design).
+    #[default]
+    PolePlacement,
+}
+
 impl Default for ObserverConfig {
     fn default() -> Self {
         Self {
             model_mismatch: 0.2,
             pole: 0.7,
+            gains: ObserverGains::PolePlacement,
+            decay_rate: 0.7,
             premise_max: [1.2, 0.3, 0.3],
             disturbance_states: true,
             model: ObserverModel::Fuzzy,
@@ -106,9 +139,10 @@ pub struct BlendedModel {
     pub phi: Mat3,
     /// Σ h_i Γ_i.
     pub gamma: Mat3,
-    /// Σ h_i L_ν,i.
+    /// The correction gain L_ν of this blend: Σ h_i L_ν,i (pole placement) or the filter
+    /// form of Σ h_i G_i (LMI design, see the module docs).
     pub l_nu: Mat3,
-    /// Σ h_i L_b,i.
+    /// The correction gain L_b of this blend, likewise.
     pub l_b: Mat3,
 }
 
@@ -155,11 +189,69 @@ pub struct AuvObserver {
     /// Scratch of the prediction, one entry per predicted sample: mean surge and sway
     /// (m/s) and mid-sample heading (rad). Allocated once.
     mid_samples: Vec<[f64; 3]>,
+    /// The rules hold predictor gains G_ν, G_b (LMI design) instead of L_ν, L_b.
+    predictor: bool,
+    disturbance_states: bool,
+    design: Option<Result<LmiDesign, LmiError>>,
+}
+
+/// Pole-placement filter gains (L_ν, L_b) of one rule (module docs).
+fn pole_placement(phi: &Mat3, gamma: &Mat3, cfg: &ObserverConfig, ts: f64) -> (Mat3, Mat3) {
+    let p = cfg.pole;
+    // Both are invertible for a damped vehicle and a positive sample time.
+    let phi_inv = phi.try_inverse().unwrap_or_else(Mat3::identity);
+    if cfg.disturbance_states {
+        let gamma_inv = gamma.try_inverse().unwrap_or_else(|| Mat3::identity() / ts);
+        (
+            Mat3::identity() - phi_inv * (p * p),
+            gamma_inv * ((1.0 - p) * (1.0 - p)),
+        )
+    } else {
+        // Velocity states only: Φ_i(I − L_ν) = p·I, and b stays 0.
+        (Mat3::identity() - phi_inv * p, Mat3::zeros())
+    }
+}
+
+/// The filter-form correction (L_ν, L_b) = Φ_a⁻¹ [G_ν; G_b] = (Φ⁻¹(G_ν − Γ G_b), G_b) of a
+/// predictor gain, so that Φ_a(I − L C) = Φ_a − G C exactly as the LMIs assume.
+fn filter_form(phi: &Mat3, gamma: &Mat3, g_nu: &Mat3, g_b: &Mat3) -> (Mat3, Mat3) {
+    // Φ = e^{A T} is invertible; the identity only guards a non-finite model.
+    let phi_inv = phi.try_inverse().unwrap_or_else(Mat3::identity);
+    (phi_inv * (g_nu - gamma * g_b), *g_b)
+}
+
+/// The top and bottom 3 × 3 blocks of an n × 3 gain (the bottom zero when n = 3).
+fn split_gain(g: &DMatrix<f64>) -> (Mat3, Mat3) {
+    let top = Mat3::from_fn(|r, c| g[(r, c)]);
+    let bottom = Mat3::from_fn(|r, c| if g.nrows() > 3 { g[(r + 3, c)] } else { 0.0 });
+    (top, bottom)
+}
+
+/// Per rule A_i = [[Φ_i, Γ_i], [0, I]] and C = [I 0] (or A_i = Φ_i, C = I without
+/// disturbance states): the observer's model on the delayed time axis (A_d = 0).
+fn augmented(
+    models: &[(Mat3, Mat3)],
+    disturbance_states: bool,
+) -> (Vec<DMatrix<f64>>, DMatrix<f64>) {
+    let n = if disturbance_states { 6 } else { 3 };
+    let a = models
+        .iter()
+        .map(|(phi, gamma)| {
+            let mut a = DMatrix::identity(n, n);
+            a.view_mut((0, 0), (3, 3)).copy_from(phi);
+            if disturbance_states {
+                a.view_mut((0, 3), (3, 3)).copy_from(gamma);
+            }
+            a
+        })
+        .collect();
+    (a, DMatrix::identity(3, n))
 }
 
 impl AuvObserver {
     /// An observer of `nominal` (already including the model mismatch) for sample time `ts`,
-    /// a measurement delay of `n_meas` samples and an input delay of `n_in` samples.
+    /// a measurement delay of `n_meas` samples and an input delay of `n_in` samples. With
+    /// `gains = lmi` this solves Theorem 2's LMIs (module docs).
     pub fn new(
         nominal: &VehicleParams,
         cfg: &ObserverConfig,
@@ -169,38 +261,32 @@ impl AuvObserver {
     ) -> Self {
         let m = nominal.mass_diag();
         let minv = Mat3::from_diagonal(&Vec3::new(1.0 / m.x, 1.0 / m.y, 1.0 / m.z));
-        let p = cfg.pole;
+        let sets: [[usize; 3]; AUV_RULES] =
+            std::array::from_fn(|i| [i & 1, (i >> 1) & 1, (i >> 2) & 1]);
+        let models = sets.map(|s| Self::rule_model(nominal, &m, cfg, &s, ts));
+        let design = (cfg.gains == ObserverGains::Lmi).then(|| {
+            let (a, c) = augmented(&models, cfg.disturbance_states);
+            lmi::design(&a, &c, cfg.decay_rate)
+        });
         let mut rules = [AuvRule {
             packed: [0.0; 36],
             sets: [0; 3],
         }; AUV_RULES];
         for (i, rule) in rules.iter_mut().enumerate() {
-            let sets = [i & 1, (i >> 1) & 1, (i >> 2) & 1];
-            // A single model: every rule is the one at the box centre, so any blend is it.
-            let corner = |j: usize| match cfg.model {
-                ObserverModel::Fuzzy => sets[j] as f64 * cfg.premise_max[j],
-                ObserverModel::Single => 0.5 * cfg.premise_max[j],
-            };
-            let z = Vec3::new(corner(0), corner(1), corner(2));
-            let a = Self::local_matrix(nominal, &m, &z);
-            let (phi, gamma) = discretize(&a, ts);
-            // Both are invertible for a damped vehicle and a positive sample time.
-            let phi_inv = phi.try_inverse().unwrap_or_else(Mat3::identity);
-            let gamma_inv = gamma.try_inverse().unwrap_or_else(|| Mat3::identity() / ts);
-            let (l_nu, l_b) = if cfg.disturbance_states {
-                (
-                    Mat3::identity() - phi_inv * (p * p),
-                    gamma_inv * ((1.0 - p) * (1.0 - p)),
-                )
-            } else {
-                // Velocity states only: Φ_i(I − L_ν) = p·I, and b stays 0.
-                (Mat3::identity() - phi_inv * p, Mat3::zeros())
+            let (phi, gamma) = models[i];
+            // Predictor gains G = [G_ν; G_b] of the LMI design, or the pole-placement L.
+            let (g1, g2) = match &design {
+                Some(Ok(d)) => split_gain(&d.gains[i]),
+                _ => pole_placement(&phi, &gamma, cfg, ts),
             };
             let mut packed = [0.0; 36];
-            for (chunk, m) in packed.chunks_exact_mut(9).zip([&phi, &gamma, &l_nu, &l_b]) {
+            for (chunk, m) in packed.chunks_exact_mut(9).zip([&phi, &gamma, &g1, &g2]) {
                 chunk.copy_from_slice(m.as_slice());
             }
-            *rule = AuvRule { packed, sets };
+            *rule = AuvRule {
+                packed,
+                sets: sets[i],
+            };
         }
         let premise = [0, 1, 2].map(|j| {
             let top = cfg.premise_max[j];
@@ -228,7 +314,94 @@ impl AuvObserver {
             b_prior: Vec3::zeros(),
             last: AuvEstimate::default(),
             mid_samples: vec![[0.0; 3]; n_meas + n_in],
+            predictor: matches!(design, Some(Ok(_))),
+            disturbance_states: cfg.disturbance_states,
+            design,
         }
+    }
+
+    /// Discrete local model (Φ_i, Γ_i) of the rule with fuzzy sets `sets`.
+    fn rule_model(
+        nominal: &VehicleParams,
+        m: &Vec3,
+        cfg: &ObserverConfig,
+        sets: &[usize; 3],
+        ts: f64,
+    ) -> (Mat3, Mat3) {
+        // A single model: every rule is the one at the box centre, so any blend is it.
+        let corner = |j: usize| match cfg.model {
+            ObserverModel::Fuzzy => sets[j] as f64 * cfg.premise_max[j],
+            ObserverModel::Single => 0.5 * cfg.premise_max[j],
+        };
+        let z = Vec3::new(corner(0), corner(1), corner(2));
+        discretize(&Self::local_matrix(nominal, m, &z), ts)
+    }
+
+    /// The LMI design and its outcome (`None` with `gains = pole_placement`). An `Err`
+    /// means the observer runs pole-placement gains instead.
+    pub fn lmi_design(&self) -> Option<&Result<LmiDesign, LmiError>> {
+        self.design.as_ref()
+    }
+
+    /// The gain design the observer actually runs: `Lmi` only if the LMIs were solved.
+    pub fn gains_in_use(&self) -> ObserverGains {
+        if self.predictor {
+            ObserverGains::Lmi
+        } else {
+            ObserverGains::PolePlacement
+        }
+    }
+
+    /// Per rule the model A_i of the certificate's dimension n (6 = [ν; b], or 3 without
+    /// disturbance states) and the common output matrix C (3 × n).
+    pub fn certificate_models(&self) -> (Vec<DMatrix<f64>>, DMatrix<f64>) {
+        let models: Vec<(Mat3, Mat3)> = self
+            .rules
+            .iter()
+            .map(|r| {
+                let m = unpack(&r.packed);
+                (m[0], m[1])
+            })
+            .collect();
+        augmented(&models, self.disturbance_states)
+    }
+
+    /// Per rule the gain as the observer stores it (n × 3): the predictor gain G_i when the
+    /// LMI design runs, else the filter gain L_i.
+    pub fn rule_gains(&self) -> Vec<DMatrix<f64>> {
+        let n = if self.disturbance_states { 6 } else { 3 };
+        self.rules
+            .iter()
+            .map(|r| {
+                let m = unpack(&r.packed);
+                DMatrix::from_fn(n, 3, |row, col| {
+                    if row < 3 {
+                        m[2][(row, col)]
+                    } else {
+                        m[3][(row - 3, col)]
+                    }
+                })
+            })
+            .collect()
+    }
+
+    /// Error matrix E_ij of rule i's model with rule j's gain, as the observer runs the blend
+    /// Σ h_i h_j E_ij (eq 28): Φ_a,i − G_jC (LMI design) or Φ_a,i(I − L_jC) (pole placement).
+    pub fn pair_error_matrix(&self, i: usize, j: usize) -> DMatrix<f64> {
+        let (a, c) = self.certificate_models();
+        let g = &self.rule_gains()[j];
+        if self.predictor {
+            &a[i] - g * &c
+        } else {
+            let n = c.ncols();
+            &a[i] * (DMatrix::identity(n, n) - g * &c)
+        }
+    }
+
+    /// Every matrix the Lyapunov certificate covers: E_ii per rule and ½(E_ij + E_ji) per pair
+    /// i < j (eqs A24–A25).
+    pub fn error_matrices(&self) -> Vec<ErrorMatrix> {
+        lmi::pair_structure(AUV_RULES, |i, j| self.pair_error_matrix(i, j))
     }
 
     /// Local matrix A(z) = −M⁻¹(C + D) of the quasi-LPV model at premise z = (u, |v|, |r|):
@@ -266,12 +439,17 @@ impl AuvObserver {
         &self.premise
     }
 
-    /// Discrete local models (Φ_i, Γ_i) and gains (L_ν,i, L_b,i) of every rule, for
-    /// stability checks.
+    /// Discrete local models (Φ_i, Γ_i) and filter-form gains (L_ν,i, L_b,i) of every rule
+    /// (what the observer runs when rule i alone fires), for stability checks.
     pub fn local_models(&self) -> [(Mat3, Mat3, Mat3, Mat3); AUV_RULES] {
         self.rules.map(|r| {
-            let m = unpack(&r.packed);
-            (m[0], m[1], m[2], m[3])
+            let [phi, gamma, l_nu, l_b] = unpack(&r.packed);
+            let (l_nu, l_b) = if self.predictor {
+                filter_form(&phi, &gamma, &l_nu, &l_b)
+            } else {
+                (l_nu, l_b)
+            };
+            (phi, gamma, l_nu, l_b)
         })
     }
 
@@ -306,6 +484,11 @@ impl AuvObserver {
             }
         }
         let [phi, gamma, l_nu, l_b] = unpack(&sum);
+        let (l_nu, l_b) = if self.predictor {
+            filter_form(&phi, &gamma, &l_nu, &l_b)
+        } else {
+            (l_nu, l_b)
+        };
         BlendedModel {
             weights,
             phi,
@@ -444,7 +627,11 @@ mod tests {
     #[test]
     fn auv_observer_error_poles_are_where_configured() {
         let v = VehicleParams::t_sea_i();
-        let obs = AuvObserver::new(&v, &ObserverConfig::default(), 0.1, 12, 0);
+        let cfg = ObserverConfig {
+            gains: ObserverGains::PolePlacement,
+            ..ObserverConfig::default()
+        };
+        let obs = AuvObserver::new(&v, &cfg, 0.1, 12, 0);
         for (phi, gamma, l_nu, l_b) in obs.local_models() {
             // Augmented error matrix Φ_a (I − L C) with Φ_a = [[Φ, Γ], [0, I]], C = [I 0].
             let mut pa = SMatrix::<f64, 6, 6>::identity();
@@ -459,5 +646,52 @@ mod tests {
             let shifted = e - SMatrix::<f64, 6, 6>::identity() * 0.7;
             assert!((shifted * shifted).norm() < 1e-9, "{}", shifted * shifted);
         }
+    }
+}
+
+#[cfg(test)]
+mod lmi_tests {
+    use super::*;
+
+    #[test]
+    fn the_default_observer_runs_a_verified_lmi_design() {
+        let v = VehicleParams::t_sea_i().mismatched(0.2);
+        let t0 = std::time::Instant::now();
+        let cfg = ObserverConfig {
+            gains: ObserverGains::Lmi,
+            ..ObserverConfig::default()
+        };
+        let obs = AuvObserver::new(&v, &cfg, 0.1, 12, 0);
+        let elapsed = t0.elapsed();
+        let design = obs.lmi_design().unwrap().as_ref().unwrap();
+        eprintln!(
+            "design {elapsed:?}, {} Newton steps, bound {}",
+            design.newton_steps, design.gain_bound
+        );
+        assert_eq!(obs.gains_in_use(), ObserverGains::Lmi);
+        let a = design.decay_rate;
+        for e in obs.error_matrices() {
+            let m = lmi::decrease_eigenvalue(&design.p, &e.matrix, a);
+            assert!(m < 0.0, "{:?}: {m}", e.rules);
+        }
+        // The blend the observer runs is Σ h_i h_j E_ij: at a vertex it is E_ii.
+        let (models, c) = obs.certificate_models();
+        let m = obs.blend(&[0.0, 0.0, 0.0]);
+        let run = nalgebra::DMatrix::from_fn(6, 6, |r, col| {
+            let mut pa = nalgebra::SMatrix::<f64, 6, 6>::identity();
+            pa.fixed_view_mut::<3, 3>(0, 0).copy_from(&m.phi);
+            pa.fixed_view_mut::<3, 3>(0, 3).copy_from(&m.gamma);
+            let mut ilc = nalgebra::SMatrix::<f64, 6, 6>::identity();
+            ilc.fixed_view_mut::<3, 3>(0, 0)
+                .copy_from(&(Mat3::identity() - m.l_nu));
+            ilc.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-m.l_b));
+            (pa * ilc)[(r, col)]
+        });
+        let h = m.weights;
+        let mut expected = nalgebra::DMatrix::zeros(6, 6);
+        for i in 0..AUV_RULES {
+            expected += (&models[i] - &design.gains[i] * &c) * h[i];
+        }
+        assert!((run - expected).norm() < 1e-12);
     }
 }

@@ -6,11 +6,17 @@
 //!   two-rule 2×2 example (§4.1) runs on it in the tests.
 //! * [`auv`]: the fuzzy state observer that feeds FMFAPC on the AUV ([`AuvObserver`]) and
 //!   its settings ([`ObserverConfig`]).
+//! * [`lmi`]: its gains from Theorem 2's LMIs (eqs 31, 33), solved and verified
+//!   ([`LmiDesign`]).
 //!
 //! Both are re-exported here, so `core::observer::AuvObserver` and the like name them.
 
 pub mod auv;
+pub mod lmi;
 pub mod ts;
 
-pub use auv::{AuvEstimate, AuvObserver, BlendedModel, ObserverConfig, ObserverModel, AUV_RULES};
+pub use auv::{
+    AuvEstimate, AuvObserver, BlendedModel, ObserverConfig, ObserverGains, ObserverModel, AUV_RULES,
+};
+pub use lmi::{ErrorMatrix, LmiDesign};
 pub use ts::{discretize, normalised_weights, rule_weights, Gaussian, TsObserver, TsPlant, TsRule};

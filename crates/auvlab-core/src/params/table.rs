@@ -315,7 +315,10 @@ pub(super) fn entries() -> Vec<ParamSpec> {
             .help("The observer's mass, I_z, added mass and damping are the truth × (1 + δ_m), thrust as commanded: an input gain 1/(1 + δ_m) off on every axis."),
         entry("observer.pole", "observer pole", "p_o", "", Bounds::open_max(0.0, 1.0), real!(c => c.observer.pole))
             .slider(0.0, 0.99).eq("§3.4, eq 33")
-            .help("Pole of the observer's estimation-error dynamics per sample; raising it makes the observer slower and less sensitive to noise (0 = deadbeat)."),
+            .help("With observer.gains = pole_placement: pole of every rule's estimation-error dynamics per sample; raising it makes the observer slower and less sensitive to noise (0 = deadbeat)."),
+        entry("observer.decay_rate", "observer decay rate", "a", "1/sample", Bounds::open(0.0, 1.0), real!(c => c.observer.decay_rate))
+            .slider(0.2, 0.99).eq("§3.4, Theorem 2, eqs 31, 33")
+            .help("With observer.gains = lmi: the common Lyapunov function V = eᵀPe of the estimation error falls at least by a² per sample for any rule weights; the LMI design picks the smallest gains that achieve it (smaller a = faster, more noise)."),
         entry("observer.assumed_delay_s", "assumed delay", "d̂", "s", Bounds::closed(0.0, 10.0), optional!(c => c.observer.assumed_delay_s, s => *s))
             .optional().slider(0.0, 5.0).decimals(2).eq("ours")
             .help("Ablation: the delay the observer compensates (null = the true delay)."),

@@ -7,12 +7,15 @@
 //!   N(α²β₁² + (m−1)β₂²)/(λ + ‖Ξ̂₁‖²) < 1, which holds for every Ξ̂₁ when
 //!   λ > λ_min = N(α²β₁² + (m−1)β₂²).
 //! * **Theorem 2** (observer, Appendix B): with A_d = 0 (our plant delays the measurement,
-//!   not the state) the error dynamics of eq 28 are e(k+1) = Σ_i Σ_j h_i h_j (Φ_i − G_i C_j) e.
-//!   We check that every rule pair's matrix is stable (spectral radius < 1, necessary) and
-//!   that one quadratic Lyapunov function V = eᵀPe, P solving the Stein equation of rule 1,
-//!   decreases for every pair and every symmetrised pair (the structure of eqs A24–A25,
-//!   sufficient for any weights). The LMIs (30)–(33) themselves need a semidefinite solver,
-//!   which this tool does not have.
+//!   not the state) the error dynamics of eq 28 are e(k+1) = Σ_i Σ_j h_i h_j E_ij e on the
+//!   augmented [ν; b] model. The certificate ([`ObserverCertificate`]): a common P ≻ 0 with
+//!   EᵀPE − a²P ≺ 0 for every rule's E_ii and every pair's ½(E_ij + E_ji) (eqs 31, 33, A24–A25,
+//!   sufficient for any weights), from the LMI design ([`crate::observer::lmi`], solved by
+//!   [`crate::lmi`]) or, for pole-placement gains, from the analysis LMI in P; every number
+//!   is verified by eigenvalues. We also check that every rule pair's matrix is stable
+//!   (spectral radius < 1, necessary), a quick Stein-equation candidate P and the blends at
+//!   frozen premises. (30) and (32) are for the state-feedback law 27, which FMFAPC does not
+//!   use; they are not solved.
 //!
 //! Each check reports pass or fail with its numbers and says what it does not cover.
 
@@ -29,7 +32,9 @@ pub use delayed::{
 };
 pub use poles::{loop_damping, nominal_axis_poles, AxisPole};
 pub use theorem1::theorem1;
-pub use theorem2::theorem2;
+pub use theorem2::{
+    build_observer, certificate, certificate_checks, theorem2, ObserverCertificate,
+};
 
 /// One checked condition.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -87,6 +92,7 @@ mod tests {
         assert!(frozen.passed, "{frozen:?}");
         // An observer with poles outside the unit circle is caught.
         let mut bad = cfg.clone();
+        bad.observer.gains = crate::observer::ObserverGains::PolePlacement;
         bad.observer.pole = 0.0;
         bad.observer.premise_max = [3.0, 3.0, 3.0];
         let t2 = theorem2(&bad);

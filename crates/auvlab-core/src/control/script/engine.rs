@@ -63,13 +63,15 @@ pub(super) fn engine() -> Engine {
         e.disable_symbol(symbol);
     }
     register_math(&mut e);
+    register_linear_algebra(&mut e);
     e
 }
 
 /// libm's functions under Rhai's names (the engine's own namespace is searched before its
 /// packages, whose versions call the platform's libm and may differ in the last bit).
 fn register_math(e: &mut Engine) {
-    let unary: [(&str, fn(f64) -> f64); 15] = [
+    type Unary = fn(f64) -> f64;
+    let unary: [(&str, Unary); 15] = [
         ("sin", libm::sin),
         ("cos", libm::cos),
         ("tan", libm::tan),
@@ -106,6 +108,104 @@ fn register_math(e: &mut Engine) {
     });
 }
 
+/// An array of numbers as f64s, or a runtime error naming `what`.
+fn floats(a: &rhai::Array, what: &str) -> Result<Vec<f64>, Box<EvalAltResult>> {
+    a.iter()
+        .map(|d| {
+            d.as_float()
+                .or_else(|_| d.as_int().map(|i| i as f64))
+                .map_err(|t| format!("{what}: an array of numbers holds a {t}").into())
+        })
+        .collect()
+}
+
+/// Σ a_i b_i from i = 0 up, as the core's (nalgebra's) products sum.
+fn dot_of(a: &[f64], b: &[f64]) -> Result<f64, Box<EvalAltResult>> {
+    if a.len() != b.len() || a.is_empty() {
+        return Err(format!("dot: lengths {} and {}", a.len(), b.len()).into());
+    }
+    Ok(a.iter()
+        .zip(b)
+        .skip(1)
+        .fold(a[0] * b[0], |s, (x, y)| s + x * y))
+}
+
+/// The rows of a matrix (an array of equally long arrays of numbers).
+fn rows(m: &rhai::Array, what: &str) -> Result<Vec<Vec<f64>>, Box<EvalAltResult>> {
+    let rows: Vec<Vec<f64>> = m
+        .iter()
+        .map(|r| match r.as_array_ref() {
+            Ok(r) => floats(&r, what),
+            Err(t) => Err(format!("{what}: a matrix row is a {t}").into()),
+        })
+        .collect::<Result<_, _>>()?;
+    if rows.is_empty() || rows.iter().any(|r| r.len() != rows[0].len()) {
+        return Err(format!("{what}: not a matrix (rows of one length)").into());
+    }
+    Ok(rows)
+}
+
+fn float_array(v: impl IntoIterator<Item = f64>) -> rhai::Array {
+    v.into_iter().map(Dynamic::from_float).collect()
+}
+
+/// Vector and matrix helpers whose sums run in the order of the core's own products, so a
+/// script can reproduce a built-in controller bit for bit (module docs, *Language*).
+fn register_linear_algebra(e: &mut Engine) {
+    type R<T> = Result<T, Box<EvalAltResult>>;
+    e.register_fn("dot", |a: rhai::Array, b: rhai::Array| -> R<f64> {
+        dot_of(&floats(&a, "dot")?, &floats(&b, "dot")?)
+    });
+    e.register_fn(
+        "mat_vec",
+        |m: rhai::Array, v: rhai::Array| -> R<rhai::Array> {
+            let v = floats(&v, "mat_vec")?;
+            let out: Vec<f64> = rows(&m, "mat_vec")?
+                .iter()
+                .map(|r| dot_of(r, &v))
+                .collect::<R<_>>()?;
+            Ok(float_array(out))
+        },
+    );
+    e.register_fn(
+        "mat_t_vec",
+        |m: rhai::Array, v: rhai::Array| -> R<rhai::Array> {
+            let (m, v) = (rows(&m, "mat_t_vec")?, floats(&v, "mat_t_vec")?);
+            if m.len() != v.len() {
+                return Err(format!("mat_t_vec: {} rows, vector of {}", m.len(), v.len()).into());
+            }
+            let col = |j: usize| m.iter().map(move |r| r[j]).collect::<Vec<f64>>();
+            let out: Vec<f64> = (0..m[0].len())
+                .map(|j| dot_of(&col(j), &v))
+                .collect::<R<_>>()?;
+            Ok(float_array(out))
+        },
+    );
+    e.register_fn("frobenius_sq", |m: rhai::Array| -> R<f64> {
+        // Column by column, each column's squares summed downwards (nalgebra's norm_squared).
+        let m = rows(&m, "frobenius_sq")?;
+        let col = |j: usize| m.iter().map(|r| r[j]).collect::<Vec<f64>>();
+        (0..m[0].len()).try_fold(0.0, |s, j| Ok(s + dot_of(&col(j), &col(j))?))
+    });
+    let zip = |name: &'static str, f: fn(f64, f64) -> f64| {
+        move |a: rhai::Array, b: rhai::Array| -> R<rhai::Array> {
+            let (a, b) = (floats(&a, name)?, floats(&b, name)?);
+            if a.len() != b.len() {
+                return Err(format!("{name}: lengths {} and {}", a.len(), b.len()).into());
+            }
+            Ok(float_array(a.iter().zip(&b).map(|(x, y)| f(*x, *y))))
+        }
+    };
+    e.register_fn("vec_add", zip("vec_add", |x, y| x + y));
+    e.register_fn("vec_sub", zip("vec_sub", |x, y| x - y));
+    e.register_fn("vec_mul", zip("vec_mul", |x, y| x * y));
+    e.register_fn("vec_scale", |a: rhai::Array, s: f64| -> R<rhai::Array> {
+        Ok(float_array(
+            floats(&a, "vec_scale")?.into_iter().map(|x| x * s),
+        ))
+    });
+}
+
 /// Compiles `source` against the variables a body sees (so that strict variables accept
 /// them), checking its size first.
 pub(super) fn compile(engine: &Engine, source: &str) -> Result<AST, ScriptError> {
@@ -113,7 +213,10 @@ pub(super) fn compile(engine: &Engine, source: &str) -> Result<AST, ScriptError>
         return Err(ScriptError {
             line: None,
             column: None,
-            message: format!("the script has {} bytes, at most {MAX_SOURCE_BYTES}", source.len()),
+            message: format!(
+                "the script has {} bytes, at most {MAX_SOURCE_BYTES}",
+                source.len()
+            ),
         });
     }
     // Plain (not constant) variables: the optimiser must not fold their compile-time values.
@@ -136,6 +239,8 @@ pub(super) fn located(pos: Position, message: String) -> ScriptError {
 }
 
 /// The text of a runtime error: Rhai's message, with a clearer word for the limits.
+// By value: Rhai hands its errors over boxed, and the message takes the error apart.
+#[allow(clippy::boxed_local)]
 pub(super) fn runtime_message(err: Box<EvalAltResult>) -> String {
     let at = |pos: Position| match (pos.line(), pos.position()) {
         (Some(l), Some(c)) => format!(" (line {l}, column {c})"),

@@ -2,7 +2,8 @@
 //! sandboxed interpreter, that flies the same loop as the built-in controllers. Up to three
 //! run at once ([`ControllerKind::Script1`](super::ControllerKind::Script1) … `Script3`,
 //! config keys `controllers.enabled.script1` … `script3`, off by default); each one's source is
-//! part of the config (`controllers.scripts[0]` … `[2]`, [`ScriptSpec`]), so it travels with
+//! part of the config (`controllers.scripts[0]` … `[2]`, [`ScriptSpec`]; the slot of a controller is
+//! [`ControllerKind::script_slot`](super::ControllerKind::script_slot)), so it travels with
 //! saved, exported and shared configs, and `auvlab run`, batches and ablations run it like
 //! any controller.
 //!
@@ -55,7 +56,7 @@
 //! # Failures
 //!
 //! A script that does not parse is a config error naming `controllers.scripts[i].source`
-//! with its line and column ([`check_source`]). A script that fails while running (a runtime
+//! with its line and column ([`check_source`], [`ControllerParams::validate_scripts`]). A script that fails while running (a runtime
 //! error, the operation limit, a size limit, a non-finite or malformed output) stops its
 //! lane at that sample with a [`Divergence`](crate::divergence::Divergence) whose text is
 //! `script controller 'NAME': runtime error at sample k: MESSAGE (line L, position P)`
@@ -109,7 +110,10 @@ pub struct ScriptSpec {
 /// dashboard has them in wasm too: (file name, source).
 pub const TEMPLATES: [(&str, &str); 4] = [
     ("mfac.rhai", MFAC_TEMPLATE),
-    ("pi.rhai", include_str!("../../../../../assets/controllers/pi.rhai")),
+    (
+        "pi.rhai",
+        include_str!("../../../../../assets/controllers/pi.rhai"),
+    ),
     (
         "empty.rhai",
         include_str!("../../../../../assets/controllers/empty.rhai"),
@@ -178,58 +182,25 @@ fn build_slot<const SLOT: usize>(ctx: &BuildContext) -> Box<dyn super::controlle
     Box::new(ScriptController::new(ctx, SLOT))
 }
 
+/// The script controllers' names when their scripts give none.
+pub const DEFAULT_NAMES: [&str; MAX_SCRIPTS] = ["Script 1", "Script 2", "Script 3"];
+
 /// Script slot 1 in the controller list.
-pub const SPEC1: ControllerSpec = spec(0, "Script 1", [23, 190, 207]);
+pub const SPEC1: ControllerSpec = spec(0, DEFAULT_NAMES[0], [23, 190, 207]);
 /// Script slot 2 in the controller list.
-pub const SPEC2: ControllerSpec = spec(1, "Script 2", [227, 119, 194]);
+pub const SPEC2: ControllerSpec = spec(1, DEFAULT_NAMES[1], [227, 119, 194]);
 /// Script slot 3 in the controller list.
-pub const SPEC3: ControllerSpec = spec(2, "Script 3", [140, 86, 75]);
+pub const SPEC3: ControllerSpec = spec(2, DEFAULT_NAMES[2], [140, 86, 75]);
 
-/// Which script slot (0-based) a controller is, if it is a script controller.
-pub fn slot(kind: super::ControllerKind) -> Option<usize> {
-    use super::ControllerKind as K;
-    match kind {
-        K::Script1 => Some(0),
-        K::Script2 => Some(1),
-        K::Script3 => Some(2),
-        _ => None,
-    }
-}
-
-/// Checks `controllers.scripts` and the script switches of `controllers.enabled`: at most
-/// [`MAX_SCRIPTS`] entries, names short and distinct from every other controller's, sources
-/// within [`MAX_SOURCE_BYTES`] that parse ([`check_source`]), and no script controller on
-/// without its entry.
-pub fn validate(p: &ControllerParams, e: &mut Vec<FieldError>) {
-    if p.scripts.len() > MAX_SCRIPTS {
-        e.push(FieldError::new(
-            "controllers.scripts",
-            format!("{} scripts", p.scripts.len()),
-            format!("at most {MAX_SCRIPTS} scripts"),
-        ));
-    }
-    for (i, s) in p.scripts.iter().enumerate().take(MAX_SCRIPTS) {
-        validate_entry(p, i, s, e);
-    }
-    for kind in super::ControllerKind::ALL {
-        let Some(i) = slot(kind) else { continue };
-        if p.enabled.includes(kind) && i >= p.scripts.len() {
-            e.push(FieldError::new(
-                format!("controllers.enabled.{}", kind.spec().key),
-                "true",
-                format!("false, or a script in controllers.scripts[{i}]"),
-            ));
-        }
-    }
-}
-
-fn validate_entry(p: &ControllerParams, i: usize, s: &ScriptSpec, e: &mut Vec<FieldError>) {
+/// Checks entry `i` of `controllers.scripts`: its name short and unlike `other_names`
+/// (every other controller's), its source within [`MAX_SOURCE_BYTES`] and parsing
+/// ([`check_source`]). [`ControllerParams::validate_scripts`] checks the whole list.
+pub fn validate_entry(i: usize, s: &ScriptSpec, other_names: &[&str], e: &mut Vec<FieldError>) {
     let field = |f: &str| format!("controllers.scripts[{i}].{f}");
     let chars = s.name.chars().count();
-    let clash = super::ControllerKind::ALL
-        .into_iter()
-        .filter(|&k| slot(k) != Some(i))
-        .any(|k| p.name_of(k).eq_ignore_ascii_case(s.name.trim()));
+    let clash = other_names
+        .iter()
+        .any(|n| n.eq_ignore_ascii_case(s.name.trim()));
     if chars > MAX_NAME_CHARS || s.name.chars().any(char::is_control) || clash {
         e.push(FieldError::new(
             field("name"),
@@ -254,28 +225,11 @@ fn validate_entry(p: &ControllerParams, i: usize, s: &ScriptSpec, e: &mut Vec<Fi
     }
 }
 
-impl ControllerParams {
-    /// The name controller `kind` goes by in tables, legends and JSON: a script's own name
-    /// (`controllers.scripts[i].name`) when it has one, the built-in name otherwise.
-    pub fn name_of(&self, kind: super::ControllerKind) -> &str {
-        slot(kind)
-            .and_then(|i| self.scripts.get(i))
-            .map(|s| s.name.trim())
-            .filter(|n| !n.is_empty())
-            .unwrap_or(kind.spec().name)
-    }
-
-    /// Whether the lane of `kind` feeds it the fuzzy observer's estimate: the spec's
-    /// [`ControllerSpec::uses_observer`], or a script's own `uses_observer`.
-    pub fn uses_observer(&self, kind: super::ControllerKind) -> bool {
-        match slot(kind) {
-            Some(i) => self.scripts.get(i).is_some_and(|s| s.uses_observer),
-            None => kind.spec().uses_observer,
-        }
-    }
-
-    /// The script of controller `kind`, if it is a script controller with one.
-    pub fn script(&self, kind: super::ControllerKind) -> Option<&ScriptSpec> {
-        slot(kind).and_then(|i| self.scripts.get(i))
-    }
+/// The name of script slot `slot` (0-based) in `p`: its script's name, or "Script 1" etc.
+pub fn name_in(p: &ControllerParams, slot: usize) -> &str {
+    p.scripts
+        .get(slot)
+        .map(|s| s.name.trim())
+        .filter(|n| !n.is_empty())
+        .unwrap_or(DEFAULT_NAMES[slot.min(MAX_SCRIPTS - 1)])
 }

@@ -81,14 +81,19 @@ fn params_map(p: &ControllerParams, step_factors: &Vec3) -> Dynamic {
 
 /// A number (float or integer) as f64.
 fn number(d: &Dynamic) -> Option<f64> {
-    d.as_float().ok().or_else(|| d.as_int().ok().map(|i| i as FLOAT))
+    d.as_float()
+        .ok()
+        .or_else(|| d.as_int().ok().map(|i| i as FLOAT))
 }
 
 /// Three finite numbers, or why not (`what` names the value in the message).
 fn three(d: &Dynamic, what: &str) -> Result<Vec3, String> {
-    let arr = d
-        .as_array_ref()
-        .map_err(|_| format!("{what} must be an array of three numbers, got a {}", d.type_name()))?;
+    let arr = d.as_array_ref().map_err(|_| {
+        format!(
+            "{what} must be an array of three numbers, got a {}",
+            d.type_name()
+        )
+    })?;
     if arr.len() != 3 {
         return Err(format!(
             "{what} must be an array of three numbers, got {} elements",
@@ -113,7 +118,10 @@ fn three_by_three(d: &Dynamic, what: &str) -> Result<Mat3, String> {
         .as_array_ref()
         .map_err(|_| format!("{what} must be a 3×3 array, got a {}", d.type_name()))?;
     if arr.len() != 3 {
-        return Err(format!("{what} must be a 3×3 array, got {} rows", arr.len()));
+        return Err(format!(
+            "{what} must be a 3×3 array, got {} rows",
+            arr.len()
+        ));
     }
     let mut m = Mat3::zeros();
     for (r, row) in arr.iter().enumerate() {
@@ -162,10 +170,7 @@ impl ScriptController {
     /// only fails in `init`), the controller reports the failure at its first sample.
     pub fn new(ctx: &BuildContext, slot: usize) -> Self {
         let spec = ctx.params.scripts.get(slot);
-        let kind = crate::control::ControllerKind::ALL
-            .into_iter()
-            .find(|&k| super::slot(k) == Some(slot));
-        let name = kind.map_or("script", |k| ctx.params.name_of(k)).to_string();
+        let name = super::name_in(ctx.params, slot).to_string();
         let engine = Arc::new(engine::engine());
         let horizon = ctx.params.horizon_n.clamp(1, crate::control::MAX_N);
         let mut scope = Scope::new();
@@ -249,7 +254,9 @@ impl ScriptController {
 
     /// The current `state` map of the script (for views that show a script's memory).
     pub fn state(&self) -> Option<Map> {
-        self.scope.get("state").and_then(|d| d.clone().try_cast::<Map>())
+        self.scope
+            .get("state")
+            .and_then(|d| d.clone().try_cast::<Map>())
     }
 
     fn fail_with(&mut self, msg: String) {
@@ -267,15 +274,17 @@ impl ScriptController {
             .push_constant_dynamic("x", vec_dyn(x))
             .push_constant_dynamic("refs", refs.iter().map(vec_dyn).collect::<Array>().into())
             .push_constant_dynamic("u_prev", vec_dyn(&self.u_prev));
-        let out = self.engine.eval_ast_with_scope::<Dynamic>(&mut self.scope, &ast);
+        let out = self
+            .engine
+            .eval_ast_with_scope::<Dynamic>(&mut self.scope, &ast);
         self.scope.rewind(base);
-        let out = out.map_err(|e| engine::runtime_message(e))?;
+        let out = out.map_err(engine::runtime_message)?;
         let u = three(&out, "the returned input")?;
         if self.has_pjm {
             let state = self.scope.get("state").ok_or("state was removed")?;
-            let map = state
-                .as_map_ref()
-                .map_err(|_| format!("state must stay an object map, got a {}", state.type_name()))?;
+            let map = state.as_map_ref().map_err(|_| {
+                format!("state must stay an object map, got a {}", state.type_name())
+            })?;
             self.pjm = Some(pjm_of(&map)?.ok_or("state.phi was removed")?);
         }
         Ok(u.zip_map(&self.u_limit, |v, lim| v.clamp(-lim, lim)))
