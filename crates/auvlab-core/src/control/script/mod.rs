@@ -46,7 +46,12 @@
 //! `for`/`loop`. The math functions (`sin`, `cos`, `tan`, `asin`, `acos`, `atan`, `atan(y,
 //! x)`, the hyperbolic ones, `exp`, `ln`, `log(x)` (base 10), `log(x, base)`, `sqrt`,
 //! `hypot`, `pow(x, y)`) are [libm](https://docs.rs/libm)'s, as in the rest of the core; also
-//! `abs`, `floor`, `ceiling`, `round`, `min`, `max`, `clamp(x, lo, hi)`. The `**` operator is
+//! `abs`, `floor`, `ceiling`, `round`, `min`, `max`, `clamp(x, lo, hi)`. Vector helpers run
+//! natively and sum in the order of the core's own (nalgebra) products, so that a script can
+//! reproduce a built-in bit for bit: `dot(a, b)` (Σ aᵢbᵢ from i = 0 up), `mat_vec(A, v)` (A v,
+//! each row a `dot`), `mat_t_vec(A, v)` (Aᵀ v), `frobenius_sq(A)` (‖A‖²_F, column by column),
+//! `vec_add`, `vec_sub`, `vec_mul` (element-wise) and `vec_scale(v, s)`; matrices are arrays
+//! of rows. (`+` on two arrays joins them, as Rhai's arrays do.) The `**` operator is
 //! switched off (its float form is the platform's `powf`; use `pow`), as are `eval`, `print`
 //! and `debug` (they do nothing). There is no file, network, clock, module or DOM access.
 //! Undeclared variables are errors when the script is checked (strict variables). Each
