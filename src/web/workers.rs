@@ -162,7 +162,7 @@ pub struct WorkerBatch {
 
 impl WorkerBatch {
     /// Starts `total` runs, the config of run `i` being `config(i)`, on one worker per core
-    /// (at most [`MAX_WORKERS`], at most `total`); an error says why workers are not used.
+    /// (at most `MAX_WORKERS`, at most `total`); an error says why workers are not used.
     pub fn start(
         total: usize,
         config: impl Fn(usize) -> Config + 'static,

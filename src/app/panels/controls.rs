@@ -268,7 +268,8 @@ const NOT_IN_SECTIONS: &[&str] = &[
     "trajectory.waypoints[].",
 ];
 
-/// All parameter sections ([`SECTIONS`]). Returns true when anything changed.
+/// All parameter sections, in the order of the panel's section table. Returns true when anything
+/// changed.
 pub fn parameters_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
     let mut changed = false;
     for section in SECTIONS {
