@@ -61,11 +61,14 @@
 //! # Failures
 //!
 //! A script that does not parse is a config error naming `controllers.scripts[i].source`
-//! with its line and column ([`check_source`], [`ControllerParams::validate_scripts`]). A script that fails while running (a runtime
-//! error, the operation limit, a size limit, a non-finite or malformed output) stops its
-//! lane at that sample with a [`Divergence`](crate::divergence::Divergence) whose text is
-//! `script controller 'NAME': runtime error at sample k: MESSAGE (line L, position P)`
-//! ([`crate::divergence::script_error`]); the other lanes and the runner go on.
+//! with its line and column ([`check_source`], [`ControllerParams::validate_scripts`]). A
+//! script that fails while running (a runtime error, the operation limit, a size limit, a
+//! non-finite or malformed output) stops its lane at that sample with a
+//! [`Divergence`](crate::divergence::Divergence) whose text is `stopped at t = … s: script
+//! controller 'NAME': runtime error at sample k: MESSAGE (line L, column C)`
+//! ([`crate::divergence::script_error`]; [`failure_location`] reads k, L and C back); the
+//! other lanes and the runner go on. A failure in `init` reads `… runtime error in init: …`
+//! and stops the lane at sample 0.
 //!
 //! # Determinism and cost
 //!
@@ -169,6 +172,22 @@ pub fn check_source(source: &str) -> Result<(), ScriptError> {
     engine::compile(&engine::engine(), source).map(|_| ())
 }
 
+/// Where a script's run failed, read back from its lane's divergence text (the result of a
+/// run keeps only that text): the sample k and, when the engine knew it, the line and
+/// column. `None` for a text that is not a script error. For the editor's verdict.
+pub fn failure_location(text: &str) -> Option<(usize, Option<usize>, Option<usize>)> {
+    let number_after = |tag: &str| -> Option<usize> {
+        let rest = &text[text.rfind(tag)? + tag.len()..];
+        let digits: String = rest.chars().take_while(char::is_ascii_digit).collect();
+        digits.parse().ok()
+    };
+    if !text.contains("script controller '") {
+        return None;
+    }
+    let k = number_after("at sample ").unwrap_or(0);
+    Some((k, number_after("(line "), number_after(", column ")))
+}
+
 /// The spec of script slot `slot` (0-based); its name when no script names it.
 const fn spec(slot: usize, name: &'static str, colour: [u8; 3]) -> ControllerSpec {
     ControllerSpec {
@@ -237,4 +256,32 @@ pub fn name_in(p: &ControllerParams, slot: usize) -> &str {
         .map(|s| s.name.trim())
         .filter(|n| !n.is_empty())
         .unwrap_or(DEFAULT_NAMES[slot.min(MAX_SCRIPTS - 1)])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_failure_text_gives_back_its_sample_line_and_column() {
+        let t = "stopped at t = 3.0 s: script controller 'Mine': runtime error at sample 30: \
+                 Division by zero (line 4, column 12)";
+        assert_eq!(failure_location(t), Some((30, Some(4), Some(12))));
+        let t = "script controller 'A': runtime error at sample 7: operation limit reached";
+        assert_eq!(failure_location(t), Some((7, None, None)));
+        assert_eq!(
+            failure_location("diverged at t = 1.0 s: surge speed u = 6"),
+            None
+        );
+    }
+
+    #[test]
+    fn a_check_reports_line_and_column_and_the_templates_parse() {
+        let e = check_source("let a = 1;\nlet b = a +;\n").unwrap_err();
+        assert_eq!(e.line, Some(2));
+        assert!(e.to_string().starts_with("line 2, column "), "{e}");
+        for (name, source) in TEMPLATES {
+            assert!(check_source(source).is_ok(), "{name}");
+        }
+    }
 }
