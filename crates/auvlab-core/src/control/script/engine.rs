@@ -6,8 +6,8 @@ use rhai::{Dynamic, Engine, EvalAltResult, Position, Scope, AST};
 use super::{ScriptError, MAX_SOURCE_BYTES};
 
 /// Most operations (Rhai's count: roughly one per expression node or statement) one sample,
-/// or `init`, may take. The MFAC template takes about 1 500; an endless loop stops here, in
-/// a few milliseconds.
+/// or `init`, may take: far more than a law needs (the MFAC template runs well within it),
+/// while an endless loop stops here within milliseconds.
 pub const MAX_OPERATIONS: u64 = 200_000;
 
 /// The engine's other limits (`unchecked` is off, so Rhai enforces them).
