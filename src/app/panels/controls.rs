@@ -177,6 +177,7 @@ const SECTIONS: &[Section] = &[
                     "plant.damping_scale",
                     "observer.model_mismatch",
                     "observer.pole",
+                    "observer.decay_rate",
                 ],
             ),
             Part::Other(observer_ablations_ui),
