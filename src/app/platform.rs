@@ -2,7 +2,7 @@
 //! desktop do differently (batch workers, file dialogs and downloads, dropped files, the
 //! clipboard, the page's link and the hooks the browser test reads) is a method of
 //! [`Platform`]. The app calls only this trait; the implementations live outside `app/`
-//! (`crate::web` for the browser, `crate::desktop` natively) and are handed in by the entry
+//! (the browser module `web/` and the desktop module `desktop/`) and are handed in by the entry
 //! points.
 //!
 //! Persistence needs no method: eframe's storage is the same interface on both (a file on
@@ -57,7 +57,7 @@ pub trait BatchWorkers {
 #[error("{0}")]
 pub struct WorkersUnavailable(pub String);
 
-/// A batch's state as the browser test reads it (`window.auvlabBatch`, see `crate::web`).
+/// A batch's state as the browser test reads it (`window.auvlabBatch`, see the browser module's docs).
 #[derive(Clone, Debug, PartialEq)]
 pub struct BatchReport<'a> {
     /// How many runs the batch has.

@@ -208,26 +208,7 @@ impl WorkerBatch {
             ("module", wasm_bindgen::module()),
         ]);
         for w in 0..count {
-            let on_message = {
-                let shared = shared.clone();
-                Closure::<dyn FnMut(JsValue)>::new(move |event: JsValue| {
-                    // A message event always has `data`; `undefined` reads as an unknown message.
-                    let data = js_sys::Reflect::get(&event, &"data".into()).unwrap_or_default();
-                    shared.borrow_mut().on_message(w, &data);
-                })
-            };
-            let on_error = {
-                let shared = shared.clone();
-                Closure::<dyn FnMut(JsValue)>::new(move |event: JsValue| {
-                    let message = js_sys::Reflect::get(&event, &"message".into())
-                        .ok()
-                        .and_then(|m| m.as_string())
-                        .unwrap_or_else(|| "unknown error".into());
-                    shared
-                        .borrow_mut()
-                        .kill(w, format!("a worker failed: {message}"));
-                })
-            };
+            let (on_message, on_error) = handlers_of(&shared, w);
             let s = shared.borrow();
             s.workers[w].set_onmessage(Some(on_message.as_ref().unchecked_ref()));
             s.workers[w].set_onerror(Some(on_error.as_ref().unchecked_ref()));
@@ -301,6 +282,34 @@ impl Drop for WorkerBatch {
     fn drop(&mut self) {
         self.cancel();
     }
+}
+
+/// A JS event handler kept alive on the Rust side.
+type Handler = Closure<dyn FnMut(JsValue)>;
+
+/// Worker `w`'s message and error handlers, which hand its events to `shared`.
+fn handlers_of(shared: &Rc<RefCell<Shared>>, w: usize) -> (Handler, Handler) {
+    let on_message = {
+        let shared = shared.clone();
+        Closure::<dyn FnMut(JsValue)>::new(move |event: JsValue| {
+            // A message event always has `data`; `undefined` reads as an unknown message.
+            let data = js_sys::Reflect::get(&event, &"data".into()).unwrap_or_default();
+            shared.borrow_mut().on_message(w, &data);
+        })
+    };
+    let on_error = {
+        let shared = shared.clone();
+        Closure::<dyn FnMut(JsValue)>::new(move |event: JsValue| {
+            let message = js_sys::Reflect::get(&event, &"message".into())
+                .ok()
+                .and_then(|m| m.as_string())
+                .unwrap_or_else(|| "unknown error".into());
+            shared
+                .borrow_mut()
+                .kill(w, format!("a worker failed: {message}"));
+        })
+    };
+    (on_message, on_error)
 }
 
 /// The URL of the page's wasm-bindgen script: Trunk preloads it with
