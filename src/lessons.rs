@@ -44,6 +44,8 @@ use crate::core::config::{Config, ControllerKind};
 use crate::core::sim::RunResult;
 use crate::core::stability;
 use crate::core::trajectory::Preset;
+use crate::core::valid::ValidConfig;
+use crate::core::ConfigError;
 
 /// The built-in lessons' files, in order.
 const BUILT_IN: [&str; 8] = [
@@ -97,56 +99,129 @@ pub struct Lesson {
     pub answer: String,
 }
 
+/// Why a lesson cannot be read, set up or answered.
+#[derive(Debug, thiserror::Error)]
+pub enum LessonError {
+    /// The text is not a lesson file.
+    #[error("not a lesson file: {0}")]
+    NotALesson(#[source] serde_json::Error),
+    /// The lesson names a tab the dashboard does not have.
+    #[error("lesson {id}: tab {tab:?} is none of {}", TABS.join(", "))]
+    UnknownTab {
+        /// The lesson's id.
+        id: u32,
+        /// The tab it names.
+        tab: String,
+    },
+    /// A config could not be turned into JSON (a bug; configs are plain data).
+    #[error("lesson {id}: {source}")]
+    Serialise {
+        /// The lesson's id.
+        id: u32,
+        /// serde_json's error.
+        source: serde_json::Error,
+    },
+    /// A change names a path the config does not have.
+    #[error("lesson {id}: the config has no `{path}`")]
+    NoSuchPath {
+        /// The lesson's id.
+        id: u32,
+        /// The dotted path.
+        path: String,
+    },
+    /// The preset with the lesson's changes is not a valid config.
+    #[error("lesson {id}: its config is not valid: {source}")]
+    InvalidConfig {
+        /// The lesson's id.
+        id: u32,
+        /// What is wrong with it.
+        source: ConfigError,
+    },
+    /// The answer's template does not fit the run.
+    #[error("lesson {id}: {source}")]
+    Answer {
+        /// The lesson's id.
+        id: u32,
+        /// What is wrong with the template.
+        source: TemplateError,
+    },
+}
+
+/// Why an answer template cannot be filled in (the syntax of the module docs).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum TemplateError {
+    /// A `{` without its `}` (the rest of the template).
+    #[error("unclosed `{{` in {0:?}")]
+    Unclosed(String),
+    /// A path that is no value of the run.
+    #[error("`{0}` is not a value of this run")]
+    NotAValue(String),
+    /// An operand of a comparison that is no number of the run.
+    #[error("`{0}` is not a number of this run")]
+    NotANumber(String),
+    /// A format other than `:N` or `:%N` (the whole field).
+    #[error("`{0}`: the format is :N or :%N")]
+    Format(String),
+    /// A value that is neither a number nor text (an object or a list).
+    #[error("`{0}` is not a number or text")]
+    NotText(String),
+}
+
 impl Lesson {
     /// Parses a lesson file and checks that its config is valid and its tab exists.
-    pub fn from_json(text: &str) -> Result<Self, String> {
-        let lesson: Lesson =
-            serde_json::from_str(text).map_err(|e| format!("not a lesson file: {e}"))?;
+    pub fn from_json(text: &str) -> Result<Self, LessonError> {
+        let lesson: Lesson = serde_json::from_str(text).map_err(LessonError::NotALesson)?;
         if !TABS.contains(&lesson.tab.as_str()) {
-            return Err(format!(
-                "lesson {}: tab {:?} is none of {}",
-                lesson.id,
-                lesson.tab,
-                TABS.join(", ")
-            ));
+            return Err(LessonError::UnknownTab {
+                id: lesson.id,
+                tab: lesson.tab,
+            });
         }
         lesson.config()?;
         Ok(lesson)
     }
 
     /// The config it runs: its preset with its changes.
-    pub fn config(&self) -> Result<Config, String> {
+    pub fn config(&self) -> Result<Config, LessonError> {
+        let id = self.id;
         let mut v = serde_json::to_value(Config::preset(self.preset))
-            .map_err(|e| format!("lesson {}: {e}", self.id))?;
+            .map_err(|source| LessonError::Serialise { id, source })?;
         for (path, value) in &self.changes {
             let mut at = &mut v;
             for key in path.split('.') {
                 at = at
                     .as_object_mut()
                     .and_then(|o| o.get_mut(key))
-                    .ok_or_else(|| format!("lesson {}: the config has no `{path}`", self.id))?;
+                    .ok_or_else(|| LessonError::NoSuchPath {
+                        id,
+                        path: path.clone(),
+                    })?;
             }
             *at = value.clone();
         }
-        let mut cfg = Config::from_json(&v.to_string())
-            .map_err(|e| format!("lesson {}: its config is not valid: {e}", self.id))?;
+        let mut cfg = ValidConfig::from_json(&v.to_string())
+            .map_err(|source| LessonError::InvalidConfig { id, source })?
+            .into_inner();
         cfg.name = format!("Lesson {}: {}", self.id, self.title);
         Ok(cfg)
     }
 
     /// The answer, written from `result` (the run of [`Lesson::config`]).
-    pub fn answer(&self, result: &RunResult) -> Result<String, String> {
-        render(&self.answer, &context(result)).map_err(|e| format!("lesson {}: {e}", self.id))
+    pub fn answer(&self, result: &RunResult) -> Result<String, LessonError> {
+        render(&self.answer, &context(result)).map_err(|source| LessonError::Answer {
+            id: self.id,
+            source,
+        })
     }
 }
 
 /// The built-in lessons, in order.
-pub fn built_in() -> Result<Vec<Lesson>, String> {
+pub fn built_in() -> Result<Vec<Lesson>, LessonError> {
     BUILT_IN.iter().map(|t| Lesson::from_json(t)).collect()
 }
 
 /// `[{"id", "title", "question", "config"}, …]` for `auvlab lessons --format json`.
-pub fn list_json(lessons: &[Lesson]) -> Result<Value, String> {
+pub fn list_json(lessons: &[Lesson]) -> Result<Value, LessonError> {
     lessons
         .iter()
         .map(|l| {
@@ -154,10 +229,11 @@ pub fn list_json(lessons: &[Lesson]) -> Result<Value, String> {
                 "id": l.id,
                 "title": l.title,
                 "question": l.question,
-                "config": serde_json::to_value(l.config()?).map_err(|e| e.to_string())?,
+                "config": serde_json::to_value(l.config()?)
+                    .map_err(|source| LessonError::Serialise { id: l.id, source })?,
             }))
         })
-        .collect::<Result<Vec<_>, String>>()
+        .collect::<Result<Vec<_>, LessonError>>()
         .map(Value::Array)
 }
 
@@ -217,13 +293,13 @@ fn lookup<'a>(ctx: &'a Value, path: &str) -> Option<&'a Value> {
     })
 }
 
-fn number(ctx: &Value, operand: &str) -> Result<f64, String> {
+fn number(ctx: &Value, operand: &str) -> Result<f64, TemplateError> {
     if let Ok(x) = operand.trim().parse::<f64>() {
         return Ok(x);
     }
     lookup(ctx, operand.trim())
         .and_then(Value::as_f64)
-        .ok_or_else(|| format!("`{operand}` is not a number of this run"))
+        .ok_or_else(|| TemplateError::NotANumber(operand.to_string()))
 }
 
 fn truthy(v: Option<&Value>) -> bool {
@@ -235,14 +311,14 @@ fn truthy(v: Option<&Value>) -> bool {
 }
 
 /// Fills in `template` from `ctx` (the syntax of the module docs).
-pub fn render(template: &str, ctx: &Value) -> Result<String, String> {
+pub fn render(template: &str, ctx: &Value) -> Result<String, TemplateError> {
     let mut out = String::with_capacity(template.len() + 64);
     let mut rest = template;
     while let Some(start) = rest.find('{') {
         out.push_str(&rest[..start]);
         let end = rest[start..]
             .find('}')
-            .ok_or_else(|| format!("unclosed `{{` in {:?}", &rest[start..]))?
+            .ok_or_else(|| TemplateError::Unclosed(rest[start..].to_string()))?
             + start;
         out.push_str(&field(&rest[start + 1..end], ctx)?);
         rest = &rest[end + 1..];
@@ -251,7 +327,7 @@ pub fn render(template: &str, ctx: &Value) -> Result<String, String> {
     Ok(out)
 }
 
-fn field(spec: &str, ctx: &Value) -> Result<String, String> {
+fn field(spec: &str, ctx: &Value) -> Result<String, TemplateError> {
     if let Some(choice) = spec.strip_prefix('?') {
         let mut parts = choice.splitn(3, '|');
         let (cond, yes, no) = (
@@ -266,7 +342,7 @@ fn field(spec: &str, ctx: &Value) -> Result<String, String> {
         } else {
             let path = cond.trim();
             if !path_exists(ctx, path) {
-                return Err(format!("`{path}` is not a value of this run"));
+                return Err(TemplateError::NotAValue(path.to_string()));
             }
             truthy(lookup(ctx, path))
         };
@@ -276,7 +352,7 @@ fn field(spec: &str, ctx: &Value) -> Result<String, String> {
         Some((p, f)) => (p.trim(), Some(f.trim())),
         None => (spec.trim(), None),
     };
-    let value = lookup(ctx, path).ok_or_else(|| format!("`{path}` is not a value of this run"))?;
+    let value = lookup(ctx, path).ok_or_else(|| TemplateError::NotAValue(path.to_string()))?;
     match (value, format) {
         (Value::Number(n), None) if n.is_i64() || n.is_u64() => Ok(n.to_string()),
         (Value::Number(n), f) => {
@@ -288,13 +364,13 @@ fn field(spec: &str, ctx: &Value) -> Result<String, String> {
             };
             let decimals: usize = decimals
                 .parse()
-                .map_err(|_| format!("`{spec}`: the format is :N or :%N"))?;
+                .map_err(|_| TemplateError::Format(spec.to_string()))?;
             Ok(format!("{:.*}", decimals, scale * x))
         }
         (Value::String(s), _) => Ok(s.clone()),
         (Value::Null, _) => Ok("–".into()),
         (Value::Bool(b), _) => Ok(if *b { "yes" } else { "no" }.into()),
-        _ => Err(format!("`{path}` is not a number or text")),
+        _ => Err(TemplateError::NotText(path.to_string())),
     }
 }
 
@@ -313,7 +389,14 @@ mod tests {
         let ctx = json!({"A": {"x": 0.123456, "f": [0.25, 1.0], "d": null}, "B": {"x": 2.0}});
         let t = "{A.x:2} {A.f.0:%0} % {?A.x<B.x|less|more} {?A.d|bad|fine} {A.d}";
         assert_eq!(render(t, &ctx).unwrap(), "0.12 25 % less fine –");
-        assert!(render("{A.nope}", &ctx).unwrap_err().contains("A.nope"));
+        assert_eq!(
+            render("{A.nope}", &ctx),
+            Err(TemplateError::NotAValue("A.nope".into()))
+        );
+        assert_eq!(
+            render("{A.nope}", &ctx).unwrap_err().to_string(),
+            "`A.nope` is not a value of this run"
+        );
         assert!(render("{?A.x>C.y|a|b}", &ctx).is_err());
         assert!(render("{A.x", &ctx).is_err());
     }
@@ -322,11 +405,13 @@ mod tests {
     fn a_lesson_with_an_unknown_path_or_tab_is_refused() {
         let mut l = built_in().unwrap().remove(0);
         l.changes.insert("controllers.no_such".into(), json!(1));
-        assert!(l.config().unwrap_err().contains("controllers.no_such"));
+        assert!(matches!(
+            l.config(),
+            Err(LessonError::NoSuchPath { ref path, .. }) if path == "controllers.no_such"
+        ));
         let mut v = serde_json::to_value(built_in().unwrap().remove(0)).unwrap();
         v["tab"] = json!("nowhere");
-        assert!(Lesson::from_json(&v.to_string())
-            .unwrap_err()
-            .contains("nowhere"));
+        let err = Lesson::from_json(&v.to_string()).unwrap_err().to_string();
+        assert!(err.contains("tab \"nowhere\" is none of paths"), "{err}");
     }
 }

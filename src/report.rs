@@ -186,9 +186,9 @@ pub fn statistics_value(st: &Statistics) -> Value {
 /// The statistics as text: mean ± 95 % interval (and the standard deviation) per metric.
 pub fn statistics_text(st: &Statistics) -> String {
     let mut s = Text::default();
-    write!(
+    writeln!(
         s,
-        "Over {} runs per scenario: Table 2 and a seeded neighbourhood (λ and guidance gains ±{:.0} %, current direction ±{:.0}°, speed ±{:.0} %); mean ± 95 % CI (std)\n",
+        "Over {} runs per scenario: Table 2 and a seeded neighbourhood (λ and guidance gains ±{:.0} %, current direction ±{:.0}°, speed ±{:.0} %); mean ± 95 % CI (std)",
         st.runs,
         100.0 * Neighbourhood::GAIN_BAND,
         Neighbourhood::DIRECTION_BAND_DEG,

@@ -9,8 +9,9 @@ use std::sync::Arc;
 
 use crate::core::config::Config;
 use crate::core::error::ConfigError;
-use crate::core::sim::{RunResult, Simulation};
+use crate::core::sim::{Recording, RunResult, Simulation};
 use crate::core::trajectory::Preset;
+use crate::core::valid::ValidConfig;
 
 /// Samples simulated per frame (for all controllers together): more than a paper scenario
 /// has (4,201), so that a slider drag shows its result in the frame that handles it; 40–65
@@ -76,12 +77,13 @@ impl Runner {
     /// Starts simulating `cfg` (dropping any run in progress, but not its buffers).
     pub fn request(&mut self, cfg: &Config) -> Result<(), ConfigError> {
         // An invalid config must leave the run in progress (of the last valid one) alone.
-        cfg.validate()?;
+        let cfg = ValidConfig::new(cfg.clone())?;
         let old = self.job.take().map(Simulation::into_result);
-        self.job = Some(match old.or_else(|| self.spare.take()) {
-            Some(old) => Simulation::recycling(cfg, old)?,
-            None => Simulation::new(cfg)?,
-        });
+        let recording = match old.or_else(|| self.spare.take()) {
+            Some(old) => Recording::Into(Box::new(old)),
+            None => Recording::Series,
+        };
+        self.job = Some(Simulation::start(&cfg, recording));
         Ok(())
     }
 

@@ -185,12 +185,9 @@ fn pretty_json(value: &impl serde::Serialize, what: &str) -> anyhow::Result<Stri
 
 /// `auvlab lessons`.
 fn list_lessons(format: LessonsFormat) -> anyhow::Result<()> {
-    let lessons = crate::lessons::built_in().map_err(anyhow::Error::msg)?;
+    let lessons = crate::lessons::built_in()?;
     let text = match format {
-        LessonsFormat::Json => pretty_json(
-            &crate::lessons::list_json(&lessons).map_err(anyhow::Error::msg)?,
-            "the lessons",
-        )?,
+        LessonsFormat::Json => pretty_json(&crate::lessons::list_json(&lessons)?, "the lessons")?,
         LessonsFormat::Text => lessons
             .iter()
             .map(|l| format!("{:>2}. {}: {}\n", l.id, l.title, l.question))
@@ -256,8 +253,7 @@ fn stability(
     let text = match format {
         StabilityFormat::Json => {
             // Theorem 2's certificate, checkable with numpy (README, Stability checks).
-            let observer_lmi =
-                stability::certificate(&cfg, &stability::build_observer(&cfg));
+            let observer_lmi = stability::certificate(&cfg, &stability::build_observer(&cfg));
             let doc = serde_json::json!({ "checks": checks, "observer_lmi": observer_lmi });
             pretty_json(&doc, "the checks")? + "\n"
         }

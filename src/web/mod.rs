@@ -33,8 +33,9 @@ use wasm_bindgen::prelude::*;
 use crate::app::platform::BatchReport;
 use crate::core::batch::RunMetrics;
 use crate::core::config::Config;
-use crate::core::sim::{RunResult, Simulation};
+use crate::core::sim::{Recording, RunResult, Simulation};
 use crate::core::trajectory::Preset;
+use crate::core::valid::ValidConfig;
 
 /// Starts the dashboard on the page's canvas; shows a message on the page if it cannot. In a
 /// worker (no window) it does nothing: there the module only serves [`batch_run`].
@@ -124,10 +125,8 @@ pub fn batch_run(config_json: &str) -> Result<String, JsValue> {
 
 /// Reads a config (JSON text) and runs it to the end, metrics only.
 fn run_json(config_json: &str) -> Result<RunResult, JsValue> {
-    let cfg = Config::from_json(config_json).map_err(js_error)?;
-    Ok(Simulation::with_recording(&cfg, false)
-        .map_err(js_error)?
-        .run())
+    let cfg = ValidConfig::from_json(config_json).map_err(js_error)?;
+    Ok(Simulation::start(&cfg, Recording::MetricsOnly).run())
 }
 
 /// A JavaScript `Error` carrying `msg`, so that callers can `catch (e) { e.message }`.

@@ -122,15 +122,15 @@ impl From<ValidConfig> for Config {
     }
 }
 
-/// Transitional spellings of the check, for callers outside the core that are being moved to
-/// [`ValidConfig`].
+/// The check for code that keeps a plain, editable [`Config`] (the dashboard's state, a test
+/// that changes one value): the same check, without the proof.
 impl Config {
     /// As [`ValidConfig::check`].
     pub fn validate(&self) -> Result<(), ConfigError> {
         ValidConfig::check(self)
     }
 
-    /// As [`ValidConfig::from_json`], unwrapped.
+    /// As [`ValidConfig::from_json`], giving back the config to edit.
     pub fn from_json(text: &str) -> Result<Self, ConfigError> {
         ValidConfig::from_json(text).map(ValidConfig::into_inner)
     }

@@ -78,7 +78,7 @@ pub enum Recording {
     /// The time series of every lane, in fresh buffers.
     Series,
     /// The time series, in the buffers of an earlier result (see [`Simulation::recycling`]).
-    Into(RunResult),
+    Into(Box<RunResult>),
 }
 
 impl Simulation {
@@ -89,7 +89,7 @@ impl Simulation {
         let (record, old) = match recording {
             Recording::MetricsOnly => (false, None),
             Recording::Series => (true, None),
-            Recording::Into(old) => (true, Some(old)),
+            Recording::Into(old) => (true, Some(*old)),
         };
         Self::build(cfg, record, old)
     }
@@ -117,7 +117,7 @@ impl Simulation {
     pub fn recycling(cfg: &Config, old: RunResult) -> Result<Self, ConfigError> {
         Ok(Self::start(
             &ValidConfig::new(cfg.clone())?,
-            Recording::Into(old),
+            Recording::Into(Box::new(old)),
         ))
     }
 
@@ -379,12 +379,7 @@ fn new_lane(
         refs: [Vec3::zeros(); MAX_N],
         series: match series {
             Some(mut s) => {
-                s.prepare(
-                    steps + 1,
-                    uses_observer,
-                    with_pjm,
-                    cfg.recording.true_pjm,
-                );
+                s.prepare(steps + 1, uses_observer, with_pjm, cfg.recording.true_pjm);
                 s
             }
             None => Series::default(),
