@@ -67,9 +67,6 @@ pub struct Simulation {
 }
 
 /// What a run keeps besides its metrics.
-// One per run, moved once into the simulation: the size of `Into` (a whole config) costs
-// nothing worth boxing for.
-#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, Default)]
 pub enum Recording {
     /// Metrics only (batch runs).
