@@ -15,10 +15,17 @@ use crate::core::params;
 
 /// Which controllers are enabled, as checkboxes in their colours. Returns true on change.
 pub fn controllers_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
+    // A script slot is offered once it holds a script (`controllers.scripts`): switched on
+    // without one, the config would be refused.
+    let shown: Vec<(ControllerKind, String)> = ControllerKind::ALL
+        .into_iter()
+        .filter(|&k| !k.is_script() || cfg.controllers.script(k).is_some())
+        .map(|k| (k, cfg.controllers.name_of(k).to_string()))
+        .collect();
     let e = &mut cfg.controllers.enabled;
     let mut changed = false;
     let mut references_heading = true;
-    for kind in ControllerKind::ALL {
+    for (kind, name) in shown {
         let spec = kind.spec();
         if !spec.from_paper && std::mem::take(&mut references_heading) {
             ui.label(egui::RichText::new("Classical references (not in the paper)").small());
@@ -29,10 +36,7 @@ pub fn controllers_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
             ui.painter()
                 .rect_filled(rect, 2.0, style::controller_colour(kind));
             let help = format!("{}.", spec.description);
-            changed |= ui
-                .checkbox(&mut on, kind.name())
-                .on_hover_text(help)
-                .changed();
+            changed |= ui.checkbox(&mut on, name).on_hover_text(help).changed();
         });
         e.set(kind, on);
     }
