@@ -7,7 +7,7 @@ use crate::app::style;
 use crate::app::widgets::param_ui;
 use crate::core::config::{Config, ControllerKind};
 use crate::core::control::pjm::EstimatorDisturbance;
-use crate::core::control::{ControlLaw, DisturbancePrediction, LawDisturbance, ResetParams};
+use crate::core::control::{ControlLaw, DisturbancePrediction, LawDisturbance, ResetConfig};
 use crate::core::current::CurrentVariation;
 use crate::core::guidance::SwayReference;
 use crate::core::observer::ObserverModel;
@@ -557,7 +557,7 @@ fn normalisation_ui(ui: &mut Ui, cfg: &mut Config) -> bool {
     }
     let c = cfg.controllers.normalisation.nominal_pjm;
     let p = &mut cfg.controllers;
-    let derived = ResetParams {
+    let derived = ResetConfig {
         beta1: 0.1 * c,
         beta2: 0.5 * c,
         alpha: 30.0,

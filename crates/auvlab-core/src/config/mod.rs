@@ -8,7 +8,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::control::ControllerParams;
+use super::control::ControllersConfig;
 use super::current::CurrentConfig;
 use super::delay::DelayConfig;
 use super::error::ConfigError;
@@ -87,7 +87,7 @@ pub struct Config {
     /// Measurement and actuation delay.
     pub delay: DelayConfig,
     /// Controller parameters, shared by MFAC, MFAPC and FMFAPC.
-    pub controllers: ControllerParams,
+    pub controllers: ControllersConfig,
     /// Guidance law, shared by all controllers.
     pub guidance: GuidanceConfig,
     /// The fuzzy state observer of FMFAPC.
@@ -136,7 +136,7 @@ impl Config {
             trajectory: Trajectory::preset(p),
             current,
             delay: DelayConfig::default(),
-            controllers: ControllerParams::default(),
+            controllers: ControllersConfig::default(),
             guidance: GuidanceConfig::default(),
             observer: ObserverConfig::default(),
             plant: PlantConfig::default(),

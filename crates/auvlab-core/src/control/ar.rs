@@ -17,7 +17,7 @@
 //! θ starts at [1, 0, …, 0] (tomorrow's PJM is today's), and the history before the first
 //! estimate is Φ̂(1). The reset rules are applied to every predicted matrix.
 
-use super::{ResetMask, ResetParams, MAX_AR_ORDER};
+use super::{ResetConfig, ResetMask, MAX_AR_ORDER};
 use crate::Mat3;
 
 /// Calls `$self.$method::<N>($args)` with the order `N` = `$order` (1..=7) as a constant,
@@ -90,7 +90,7 @@ impl ArPredictor {
     /// and `masks` (same length) with their reset masks.
     pub fn predict(
         &self,
-        reset: &ResetParams,
+        reset: &ResetConfig,
         phi1: &Mat3,
         out: &mut [Mat3],
         masks: &mut [ResetMask],
@@ -126,7 +126,7 @@ impl ArPredictor {
     /// [`ArPredictor::predict`] for order `N` = n_p.
     fn predict_n<const N: usize>(
         &self,
-        reset: &ResetParams,
+        reset: &ResetConfig,
         phi1: &Mat3,
         out: &mut [Mat3],
         masks: &mut [ResetMask],
@@ -153,8 +153,8 @@ mod tests {
     use super::*;
     use crate::control::MAX_NU;
 
-    fn no_reset() -> ResetParams {
-        ResetParams {
+    fn no_reset() -> ResetConfig {
+        ResetConfig {
             beta1: 1e-9,
             beta2: 1e9,
             alpha: 1e18,
@@ -197,7 +197,7 @@ mod tests {
     #[test]
     fn a_constant_pjm_is_predicted_constant_and_resets_apply() {
         let phi1 = Mat3::identity() * 0.8;
-        let bounds = ResetParams {
+        let bounds = ResetConfig {
             beta1: 0.1,
             beta2: 0.5,
             alpha: 30.0,

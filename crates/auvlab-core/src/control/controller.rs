@@ -6,7 +6,7 @@
 //! believes the velocity is, ν ⊘ ν_s) and the velocity references x̄_d(k+1), …, x̄_d(k+H) of
 //! the shared guidance, and returns ū(k) = τ ⊘ τ_s within ±`u_limit`.
 
-use super::{ControllerParams, ResetMask};
+use super::{ControllersConfig, ResetMask};
 use crate::plant::VehicleParams;
 use crate::{Mat3, Vec3};
 
@@ -89,7 +89,7 @@ impl Clone for Box<dyn Controller> {
 #[derive(Clone, Copy, Debug)]
 pub struct BuildContext<'a> {
     /// The shared controller parameters (config key `controllers`).
-    pub params: &'a ControllerParams,
+    pub params: &'a ControllersConfig,
     /// Normalised input limit τ_max ⊘ τ_s (1 on every axis by default).
     pub u_limit: Vec3,
     /// Sample time T_s in s.

@@ -11,7 +11,7 @@
 
 use super::controller::{BuildContext, Controller, ControllerSpec, PjmView};
 use super::pjm::{PjmEstimator, PjmUpdate};
-use super::ControllerParams;
+use super::ControllersConfig;
 use crate::{Mat3, Vec3};
 
 /// MFAC in the controller list.
@@ -65,7 +65,7 @@ pub struct Mfac {
 
 impl Mfac {
     /// A controller with the shared parameters `p`; normalised inputs stay within ±`u_limit`.
-    pub fn new(p: &ControllerParams, u_limit: Vec3) -> Self {
+    pub fn new(p: &ControllersConfig, u_limit: Vec3) -> Self {
         Self {
             lambda: p.lambda,
             rho: Vec3::repeat(p.rho),
@@ -168,7 +168,7 @@ mod tests {
     fn tracks_a_constant_reference_on_a_static_linear_plant() {
         // y(k+1) = Φ u(k): the plant MFAC's compact-form data model describes exactly.
         let phi = Mat3::new(1.0, 0.1, 0.0, 0.0, 0.8, 0.1, 0.05, 0.0, 1.2);
-        let mut c = Mfac::new(&ControllerParams::default(), Vec3::repeat(10.0));
+        let mut c = Mfac::new(&ControllersConfig::default(), Vec3::repeat(10.0));
         let target = Vec3::new(0.5, -0.3, 0.2);
         let mut y = Vec3::zeros();
         for _ in 0..300 {
@@ -180,7 +180,7 @@ mod tests {
 
     #[test]
     fn the_trace_holds_the_numbers_of_eq_34() {
-        let p = ControllerParams::default();
+        let p = ControllersConfig::default();
         let mut c = Mfac::new(&p, Vec3::repeat(0.5));
         let target = Vec3::new(0.4, -0.2, 0.1);
         let mut x = Vec3::zeros();
@@ -200,7 +200,7 @@ mod tests {
 
     #[test]
     fn input_is_clamped_without_wind_up() {
-        let mut c = Mfac::new(&ControllerParams::default(), Vec3::repeat(1.0));
+        let mut c = Mfac::new(&ControllersConfig::default(), Vec3::repeat(1.0));
         for _ in 0..50 {
             let u = c.step(&Vec3::zeros(), &Vec3::new(100.0, 0.0, 0.0));
             assert!(u.x <= 1.0);

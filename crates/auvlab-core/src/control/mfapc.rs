@@ -34,7 +34,7 @@ use super::ar::ArPredictor;
 use super::controller::{BuildContext, Controller, ControllerSpec, PjmView};
 use super::pjm::{PjmEstimator, PjmUpdate};
 use super::{
-    ControlLaw, ControllerParams, DisturbancePrediction, LawDisturbance, ResetMask, MAX_N, MAX_NU,
+    ControlLaw, ControllersConfig, DisturbancePrediction, LawDisturbance, ResetMask, MAX_N, MAX_NU,
 };
 use crate::{Mat3, Vec3};
 
@@ -128,7 +128,7 @@ pub struct Mfapc {
 
 impl Mfapc {
     /// A controller with the shared parameters `p`; normalised inputs stay within ±`u_limit`.
-    pub fn new(p: &ControllerParams, u_limit: Vec3) -> Self {
+    pub fn new(p: &ControllersConfig, u_limit: Vec3) -> Self {
         let phi1 = p.phi_init_matrix();
         let n_u = p.horizon_nu.clamp(1, MAX_NU);
         Self {
@@ -341,8 +341,8 @@ impl Controller for Mfapc {
 mod tests {
     use super::*;
 
-    fn params(n: usize, n_u: usize, law: ControlLaw) -> ControllerParams {
-        ControllerParams {
+    fn params(n: usize, n_u: usize, law: ControlLaw) -> ControllersConfig {
+        ControllersConfig {
             horizon_n: n,
             horizon_nu: n_u,
             law,
@@ -399,9 +399,9 @@ mod tests {
     fn eq22_and_eq23_coincide_for_a_siso_plant_with_unit_horizons() {
         // With N = N_u = 1 a SISO loop gets Δu = φ e / (λ + φ²) from both laws.
         // The unused channels get a negligible gain (1e-8), so that ‖Φ̂‖² in eq 23 is φ².
-        let siso = |law| ControllerParams {
+        let siso = |law| ControllersConfig {
             phi_init: [[1.0, 0.0, 0.0], [0.0, 1e-8, 0.0], [0.0, 0.0, 1e-8]],
-            reset: crate::control::ResetParams {
+            reset: crate::control::ResetConfig {
                 beta1: 1e-9,
                 alpha: 1e10,
                 learn_couplings: true,
@@ -429,9 +429,9 @@ mod tests {
         // the right readings, with bounds around a unit PJM.
         let phi = Mat3::new(1.0, 0.1, 0.0, 0.0, 0.8, 0.1, 0.05, 0.0, 1.2);
         for law in [ControlLaw::Eq22, ControlLaw::Eq23] {
-            let p = ControllerParams {
+            let p = ControllersConfig {
                 phi_init: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
-                reset: crate::control::ResetParams {
+                reset: crate::control::ResetConfig {
                     beta1: 0.1,
                     beta2: 0.5,
                     alpha: 30.0,
@@ -460,9 +460,9 @@ mod tests {
     #[test]
     fn defaults_track_and_learn_on_an_integrating_plant() {
         let (a, c_true) = (0.99, 0.1);
-        let p = ControllerParams {
+        let p = ControllersConfig {
             phi_init: [[0.2, 0.0, 0.0], [0.0, 0.2, 0.0], [0.0, 0.0, 0.2]],
-            ..ControllerParams::default()
+            ..ControllersConfig::default()
         };
         let mut c = Mfapc::new(&p, Vec3::repeat(1.0));
         let mut x = Vec3::zeros();

@@ -145,7 +145,7 @@ pub enum LawDisturbance {
 /// true |φ_ij| ≤ 0.01) and left the comb (README, *Ablations*).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct ResetParams {
+pub struct ResetConfig {
     /// Lower bound β₁ on |φ_ii| (> 0). Default (see the parameter table; c/10).
     pub beta1: f64,
     /// Upper bound β₂ on |φ_ij|, i ≠ j (> 0). Default (see the parameter table; c/2).
@@ -161,7 +161,7 @@ pub struct ResetParams {
     pub learn_couplings: bool,
 }
 
-impl Default for ResetParams {
+impl Default for ResetConfig {
     fn default() -> Self {
         Self {
             beta1: 0.1 * NOMINAL_PJM,
@@ -176,7 +176,7 @@ impl Default for ResetParams {
 /// Bit `3·i + j` is set when element (i, j) of a PJM was reset.
 pub type ResetMask = u16;
 
-impl ResetParams {
+impl ResetConfig {
     /// Applies the reset rules to `phi` in place, resetting towards `phi1` = Φ̂(1).
     #[inline]
     pub fn apply(&self, phi: &mut Mat3, phi1: &Mat3) -> ResetMask {
@@ -250,7 +250,7 @@ impl Default for Normalisation {
 /// where the paper gives a value, documented choices otherwise.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct ControllerParams {
+pub struct ControllersConfig {
     /// Which controllers to run.
     pub enabled: Enabled,
     /// λ > 0, weight on input changes (eqs 21–23, 34). Default (see the parameter table; Table 2).
@@ -276,7 +276,7 @@ pub struct ControllerParams {
     /// the control horizon (an ablation). Default on.
     pub ar_prediction: bool,
     /// Reset rule bounds (§3.2).
-    pub reset: ResetParams,
+    pub reset: ResetConfig,
     /// Initial PJM Φ̂(1), row-major, in normalised units. Default c·I = 0.1·I, the nominal
     /// one-sample Jacobian (see the module docs).
     pub phi_init: [[f64; 3]; 3],
@@ -298,14 +298,14 @@ pub struct ControllerParams {
     /// Signal scales.
     pub normalisation: Normalisation,
     /// Tuning rule of the PI references (PI and Smith-PI; not used by the paper's three).
-    pub pi: pi::PiParams,
+    pub pi: pi::PiConfig,
     /// The script controllers' laws, entry i for `script{i+1}` (at most 3; see
     /// [`script`]). Empty by default, and then not written.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub scripts: Vec<script::ScriptSpec>,
 }
 
-impl Default for ControllerParams {
+impl Default for ControllersConfig {
     fn default() -> Self {
         Self {
             enabled: Enabled::default(),
@@ -318,7 +318,7 @@ impl Default for ControllerParams {
             ar_order: 3,
             delta: 1.0,
             ar_prediction: true,
-            reset: ResetParams::default(),
+            reset: ResetConfig::default(),
             phi_init: [
                 [NOMINAL_PJM, 0.0, 0.0],
                 [0.0, NOMINAL_PJM, 0.0],
@@ -330,13 +330,13 @@ impl Default for ControllerParams {
             law_disturbance: LawDisturbance::Eq12,
             detune_for_delay: false,
             normalisation: Normalisation::default(),
-            pi: pi::PiParams::default(),
+            pi: pi::PiConfig::default(),
             scripts: Vec::new(),
         }
     }
 }
 
-impl ControllerParams {
+impl ControllersConfig {
     /// The name controller `kind` goes by in tables, legends and JSON: a script's own name
     /// (`controllers.scripts[i].name`) when it has one, the built-in name otherwise.
     pub fn name_of(&self, kind: ControllerKind) -> &str {
@@ -423,7 +423,7 @@ mod tests {
 
     #[test]
     fn each_reset_rule_fires_exactly_when_its_condition_holds() {
-        let r = ResetParams {
+        let r = ResetConfig {
             beta1: 0.1,
             beta2: 0.5,
             alpha: 20.0,
@@ -458,7 +458,7 @@ mod tests {
     /// is put back to 0 as soon as it leaves it; only `learn_couplings` lets it move.
     #[test]
     fn issue_25_printed_sign_test_keeps_a_diagonal_start_diagonal() {
-        let printed = ResetParams::default();
+        let printed = ResetConfig::default();
         assert!(!printed.learn_couplings);
         let phi1 = Mat3::identity() * 0.1;
         let mut phi = Mat3::new(0.09, 0.001, -0.018, 0.0, 0.11, 0.0, -0.002, 0.0, 0.05);
@@ -469,7 +469,7 @@ mod tests {
             Mat3::new(0.09, 0.0, 0.0, 0.0, 0.11, 0.0, 0.0, 0.0, 0.05)
         );
         // Learning couplings: the same off-diagonals stay (all below β₂ = 0.05).
-        let learn = ResetParams {
+        let learn = ResetConfig {
             learn_couplings: true,
             ..printed
         };

@@ -63,13 +63,13 @@ pub const SPEC: ControllerSpec = ControllerSpec {
 /// Settings of the PI references (config key `controllers.pi`).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
-pub struct PiParams {
+pub struct PiConfig {
     /// f = τ_c/θ > 0: the SIMC closed-loop time constant τ_c as a multiple of the loop's dead
     /// time θ. Default (see the parameter table; Skogestad's "tight control"); larger is slower and more robust.
     pub tau_c_factor: f64,
 }
 
-impl Default for PiParams {
+impl Default for PiConfig {
     fn default() -> Self {
         Self { tau_c_factor: 1.0 }
     }
@@ -239,9 +239,9 @@ impl Controller for Pi {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::ControllerParams;
+    use crate::control::ControllersConfig;
 
-    fn context<'a>(p: &'a ControllerParams, v: &'a VehicleParams) -> BuildContext<'a> {
+    fn context<'a>(p: &'a ControllersConfig, v: &'a VehicleParams) -> BuildContext<'a> {
         BuildContext {
             params: p,
             u_limit: Vec3::repeat(1.0),
@@ -259,7 +259,7 @@ mod tests {
 
     #[test]
     fn simc_gains_follow_the_written_rule() {
-        let (p, v) = (ControllerParams::default(), VehicleParams::t_sea_i());
+        let (p, v) = (ControllersConfig::default(), VehicleParams::t_sea_i());
         let t = SimcTuning::plain(&context(&p, &v));
         let sway = t.axes[1];
         // θ = 1.2 + 0.05 s, τ_c = θ; T = (65 + 76.6)/53.3, K = 1/53.3.
@@ -283,7 +283,7 @@ mod tests {
 
     #[test]
     fn integral_stops_at_the_limit_and_unwinds_at_once() {
-        let (p, v) = (ControllerParams::default(), VehicleParams::t_sea_i());
+        let (p, v) = (ControllersConfig::default(), VehicleParams::t_sea_i());
         let ctx = context(&p, &v);
         let mut c = Pi::new(&SimcTuning::plain(&ctx), &ctx);
         for _ in 0..200 {
@@ -299,7 +299,7 @@ mod tests {
 
     #[test]
     fn removes_a_constant_offset_on_a_first_order_axis() {
-        let (p, v) = (ControllerParams::default(), VehicleParams::t_sea_i());
+        let (p, v) = (ControllersConfig::default(), VehicleParams::t_sea_i());
         let mut ctx = context(&p, &v);
         ctx.assumed_measurement_delay = 0;
         ctx.u_limit = Vec3::repeat(100.0);

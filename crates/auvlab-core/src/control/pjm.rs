@@ -8,7 +8,7 @@
 //!                      / (μ + ‖Δu(k−1)‖²)                                     (eq 17)
 //! ```
 //!
-//! then the reset rules of §3.2 ([`ResetParams::apply`]). Eq 17 as printed has Φ(k) inside
+//! then the reset rules of §3.2 ([`ResetConfig::apply`]). Eq 17 as printed has Φ(k) inside
 //! the bracket; the minimiser of eq 16 has Φ̂(k−1) there (the printed form would make the
 //! update implicit), so we use Φ̂(k−1).
 //!
@@ -30,7 +30,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{ResetMask, ResetParams};
+use super::{ResetConfig, ResetMask};
 use crate::{Mat3, Vec3};
 
 /// Which disturbance estimate eq 16/17 subtracts (config key
@@ -52,7 +52,7 @@ pub enum EstimatorDisturbance {
 pub struct PjmEstimator {
     mu: f64,
     zeta: f64,
-    reset: ResetParams,
+    reset: ResetConfig,
     disturbance: EstimatorDisturbance,
     phi1: Mat3,
     phi: Mat3,
@@ -79,7 +79,7 @@ impl PjmEstimator {
     pub fn new(
         mu: f64,
         zeta: f64,
-        reset: ResetParams,
+        reset: ResetConfig,
         disturbance: EstimatorDisturbance,
         phi1: Mat3,
     ) -> Self {
@@ -120,7 +120,7 @@ impl PjmEstimator {
     }
 
     /// The reset bounds.
-    pub fn reset_params(&self) -> &ResetParams {
+    pub fn reset_params(&self) -> &ResetConfig {
         &self.reset
     }
 
@@ -158,7 +158,7 @@ mod tests {
     #[test]
     fn converges_to_the_true_pjm_of_a_linear_mimo_plant() {
         let phi_true = Mat3::new(0.9, 0.2, -0.1, 0.1, 1.2, 0.05, -0.05, 0.1, 0.7);
-        let reset = ResetParams {
+        let reset = ResetConfig {
             beta1: 0.05,
             beta2: 0.5,
             alpha: 60.0,
@@ -190,7 +190,7 @@ mod tests {
     #[test]
     fn issue_11_trend_reading_finds_the_one_sample_jacobian_of_an_integrating_plant() {
         let (a, b, rho) = (0.98, 0.1, 0.8);
-        let wide = ResetParams {
+        let wide = ResetConfig {
             beta1: 1e-3,
             beta2: 10.0,
             alpha: 1e4,
@@ -235,7 +235,7 @@ mod tests {
     /// `controllers.law_disturbance = estimator`. README, *Defaults*, has why they differ.
     #[test]
     fn issue_25_the_estimator_subtracts_the_trend_and_reports_eq_12_for_the_law() {
-        let defaults = crate::control::ControllerParams::default();
+        let defaults = crate::control::ControllersConfig::default();
         assert_eq!(defaults.estimator_disturbance, EstimatorDisturbance::Trend);
         assert_eq!(
             defaults.law_disturbance,
@@ -245,7 +245,7 @@ mod tests {
         let mut est = PjmEstimator::new(
             1.0,
             0.8,
-            ResetParams::default(),
+            ResetConfig::default(),
             EstimatorDisturbance::Trend,
             phi,
         );
@@ -269,7 +269,7 @@ mod tests {
         let mut est = PjmEstimator::new(
             1.0,
             0.8,
-            ResetParams::default(),
+            ResetConfig::default(),
             EstimatorDisturbance::Trend,
             Mat3::identity(),
         );

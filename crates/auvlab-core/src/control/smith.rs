@@ -113,11 +113,11 @@ impl Controller for SmithPi {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::ControllerParams;
+    use crate::control::ControllersConfig;
 
     #[test]
     fn on_its_own_model_the_prediction_is_the_undelayed_velocity() {
-        let (p, v) = (ControllerParams::default(), VehicleParams::t_sea_i());
+        let (p, v) = (ControllersConfig::default(), VehicleParams::t_sea_i());
         let ctx = BuildContext {
             params: &p,
             u_limit: Vec3::repeat(1.0),

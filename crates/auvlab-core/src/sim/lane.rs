@@ -405,7 +405,7 @@ mod tests {
     #[test]
     fn estimated_pjm_agrees_with_the_true_jacobian_on_a_slowly_varying_plant() {
         use crate::control::pjm::PjmEstimator;
-        use crate::control::ResetParams;
+        use crate::control::ResetConfig;
         let v = VehicleParams::t_sea_i();
         let plant = Plant::new(v);
         let ts = 0.1;
@@ -413,7 +413,7 @@ mod tests {
         // Per-sample normalisation: the true Φ is of order one on every axis.
         let nu_s = tau_s.component_div(&v.mass_diag()) * ts;
         let inv_nu = nu_s.map(|x| 1.0 / x);
-        let reset = ResetParams {
+        let reset = ResetConfig {
             beta1: 1e-3,
             beta2: 10.0,
             alpha: 1e4,

@@ -118,7 +118,7 @@ struct TruthStats {
 }
 
 impl TruthStats {
-    fn of(phi_true: &[[f64; 9]], r: &crate::control::ResetParams) -> Self {
+    fn of(phi_true: &[[f64; 9]], r: &crate::control::ResetConfig) -> Self {
         let mut st = TruthStats {
             diag_range: [(f64::INFINITY, 0.0f64); 3],
             off_max: 0.0,

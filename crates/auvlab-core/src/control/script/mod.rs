@@ -61,7 +61,7 @@
 //! # Failures
 //!
 //! A script that does not parse is a config error naming `controllers.scripts[i].source`
-//! with its line and column ([`check_source`], [`ControllerParams::validate_scripts`]). A
+//! with its line and column ([`check_source`], [`ControllersConfig::validate_scripts`]). A
 //! script that fails while running (a runtime error, the operation limit, a size limit, a
 //! non-finite or malformed output) stops its lane at that sample with a
 //! [`Divergence`](crate::divergence::Divergence) whose text is `stopped at t = … s: script
@@ -90,7 +90,7 @@ pub use run::ScriptController;
 use serde::{Deserialize, Serialize};
 
 use super::controller::{BuildContext, ControllerSpec};
-use super::ControllerParams;
+use super::ControllersConfig;
 use crate::error::FieldError;
 
 /// How many script controllers can run at once.
@@ -218,7 +218,7 @@ pub const SPEC3: ControllerSpec = spec(2, DEFAULT_NAMES[2], [140, 86, 75]);
 
 /// Checks entry `i` of `controllers.scripts`: its name short and unlike `other_names`
 /// (every other controller's), its source within [`MAX_SOURCE_BYTES`] and parsing
-/// ([`check_source`]). [`ControllerParams::validate_scripts`] checks the whole list.
+/// ([`check_source`]). [`ControllersConfig::validate_scripts`] checks the whole list.
 pub fn validate_entry(i: usize, s: &ScriptSpec, other_names: &[&str], e: &mut Vec<FieldError>) {
     let field = |f: &str| format!("controllers.scripts[{i}].{f}");
     let chars = s.name.chars().count();
@@ -250,7 +250,7 @@ pub fn validate_entry(i: usize, s: &ScriptSpec, other_names: &[&str], e: &mut Ve
 }
 
 /// The name of script slot `slot` (0-based) in `p`: its script's name, or "Script 1" etc.
-pub fn name_in(p: &ControllerParams, slot: usize) -> &str {
+pub fn name_in(p: &ControllersConfig, slot: usize) -> &str {
     p.scripts
         .get(slot)
         .map(|s| s.name.trim())

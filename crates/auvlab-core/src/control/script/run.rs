@@ -7,7 +7,7 @@ use rhai::{Array, Dynamic, Engine, Map, Scope, AST, FLOAT, INT};
 
 use super::engine::{self, FIXED};
 use crate::control::controller::{BuildContext, Controller, PjmView};
-use crate::control::{ControllerParams, ResetMask};
+use crate::control::{ControllersConfig, ResetMask};
 use crate::{Mat3, Vec3};
 
 /// A control law written as a script (see [`super`] for what it sees). Clones share the
@@ -53,7 +53,7 @@ fn mat_dyn(m: &Mat3) -> Dynamic {
 }
 
 /// The parameters a script sees as `p` (see the module docs).
-fn params_map(p: &ControllerParams, step_factors: &Vec3) -> Dynamic {
+fn params_map(p: &ControllersConfig, step_factors: &Vec3) -> Dynamic {
     let mut m = Map::new();
     let mut put = |k: &str, v: Dynamic| {
         m.insert(k.into(), v);
