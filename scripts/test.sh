@@ -12,8 +12,10 @@ set -euo pipefail
 . "$(dirname "$0")/env.sh"
 cd "$AUVLAB_ROOT"
 
-# gzip'd wasm budget (bytes).
-WASM_GZIP_MAX=$((2500 * 1000))
+# gzip'd wasm budget (bytes): 3.0 MB since the script controllers' engine (issue 29, which
+# allows it with a measurement: 2.45 MB before, 2.78 MB with Rhai and the LMI solver; README,
+# Development).
+WASM_GZIP_MAX=$((3000 * 1000))
 OUT=tests/browser/out
 mkdir -p "$OUT"
 
