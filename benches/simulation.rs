@@ -48,7 +48,8 @@ fn lmi_design(reps: usize) {
             },
         );
     }
-    let cfg = Config::default();
+    let mut cfg = Config::default();
+    cfg.observer.gains = auvlab::core::observer::ObserverGains::Lmi;
     time_runs("AuvObserver::new with the LMI design", reps, || {
         black_box(build_observer(black_box(&cfg)));
     });
@@ -59,6 +60,10 @@ fn main() {
     let quick = !std::env::args().any(|a| a == "--bench");
     let reps = if quick { 3 } else { 50 };
     lmi_design(reps);
+    // `cargo bench --bench simulation -- lmi`: the LMI design only.
+    if std::env::args().any(|a| a == "lmi") {
+        return;
+    }
     for preset in [Preset::Comb, Preset::Hexagon] {
         let cfg = Config::preset(preset);
         time_runs(

@@ -42,6 +42,15 @@ fn both_presets_get_a_verified_lmi_design() {
         assert!(cert.feasible && cert.method == "lmi", "{cert:?}");
         assert_eq!(cert.decay_rate, 0.7);
         assert_eq!(cert.error_matrices.len(), 8 + 28);
+        // The smallest-gain objective (observer/lmi.rs, *Objective*): max ‖G_i‖₂ ≈ 2.24,
+        // where minimising ‖Y_i‖ alone gave 4.5.
+        let largest = obs
+            .rule_gains()
+            .iter()
+            .map(|g| g.singular_values().max())
+            .fold(0.0, f64::max);
+        assert!(largest < 2.5, "{largest}");
+        assert!((cert.gain_bound.unwrap() - largest).abs() < 1e-9);
         assert!(certificate_holds(&serde_json::to_value(&cert).unwrap()));
         // The design rate is met, and a faster one exists (the check: about 0.2).
         let fastest = cert.fastest_feasible_rate.unwrap();

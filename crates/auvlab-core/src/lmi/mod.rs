@@ -12,8 +12,8 @@
 //!
 //! * **Barrier method**: for τ = τ₀, μτ₀, μ²τ₀, … minimise τ cᵀx − Σ_k log det F_k(x) by
 //!   Newton's method with a backtracking line search that keeps every F_k ≻ 0 (checked by
-//!   Cholesky). The Hessian is H_lm = Σ_k tr(F_k⁻¹F_kl F_k⁻¹F_km), assembled from the sparse
-//!   F_kl; when the caller names groups of variables that meet only in a common remainder
+//!   Cholesky). The Hessian is H_lm = Σ_k tr(F_k⁻¹F_kl F_k⁻¹F_km) = Σ_k vec(Z_kl)·vec(Z_kmᵀ)
+//!   with Z_kl = F_kl F_k⁻¹ from the sparse F_kl, one dense product per block; when the caller names groups of variables that meet only in a common remainder
 //!   (one observer gain per rule, all sharing P), the Newton system is solved by block
 //!   elimination instead of one dense Cholesky.
 //! * **Stopping rule**: centring stops when the Newton decrement λ²/2 ≤ 10⁻⁷; the outer loop
@@ -192,49 +192,45 @@ fn barrier_value(p: &Problem, x: &[f64], tau: f64) -> Option<f64> {
 }
 
 /// Gradient and Hessian of the barrier objective at x.
+///
+/// With W = F⁻¹ and Z_l = F_l W (sparse F_l times dense W: a few rows of W per entry),
+/// g_l = τc_l − tr(W F_l) and H_lm = tr(W F_l W F_m) = tr(Z_l Z_m) = vec(Z_l) · vec(Z_mᵀ):
+/// one dense product of the terms' stacked vec(Z_l) with their stacked vec(Z_lᵀ) per block.
 fn derivatives(p: &Problem, x: &[f64], tau: f64) -> Option<(DVector<f64>, DMatrix<f64>)> {
     let n = p.n_vars;
     let mut g = DVector::from_iterator(n, p.cost.iter().map(|c| tau * c));
     let mut h = DMatrix::zeros(n, n);
     for lmi in &p.lmis {
         let w = lmi.value(x).cholesky()?.inverse();
-        // U_l = W F_l W, from F_l's entries: Σ v (w_r w_cᵀ + w_c w_rᵀ).
-        let us: Vec<DMatrix<f64>> = lmi
-            .terms
-            .iter()
-            .map(|(_, entries)| {
-                let mut u = DMatrix::zeros(w.nrows(), w.nrows());
-                for &(r, c, v) in entries {
-                    let (wr, wc) = (w.column(r), w.column(c));
-                    u.ger(v, &wr, &wc, 1.0);
+        let size = w.nrows();
+        let terms = lmi.terms.len();
+        // Row l: vec(Z_l) (column-major) in `z`, vec(Z_lᵀ) in `zt`.
+        let mut z: DMatrix<f64> = DMatrix::zeros(terms, size * size);
+        let mut zt: DMatrix<f64> = DMatrix::zeros(terms, size * size);
+        for (l, (var, entries)) in lmi.terms.iter().enumerate() {
+            let mut trace = 0.0;
+            for &(r, c, v) in entries {
+                // F_l W gets v·W[c, :] in row r and v·W[r, :] in row c (once on the diagonal).
+                for j in 0..size {
+                    z[(l, j * size + r)] += v * w[(c, j)];
+                    zt[(l, r * size + j)] += v * w[(c, j)];
                     if r != c {
-                        u.ger(v, &wc, &wr, 1.0);
+                        z[(l, j * size + c)] += v * w[(r, j)];
+                        zt[(l, c * size + j)] += v * w[(r, j)];
                     }
                 }
-                u
-            })
-            .collect();
-        // tr(F_l G) for symmetric G, from F_l's upper-triangle entries.
-        let inner = |entries: &[(usize, usize, f64)], m: &DMatrix<f64>| -> f64 {
-            entries
-                .iter()
-                .map(|&(r, c, v)| {
-                    if r == c {
-                        v * m[(r, r)]
-                    } else {
-                        2.0 * v * m[(r, c)]
-                    }
-                })
-                .sum()
-        };
-        for (a, (va, ea)) in lmi.terms.iter().enumerate() {
-            g[*va] -= inner(ea, &w);
-            for (vb, eb) in &lmi.terms[a..] {
-                let hab = inner(eb, &us[a]);
-                h[(*va, *vb)] += hab;
-                if va != vb {
-                    h[(*vb, *va)] += hab;
-                }
+                trace += if r == c {
+                    v * w[(r, r)]
+                } else {
+                    2.0 * v * w[(r, c)]
+                };
+            }
+            g[*var] -= trace;
+        }
+        let block = &z * zt.transpose();
+        for (a, (va, _)) in lmi.terms.iter().enumerate() {
+            for (b, (vb, _)) in lmi.terms.iter().enumerate() {
+                h[(*va, *vb)] += block[(a, b)];
             }
         }
     }

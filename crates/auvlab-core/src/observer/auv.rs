@@ -27,13 +27,13 @@
 //!
 //! Gains (`observer.gains`):
 //! * `lmi`: Theorem 2's design ([`super::lmi`]): predictor gains G_i with one
-//!   common Lyapunov matrix P for decay rate a = `decay_rate`, smallest ‖G_i‖. The observer
+//!   common Lyapunov matrix P for decay rate a = `decay_rate`, smallest ‖G_i‖₂. The observer
 //!   runs the filter-form correction L = Φ_a(h)⁻¹ Σ h_i G_i, i.e. L_ν = Φ⁻¹(G_ν − Γ G_b),
 //!   L_b = G_b, so that its error matrix Φ_a(h)(I − L C) = Σ h_i h_j (Φ_a,i − G_j C) is the
 //!   one the certificate covers. If the LMIs cannot be solved (or the solution fails its
 //!   eigenvalue check) the observer falls back to pole placement and
 //!   [`AuvObserver::lmi_design`] says why.
-//! * `pole_placement` (default): per rule L_i places all six poles of Φ_i(I − L_iC) at the configured
+//! * `pole_placement` (default, see [`ObserverGains`] for why): per rule L_i places all six poles of Φ_i(I − L_iC) at the configured
 //!   `pole` p (closed form: L_ν = I − p² Φ_i⁻¹, L_b = (1 − p)² Γ_i⁻¹), blended linearly.
 //!
 //! The premise is evaluated once per sample on the delayed measurement and held over the
@@ -60,7 +60,8 @@ pub struct ObserverConfig {
     /// Pole p of the estimation-error dynamics per sample with `gains = pole_placement`, in
     /// [0, 1).
     pub pole: f64,
-    /// How the gains are designed: `lmi` (Theorem 2) or `pole_placement` (default).
+    /// How the gains are designed: `lmi` (Theorem 2) or `pole_placement` (default, see
+    /// [`ObserverGains`] for why).
     pub gains: ObserverGains,
     /// Decay rate a per sample of the `lmi` design, in (0, 1): V(e(k+1)) < a² V(e(k)) with
     /// V = eᵀPe, for any rule weights.
@@ -92,13 +93,25 @@ pub enum ObserverModel {
 }
 
 /// How the AUV observer's gains are designed (config key `observer.gains`).
+///
+/// The rule (issue 27): the default is the paper's LMI design unless it cannot be solved for
+/// the presets, provided it works — FMFAPC tracks, its effort is not pathological and what
+/// the README and the tests establish still holds. Measured with the smallest-gain design
+/// (max ‖G_i‖₂ = 2.24 at a = 0.7, both presets; `auvlab run`, one run each): it is solved
+/// and certified, and FMFAPC tracks as well (MAD_x 1.238 against 1.251 m on the comb, 2.837
+/// against 2.856 m on the hexagon), but it still passes more sensor noise on: FMFAPC's effort
+/// is 2.8× pole placement's on the comb (118.4 against 42.1) and 1.4× on the hexagon (62.3
+/// against 45.2), and its surge Jacobian estimate, which learns from the observer's
+/// prediction, no longer follows the plant at the presets' 1.2 s delay in a current (comb:
+/// 49 % of the samples within 2× of the truth against 100 %; the family scenario 17 of
+/// `tests/issue_25_baselines.rs`, 1.2 s and 0.25 m/s: 35 %, where that test asks for 60 %).
+/// So the default stays `pole_placement`, and the ablation table has "FMFAPC, LMI gains".
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ObserverGains {
     /// Theorem 2's LMIs (eqs 31, 33): one common Lyapunov matrix, smallest gains.
     Lmi,
-    /// Every rule's poles at `observer.pole`, in closed form (the default until the README's
-    /// result tables are re-measured with the LMI design).
+    /// Every rule's poles at `observer.pole`, in closed form (default, see above).
     #[default]
     PolePlacement,
 }

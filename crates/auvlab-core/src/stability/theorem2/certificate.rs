@@ -47,7 +47,7 @@ pub struct ObserverCertificate {
     pub error_matrix_rules: Vec<[usize; 2]>,
     /// λ_max(EᵀPE − a²P) of each error matrix (all < 0 when feasible).
     pub decrease_eigenvalues: Vec<f64>,
-    /// Bound t ≥ max ‖Y_i‖₂ ≥ max ‖G_i‖₂ minimised by the design (LMI only).
+    /// max_i ‖G_i‖₂ of the design, the quantity it minimises (LMI only).
     pub gain_bound: Option<f64>,
     /// Why it is infeasible, or how it was obtained.
     pub message: String,
