@@ -53,7 +53,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::math;
-use super::plant::VehicleParams;
+use super::plant::VehicleConfig;
 use super::trajectory::Reference;
 use super::{Vec2, Vec3};
 
@@ -195,7 +195,7 @@ impl GuidanceConfig {
 
     /// The actuator authority of `vehicle` (nominal mass and limits) after the command
     /// `last_tau` (N, N, N·m), for samples of `ts` seconds.
-    pub fn authority(&self, vehicle: &VehicleParams, last_tau: &Vec3, ts: f64) -> Authority {
+    pub fn authority(&self, vehicle: &VehicleConfig, last_tau: &Vec3, ts: f64) -> Authority {
         // Headroom of the last command, not a drag model: it holds whatever the current and
         // the turn cost, which a still-water model does not know.
         let f_max = vehicle.tau_max[0];

@@ -3,14 +3,14 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::plant::VehicleParams;
+use crate::plant::VehicleConfig;
 
 /// The true plant (config key `plant`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PlantConfig {
-    /// The vehicle's nominal parameters. Default T-SEA I ([`VehicleParams::t_sea_i`]).
-    pub vehicle: VehicleParams,
+    /// The vehicle's nominal parameters. Default T-SEA I ([`VehicleConfig::t_sea_i`]).
+    pub vehicle: VehicleConfig,
     /// Plant uncertainty: the true plant's added-mass coefficients are the nominal ones × this
     /// factor, in [0.1, 5].
     pub added_mass_scale: f64,
@@ -22,7 +22,7 @@ pub struct PlantConfig {
 impl Default for PlantConfig {
     fn default() -> Self {
         Self {
-            vehicle: VehicleParams::t_sea_i(),
+            vehicle: VehicleConfig::t_sea_i(),
             added_mass_scale: 1.0,
             damping_scale: 1.0,
         }
@@ -31,7 +31,7 @@ impl Default for PlantConfig {
 
 impl PlantConfig {
     /// Parameters of the true plant (nominal × uncertainty).
-    pub fn true_vehicle(&self) -> VehicleParams {
+    pub fn true_vehicle(&self) -> VehicleConfig {
         self.vehicle
             .scaled(self.added_mass_scale, self.damping_scale)
     }

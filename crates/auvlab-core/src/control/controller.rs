@@ -7,7 +7,7 @@
 //! the shared guidance, and returns ū(k) = τ ⊘ τ_s within ±`u_limit`.
 
 use super::{ControllersConfig, ResetMask};
-use crate::plant::VehicleParams;
+use crate::plant::VehicleConfig;
 use crate::{Mat3, Vec3};
 
 /// A data-driven controller's view of its pseudo-Jacobian estimate at one sample (normalised
@@ -103,7 +103,7 @@ pub struct BuildContext<'a> {
     pub step_factors: Vec3,
     /// The nominal vehicle the observer holds (the true design model with the observer's
     /// model mismatch δ): what a model-based design may know of the plant.
-    pub nominal: &'a VehicleParams,
+    pub nominal: &'a VehicleConfig,
     /// The measurement delay the observer assumes, in samples.
     pub assumed_measurement_delay: usize,
     /// The input (actuation) delay, in samples.

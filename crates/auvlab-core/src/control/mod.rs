@@ -360,7 +360,7 @@ impl ControllersConfig {
         kind.script_slot().and_then(|i| self.scripts.get(i))
     }
 
-    /// Checks `scripts` ([`script::validate`]) and that no script controller is switched on
+    /// Checks `scripts` ([`script::validate_entry`]) and that no script controller is switched on
     /// without its entry (the config check calls this).
     pub fn validate_scripts(&self, e: &mut Vec<crate::error::FieldError>) {
         use crate::error::FieldError;

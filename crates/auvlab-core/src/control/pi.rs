@@ -45,7 +45,7 @@
 //! grow while the output is at the actuator limit and the error pushes it further.
 
 use super::controller::{BuildContext, Controller, ControllerSpec};
-use crate::plant::VehicleParams;
+use crate::plant::VehicleConfig;
 use crate::Vec3;
 
 /// PI in the controller list.
@@ -163,7 +163,7 @@ fn loop_delay(ctx: &BuildContext) -> f64 {
 }
 
 /// Diagonal of M and the tangent damping at ν₀ = [u₀, 0, 0].
-fn linearised_axes(v: &VehicleParams, u0: f64) -> (Vec3, Vec3) {
+fn linearised_axes(v: &VehicleConfig, u0: f64) -> (Vec3, Vec3) {
     let d = Vec3::new(-v.x_u - 2.0 * v.x_uu * u0.abs(), -v.y_v, -v.n_r);
     // A vehicle without linear damping has no tangent at 0: keep the lag finite.
     (v.mass_diag(), d.map(|x| x.max(1e-3)))
@@ -241,7 +241,7 @@ mod tests {
     use super::*;
     use crate::control::ControllersConfig;
 
-    fn context<'a>(p: &'a ControllersConfig, v: &'a VehicleParams) -> BuildContext<'a> {
+    fn context<'a>(p: &'a ControllersConfig, v: &'a VehicleConfig) -> BuildContext<'a> {
         BuildContext {
             params: p,
             u_limit: Vec3::repeat(1.0),
@@ -259,7 +259,7 @@ mod tests {
 
     #[test]
     fn simc_gains_follow_the_written_rule() {
-        let (p, v) = (ControllersConfig::default(), VehicleParams::t_sea_i());
+        let (p, v) = (ControllersConfig::default(), VehicleConfig::t_sea_i());
         let t = SimcTuning::plain(&context(&p, &v));
         let sway = t.axes[1];
         // θ = 1.2 + 0.05 s, τ_c = θ; T = (65 + 76.6)/53.3, K = 1/53.3.
@@ -283,7 +283,7 @@ mod tests {
 
     #[test]
     fn integral_stops_at_the_limit_and_unwinds_at_once() {
-        let (p, v) = (ControllersConfig::default(), VehicleParams::t_sea_i());
+        let (p, v) = (ControllersConfig::default(), VehicleConfig::t_sea_i());
         let ctx = context(&p, &v);
         let mut c = Pi::new(&SimcTuning::plain(&ctx), &ctx);
         for _ in 0..200 {
@@ -299,7 +299,7 @@ mod tests {
 
     #[test]
     fn removes_a_constant_offset_on_a_first_order_axis() {
-        let (p, v) = (ControllersConfig::default(), VehicleParams::t_sea_i());
+        let (p, v) = (ControllersConfig::default(), VehicleConfig::t_sea_i());
         let mut ctx = context(&p, &v);
         ctx.assumed_measurement_delay = 0;
         ctx.u_limit = Vec3::repeat(100.0);

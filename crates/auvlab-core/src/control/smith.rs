@@ -8,7 +8,7 @@
 //!
 //! where ν_m is the velocity of a delay-free model driven by the commanded τ, and
 //! D = (measurement delay the observer assumes + input delay) in samples. The model is the
-//! observer's nominal vehicle (the same δ model error, [`VehicleParams::mismatched`]), the full
+//! observer's nominal vehicle (the same δ model error, [`VehicleConfig::mismatched`]), the full
 //! nonlinear eq 2 in still water: the current, like every other disturbance, reaches the PI
 //! only through the measurement. The PI's gains are SIMC's for the delay-free loop with the
 //! same closed-loop time constant as the plain PI ([`SimcTuning::behind_predictor`]), so
@@ -18,7 +18,7 @@
 
 use super::controller::{BuildContext, Controller, ControllerSpec};
 use super::pi::{Pi, SimcTuning};
-use crate::plant::{CurrentSample, Plant, PlantState, VehicleParams};
+use crate::plant::{CurrentSample, Plant, PlantState, VehicleConfig};
 use crate::Vec3;
 
 /// Smith-PI in the controller list.
@@ -85,7 +85,7 @@ impl SmithPi {
     }
 
     /// The delay-free model's vehicle.
-    pub fn model(&self) -> &VehicleParams {
+    pub fn model(&self) -> &VehicleConfig {
         self.model.params()
     }
 }
@@ -117,7 +117,7 @@ mod tests {
 
     #[test]
     fn on_its_own_model_the_prediction_is_the_undelayed_velocity() {
-        let (p, v) = (ControllersConfig::default(), VehicleParams::t_sea_i());
+        let (p, v) = (ControllersConfig::default(), VehicleConfig::t_sea_i());
         let ctx = BuildContext {
             params: &p,
             u_limit: Vec3::repeat(1.0),

@@ -46,7 +46,7 @@ use super::lmi::{self, ErrorMatrix, LmiDesign};
 use super::ts::{discretize, Gaussian};
 use crate::lmi::LmiError;
 use crate::math;
-use crate::plant::{PlantState, VehicleParams};
+use crate::plant::{PlantState, VehicleConfig};
 use crate::ring::Ring;
 use crate::{Mat3, Vec3};
 
@@ -54,7 +54,7 @@ use crate::{Mat3, Vec3};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ObserverConfig {
-    /// Relative error δ of the observer's model ([`VehicleParams::mismatched`]): its mass,
+    /// Relative error δ of the observer's model ([`VehicleConfig::mismatched`]): its mass,
     /// I_z, added-mass and damping coefficients are the vehicle's × (1 + δ). In (−0.9, 5].
     pub model_mismatch: f64,
     /// Pole p of the estimation-error dynamics per sample with `gains = pole_placement`, in
@@ -266,7 +266,7 @@ impl AuvObserver {
     /// a measurement delay of `n_meas` samples and an input delay of `n_in` samples. With
     /// `gains = lmi` this solves Theorem 2's LMIs (module docs).
     pub fn new(
-        nominal: &VehicleParams,
+        nominal: &VehicleConfig,
         cfg: &ObserverConfig,
         ts: f64,
         n_meas: usize,
@@ -335,7 +335,7 @@ impl AuvObserver {
 
     /// Discrete local model (Φ_i, Γ_i) of the rule with fuzzy sets `sets`.
     fn rule_model(
-        nominal: &VehicleParams,
+        nominal: &VehicleConfig,
         m: &Vec3,
         cfg: &ObserverConfig,
         sets: &[usize; 3],
@@ -420,7 +420,7 @@ impl AuvObserver {
     /// Local matrix A(z) = −M⁻¹(C + D) of the quasi-LPV model at premise z = (u, |v|, |r|):
     /// the damping at those speeds, and the Coriolis terms that are linear in u
     /// (sway: (m − X_u̇) u r, yaw: (X_u̇ − Y_v̇) u v); −(m − Y_v̇) v r in surge is left to b.
-    pub fn local_matrix(p: &VehicleParams, m: &Vec3, z: &Vec3) -> Mat3 {
+    pub fn local_matrix(p: &VehicleConfig, m: &Vec3, z: &Vec3) -> Mat3 {
         let d = p.damping_diag(z);
         let (m11, m22) = (m.x, m.y);
         let u = z.x;
@@ -603,7 +603,7 @@ mod tests {
     /// vehicle driven by a command that changes every two samples (no current, exact model).
     fn present_velocity_error(n_meas: usize) -> f64 {
         use crate::plant::{CurrentSample, Plant};
-        let v = VehicleParams::t_sea_i();
+        let v = VehicleConfig::t_sea_i();
         let plant = Plant::new(v);
         let mut obs = AuvObserver::new(&v, &ObserverConfig::default(), 0.1, n_meas, 0);
         let mut history = vec![PlantState::default()];
@@ -639,7 +639,7 @@ mod tests {
 
     #[test]
     fn auv_observer_error_poles_are_where_configured() {
-        let v = VehicleParams::t_sea_i();
+        let v = VehicleConfig::t_sea_i();
         let cfg = ObserverConfig {
             gains: ObserverGains::PolePlacement,
             ..ObserverConfig::default()
@@ -668,7 +668,7 @@ mod lmi_tests {
 
     #[test]
     fn the_default_observer_runs_a_verified_lmi_design() {
-        let v = VehicleParams::t_sea_i().mismatched(0.2);
+        let v = VehicleConfig::t_sea_i().mismatched(0.2);
         let t0 = std::time::Instant::now();
         let cfg = ObserverConfig {
             gains: ObserverGains::Lmi,

@@ -15,7 +15,7 @@
 //! rigid-body terms on the velocity over ground; with a constant current this is the
 //! relative-velocity formulation, and a slowly varying current adds the `M_A ν̇_c` term.
 //!
-//! The vehicle's coefficients and actuator limits are [`VehicleParams`] (`plant/vehicle.rs`);
+//! The vehicle's coefficients and actuator limits are [`VehicleConfig`] (`plant/vehicle.rs`);
 //! this file integrates them.
 
 use serde::{Deserialize, Serialize};
@@ -25,7 +25,7 @@ use super::{Vec2, Vec3};
 
 mod vehicle;
 
-pub use vehicle::VehicleParams;
+pub use vehicle::VehicleConfig;
 
 /// Position/heading η = [x, y, ψ] (m, m, rad; inertial) and velocity ν = [u, v, r]
 /// (m/s, m/s, rad/s; body frame, over ground) of the vehicle.
@@ -49,7 +49,7 @@ pub struct CurrentSample {
 /// The true plant: a vehicle integrated with fixed-step RK4.
 #[derive(Clone, Debug)]
 pub struct Plant {
-    params: VehicleParams,
+    params: VehicleConfig,
     mass: Vec3,
     inv_mass: Vec3,
 }
@@ -62,7 +62,7 @@ const MAX_SUBSTEPS: usize = 64;
 
 impl Plant {
     /// A plant with these (true) parameters.
-    pub fn new(params: VehicleParams) -> Self {
+    pub fn new(params: VehicleConfig) -> Self {
         let mass = params.mass_diag();
         Self {
             params,
@@ -72,7 +72,7 @@ impl Plant {
     }
 
     /// The parameters this plant integrates.
-    pub fn params(&self) -> &VehicleParams {
+    pub fn params(&self) -> &VehicleConfig {
         &self.params
     }
 
@@ -243,7 +243,7 @@ mod tests {
 
     #[test]
     fn steady_surge_speed_is_the_drag_balance() {
-        let plant = Plant::new(VehicleParams::t_sea_i());
+        let plant = Plant::new(VehicleConfig::t_sea_i());
         let f = 2.0;
         let s = run(
             &plant,
@@ -262,7 +262,7 @@ mod tests {
 
     #[test]
     fn with_no_thrust_the_vehicle_drifts_with_the_current() {
-        let plant = Plant::new(VehicleParams::t_sea_i());
+        let plant = Plant::new(VehicleConfig::t_sea_i());
         let current = CurrentSample {
             velocity: Vec2::new(0.14, 0.2),
             rate: Vec2::zeros(),
@@ -282,7 +282,7 @@ mod tests {
 
     #[test]
     fn kinetic_energy_decays_without_thrust_or_current() {
-        let plant = Plant::new(VehicleParams::t_sea_i());
+        let plant = Plant::new(VehicleConfig::t_sea_i());
         let mut s = PlantState {
             nu: Vec3::new(1.0, 0.2, 0.3),
             ..Default::default()
@@ -299,7 +299,7 @@ mod tests {
     #[test]
     fn rk4_error_falls_about_sixteenfold_when_the_step_halves() {
         // A single RK4 step (no substeps) on a smooth manoeuvre, compared with a fine solution.
-        let plant = Plant::new(VehicleParams::t_sea_i());
+        let plant = Plant::new(VehicleConfig::t_sea_i());
         let s0 = PlantState {
             eta: Vec3::new(0.0, 0.0, 0.1),
             nu: Vec3::new(0.8, 0.02, 0.05),

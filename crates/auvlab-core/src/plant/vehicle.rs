@@ -44,7 +44,7 @@ use crate::Vec3;
 /// damping derivatives are negative) and actuator limits of a vehicle.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct VehicleParams {
+pub struct VehicleConfig {
     /// Mass m in kg. Default (see the parameter table; T-SEA I, Table 1).
     pub mass: f64,
     /// Yaw moment of inertia I_z about the centre of gravity in kg·m².
@@ -71,13 +71,13 @@ pub struct VehicleParams {
     pub tau_max: [f64; 3],
 }
 
-impl Default for VehicleParams {
+impl Default for VehicleConfig {
     fn default() -> Self {
         Self::t_sea_i()
     }
 }
 
-impl VehicleParams {
+impl VehicleConfig {
     /// The T-SEA I coefficients derived in the module docs.
     pub fn t_sea_i() -> Self {
         Self {
@@ -188,14 +188,14 @@ mod tests {
 
     #[test]
     fn full_thrust_gives_the_papers_top_speed() {
-        let p = VehicleParams::t_sea_i();
+        let p = VehicleConfig::t_sea_i();
         let knots = p.steady_surge_speed(p.tau_max[0]) / 0.514_444;
         assert!((knots - 2.5).abs() < 0.05, "top speed {knots} kn");
     }
 
     #[test]
     fn full_effort_speeds_balance_the_actuator_limits() {
-        let p = VehicleParams::t_sea_i();
+        let p = VehicleConfig::t_sea_i();
         let v = p.full_effort_speeds();
         let d = p.damping_diag(&v).component_mul(&v);
         assert!((d - p.tau_max_vec()).norm() < 1e-9);
@@ -204,7 +204,7 @@ mod tests {
 
     #[test]
     fn damping_and_scaling() {
-        let p = VehicleParams::t_sea_i();
+        let p = VehicleConfig::t_sea_i();
         let s = p.scaled(1.3, 0.7);
         assert!((s.y_vdot - p.y_vdot * 1.3).abs() < 1e-12);
         assert!((s.n_rr - p.n_rr * 0.7).abs() < 1e-12);

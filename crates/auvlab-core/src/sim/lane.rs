@@ -14,7 +14,7 @@ use crate::math;
 use crate::metrics::{Metrics, MetricsAccumulator};
 use crate::observer::auv::AUV_RULES;
 use crate::observer::AuvObserver;
-use crate::plant::{CurrentSample, Plant, PlantState, VehicleParams};
+use crate::plant::{CurrentSample, Plant, PlantState, VehicleConfig};
 use crate::series::{Series, StepRecord};
 use crate::trajectory::{Reference, TrajectorySampler};
 use crate::{Mat3, Vec3};
@@ -55,7 +55,7 @@ pub(super) struct Shared {
     /// 1 ⊘ τ_max (per N, N, N·m).
     pub inv_tau_max: Vec3,
     /// The nominal vehicle, whose sway damping the guidance's sway reference uses.
-    pub guidance_vehicle: VehicleParams,
+    pub guidance_vehicle: VehicleConfig,
     /// Longest controller horizon (≥ 1).
     pub horizon: usize,
     /// Preview samples the observer's estimate is ahead of the sample (the input delay).
@@ -406,7 +406,7 @@ mod tests {
     fn estimated_pjm_agrees_with_the_true_jacobian_on_a_slowly_varying_plant() {
         use crate::control::pjm::PjmEstimator;
         use crate::control::ResetConfig;
-        let v = VehicleParams::t_sea_i();
+        let v = VehicleConfig::t_sea_i();
         let plant = Plant::new(v);
         let ts = 0.1;
         let tau_s = v.tau_max_vec();

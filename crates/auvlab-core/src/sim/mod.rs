@@ -32,7 +32,7 @@ use super::guidance::SwayReference;
 use super::math;
 use super::metrics::MetricsAccumulator;
 use super::observer::AuvObserver;
-use super::plant::{Plant, PlantState, VehicleParams};
+use super::plant::{Plant, PlantState, VehicleConfig};
 use super::rng::Rng;
 use super::stability;
 use super::trajectory::{Reference, TrajectorySampler};
@@ -336,7 +336,7 @@ fn new_lane(
     cfg: &Config,
     kind: ControllerKind,
     context: &BuildContext,
-    nominal: &VehicleParams,
+    nominal: &VehicleConfig,
     series: Option<Series>,
     steps: usize,
     max_delay: f64,
