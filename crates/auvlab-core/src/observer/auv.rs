@@ -669,18 +669,13 @@ mod lmi_tests {
     #[test]
     fn the_default_observer_runs_a_verified_lmi_design() {
         let v = VehicleConfig::t_sea_i().mismatched(0.2);
-        let t0 = std::time::Instant::now();
         let cfg = ObserverConfig {
             gains: ObserverGains::Lmi,
             ..ObserverConfig::default()
         };
         let obs = AuvObserver::new(&v, &cfg, 0.1, 12, 0);
-        let elapsed = t0.elapsed();
+        // Its time is measured by the `lmi_design` benchmark (benches/simulation.rs), not here.
         let design = obs.lmi_design().unwrap().as_ref().unwrap();
-        eprintln!(
-            "design {elapsed:?}, {} Newton steps, bound {}",
-            design.newton_steps, design.gain_bound
-        );
         assert_eq!(obs.gains_in_use(), ObserverGains::Lmi);
         let a = design.decay_rate;
         for e in obs.error_matrices() {
