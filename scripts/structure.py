@@ -86,21 +86,26 @@ def strip_comments_and_strings(text):
 TEST_MOD_RE = re.compile(r"#\[cfg\(test\)\]\s*(pub(\([^)]*\))?\s+)?mod\s+\w+\s*\{")
 
 
+def closing_brace(text, i):
+    """The index of the `}` that closes the `{` at `i` (comments and strings already blank)."""
+    depth = 0
+    for j in range(i, len(text)):
+        if text[j] == "{":
+            depth += 1
+        elif text[j] == "}":
+            depth -= 1
+            if depth == 0:
+                return j
+    return len(text)
+
+
 def blank_test_modules(text):
     """Blanks `#[cfg(test)] mod x { … }` blocks: test-only imports are not the build's graph."""
     while True:
         m = TEST_MOD_RE.search(text)
         if not m:
             return text
-        depth, j = 0, m.end() - 1
-        while j < len(text):
-            if text[j] == "{":
-                depth += 1
-            elif text[j] == "}":
-                depth -= 1
-                if depth == 0:
-                    break
-            j += 1
+        j = closing_brace(text, m.end() - 1)
         text = text[:m.start()] + re.sub(r"[^\n]", " ", text[m.start():j + 1]) + text[j + 1:]
 
 
@@ -343,15 +348,7 @@ def function_sizes(modules):
                 i += 1
             if i < 0 or i >= len(text):
                 continue
-            depth, j = 0, i
-            while j < len(text):
-                if text[j] == "{":
-                    depth += 1
-                elif text[j] == "}":
-                    depth -= 1
-                    if depth == 0:
-                        break
-                j += 1
+            j = closing_brace(text, i)
             first = text.count("\n", 0, mt.start()) + 1
             last = text.count("\n", 0, j) + 1
             marked = first >= 2 and any(
