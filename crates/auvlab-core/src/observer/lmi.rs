@@ -237,11 +237,9 @@ fn p_bounds(lay: &Layout) -> [Lmi; 2] {
     [lower, trace]
 }
 
-/// [[tI_p, Y_kᵀ], [Y_k, tI_n]] ⪰ 0: ‖Y_k‖₂ ≤ t (variable `t`; Y_k at its layout places).
-fn norm_block(lay: &Layout, k: usize, t: usize) -> Lmi {
+/// Y_k into the off-diagonal blocks of an (q + n)-square LMI [[·, Y_kᵀ], [Y_k, ·]].
+fn add_y_off_diagonal(block: &mut Lmi, lay: &Layout, k: usize) {
     let (n, q) = (lay.n, lay.outputs);
-    let mut block = Lmi::new(DMatrix::zeros(n + q, n + q));
-    block.add(t, &DMatrix::identity(n + q, n + q));
     for r in 0..n {
         for col in 0..q {
             let mut coeff = DMatrix::zeros(n + q, n + q);
@@ -250,6 +248,14 @@ fn norm_block(lay: &Layout, k: usize, t: usize) -> Lmi {
             block.add(lay.y(k, r, col), &coeff);
         }
     }
+}
+
+/// [[tI_p, Y_kᵀ], [Y_k, tI_n]] ⪰ 0: ‖Y_k‖₂ ≤ t (variable `t`; Y_k at its layout places).
+fn norm_block(lay: &Layout, k: usize, t: usize) -> Lmi {
+    let (n, q) = (lay.n, lay.outputs);
+    let mut block = Lmi::new(DMatrix::zeros(n + q, n + q));
+    block.add(t, &DMatrix::identity(n + q, n + q));
+    add_y_off_diagonal(&mut block, lay, k);
     block
 }
 
@@ -269,14 +275,7 @@ fn weighted_block(lay: &Layout, k: usize) -> Lmi {
             block.add(sym_index(lay.p_offset(), n, r, col), &coeff);
         }
     }
-    for r in 0..n {
-        for col in 0..q {
-            let mut coeff = DMatrix::zeros(n + q, n + q);
-            coeff[(q + r, col)] = 1.0;
-            coeff[(col, q + r)] = 1.0;
-            block.add(lay.y(k, r, col), &coeff);
-        }
-    }
+    add_y_off_diagonal(&mut block, lay, k);
     block
 }
 
