@@ -347,13 +347,121 @@ pub fn metrics_value(r: &RunResult) -> Value {
     Value::Object(top)
 }
 
-/// Time series of every controller as CSV, one row per controller and sample; with
+/// A CSV cell: as it is, or in double quotes (inner ones doubled) when it holds a comma, a
+/// quote or a line break (RFC 4180).
+fn csv_cell(text: &str) -> String {
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
+}
+
+/// Every leaf of `v` as (dotted path, value): object keys and array indices joined by dots
+/// (`trajectory.waypoints.0.x`); an empty object or array is a leaf.
+pub fn flatten_json(v: &Value) -> Vec<(String, Value)> {
+    fn walk(prefix: &str, v: &Value, out: &mut Vec<(String, Value)>) {
+        let join = |k: &str| {
+            if prefix.is_empty() {
+                k.to_string()
+            } else {
+                format!("{prefix}.{k}")
+            }
+        };
+        match v {
+            Value::Object(m) if !m.is_empty() => {
+                for (k, x) in m {
+                    walk(&join(k), x, out);
+                }
+            }
+            Value::Array(a) if !a.is_empty() => {
+                for (i, x) in a.iter().enumerate() {
+                    walk(&join(&i.to_string()), x, out);
+                }
+            }
+            _ => out.push((prefix.to_string(), v.clone())),
+        }
+    }
+    let mut out = Vec::new();
+    walk("", v, &mut out);
+    out
+}
+
+/// The lines that open every CSV export, each starting with `#` so that
+/// `pandas.read_csv(path, comment="#")` skips them: what the file is, then the config that
+/// made it, one `# config,<dotted path>,<JSON value>` row per value (three cells in a
+/// spreadsheet; [`flatten_json`]'s paths, so the config rebuilds from them).
+pub fn config_comment_lines(what: &str, config: &Config) -> String {
+    let mut s = Text::default();
+    writeln!(
+        s,
+        "# auvlab {} {what}. Lines starting with # describe it: read the table with pandas.read_csv(path, comment=\"#\").",
+        env!("CARGO_PKG_VERSION")
+    );
+    s.push_str("# config,path,value (JSON)\n");
+    // A Config is plain data: serialising it cannot fail.
+    let value = serde_json::to_value(config).unwrap_or(Value::Null);
+    for (path, v) in flatten_json(&value) {
+        writeln!(
+            s,
+            "# config,{},{}",
+            csv_cell(&path),
+            csv_cell(&v.to_string())
+        );
+    }
+    s.into_string()
+}
+
+/// The run's metrics ([`metrics_value`]) as `#` lines: a header row `# metrics,controller,
+/// <keys>` (arrays as `saturated_fraction.0` …) and one row per controller; an absent or
+/// null value is an empty cell, a text (a divergence) is quoted.
+fn metrics_comment_lines(r: &RunResult) -> String {
+    let rows: Vec<(String, Vec<(String, Value)>)> = match metrics_value(r) {
+        Value::Object(m) => m.into_iter().map(|(k, v)| (k, flatten_json(&v))).collect(),
+        _ => Vec::new(),
+    };
+    let mut keys: Vec<String> = Vec::new();
+    for (_, leaves) in &rows {
+        for (k, _) in leaves {
+            if !keys.contains(k) {
+                keys.push(k.clone());
+            }
+        }
+    }
+    let mut s = Text::default();
+    s.push_str("# metrics,controller");
+    for k in &keys {
+        write!(s, ",{}", csv_cell(k));
+    }
+    s.push('\n');
+    for (name, leaves) in &rows {
+        write!(s, "# metrics,{}", csv_cell(name));
+        for k in &keys {
+            let cell = match leaves.iter().find(|(key, _)| key == k).map(|(_, v)| v) {
+                None | Some(Value::Null) => String::new(),
+                Some(Value::String(text)) => csv_cell(text),
+                Some(v) => csv_cell(&v.to_string()),
+            };
+            write!(s, ",{cell}");
+        }
+        s.push('\n');
+    }
+    s.into_string()
+}
+
+/// Time series of every controller as CSV, one row per controller and sample, after the
+/// `#` lines of the config and the metrics that made it ([`config_comment_lines`]); with
 /// `recording.true_pjm` the plant's one-sample Jacobian follows as `phi_true11` … `phi_true33`.
 /// A controller without a PJM estimate (the PI references) leaves the `phi`, `fd` and
 /// `resets` cells empty.
 pub fn series_csv(r: &RunResult) -> String {
     let with_truth = r.config.recording.true_pjm;
     let mut s = Text::default();
+    s.push_str(&config_comment_lines(
+        "time series, one row per controller and sample",
+        &r.config,
+    ));
+    s.push_str(&metrics_comment_lines(r));
     s.push_str(
         "controller,t_s,x_m,y_m,psi_rad,u_mps,v_mps,r_radps,x_ref_m,y_ref_m,psi_ref_rad,\
          u_ref_mps,v_ref_mps,r_ref_radps,F_u_N,F_v_N,M_r_Nm,\
@@ -430,10 +538,149 @@ mod tests {
             assert!(v[kind]["diverged"].is_null());
         }
         let csv = series_csv(&r);
-        let header_cols = csv.lines().next().unwrap().split(',').count();
-        for line in csv.lines().skip(1) {
-            assert_eq!(line.split(',').count(), header_cols);
+        let mut table = csv.lines().filter(|l| !l.starts_with('#'));
+        let header_cols = table.next().unwrap().split(',').count();
+        let rows: Vec<&str> = table.collect();
+        assert!(rows.iter().all(|l| l.split(',').count() == header_cols));
+        assert_eq!(rows.len(), 3 * 101);
+    }
+
+    /// The cells of one CSV line (RFC 4180 quoting; a quoted cell holds no line break here).
+    fn cells(line: &str) -> Vec<String> {
+        let (mut out, mut cell, mut quoted, mut chars) =
+            (Vec::new(), String::new(), false, line.chars().peekable());
+        while let Some(c) = chars.next() {
+            match (c, quoted) {
+                ('"', true) if chars.peek() == Some(&'"') => {
+                    cell.push('"');
+                    chars.next();
+                }
+                ('"', _) => quoted = !quoted,
+                (',', false) => out.push(std::mem::take(&mut cell)),
+                _ => cell.push(c),
+            }
         }
-        assert_eq!(csv.lines().count(), 1 + 3 * 101);
+        out.push(cell);
+        out
+    }
+
+    /// Sets the dotted `path` of `root` (numeric segments index arrays) to `v`.
+    fn set_path(root: &mut Value, path: &str, v: Value) {
+        let mut at = root;
+        for seg in path.split('.') {
+            at = match seg.parse::<usize>() {
+                Ok(i) => {
+                    if !at.is_array() {
+                        *at = Value::Array(Vec::new());
+                    }
+                    let a = at.as_array_mut().unwrap();
+                    a.resize(a.len().max(i + 1), Value::Null);
+                    &mut a[i]
+                }
+                Err(_) => {
+                    if !at.is_object() {
+                        *at = Value::Object(Map::new());
+                    }
+                    at.as_object_mut()
+                        .unwrap()
+                        .entry(seg)
+                        .or_insert(Value::Null)
+                }
+            };
+        }
+        *at = v;
+    }
+
+    /// Issue 28: the CSV carries the config that made it (it rebuilds to the same config)
+    /// and the metrics (the table's numbers), in `#` lines that a reader skips.
+    #[test]
+    fn the_csv_export_carries_its_config_and_metrics() {
+        let mut cfg = Config::default();
+        cfg.simulation.duration = Some(5.0);
+        cfg.controllers.lambda = 0.75;
+        let r = Simulation::new(&cfg).unwrap().run();
+        let csv = series_csv(&r);
+        assert!(csv.starts_with("# auvlab "), "{}", &csv[..80]);
+        let mut rebuilt = Value::Null;
+        let mut metric_keys = Vec::new();
+        for line in csv.lines().take_while(|l| l.starts_with('#')) {
+            let c = cells(line);
+            match (c[0].as_str(), c.get(1).map(String::as_str)) {
+                ("# config", Some("path")) => {}
+                ("# config", Some(path)) => {
+                    set_path(&mut rebuilt, path, serde_json::from_str(&c[2]).unwrap())
+                }
+                ("# metrics", Some("controller")) => metric_keys = c[2..].to_vec(),
+                ("# metrics", Some(name)) => {
+                    let lane = r
+                        .lanes
+                        .iter()
+                        .find(|l| l.controller.name() == name)
+                        .unwrap();
+                    let at = metric_keys.iter().position(|k| k == "mad_x").unwrap();
+                    assert_eq!(
+                        c[2 + at].parse::<f64>().unwrap(),
+                        lane.metrics.x.mad,
+                        "{name}"
+                    );
+                }
+                _ => {}
+            }
+        }
+        assert_eq!(rebuilt, serde_json::to_value(&r.config).unwrap());
+        let back = Config::from_json(&rebuilt.to_string()).unwrap();
+        assert_eq!(back.controllers.lambda, 0.75);
+        assert_eq!(
+            metric_keys.len(),
+            metric_keys
+                .iter()
+                .collect::<std::collections::BTreeSet<_>>()
+                .len()
+        );
+        python_reads(&csv, &r);
+    }
+
+    /// Python's csv module, where python3 is installed (and pandas, where that is too),
+    /// reads the table under the `#` lines with every row as long as the header.
+    fn python_reads(csv: &str, r: &RunResult) {
+        let dir = std::env::temp_dir().join(format!("auvlab-csv-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("run.csv");
+        std::fs::write(&path, csv).unwrap();
+        let script = r##"
+import csv, sys
+path = sys.argv[1]
+with open(path, newline="") as f:
+    rows = list(csv.reader(line for line in f if not line.startswith("#")))
+meta = [row for row in csv.reader(open(path, newline="")) if row[0].startswith("#")]
+assert all(len(row) == len(rows[0]) for row in rows), "ragged rows"
+assert all(len(row) == 3 for row in meta if row[0] == "# config"), "config rows"
+try:
+    import pandas
+    frame = pandas.read_csv(path, comment="#")
+    assert frame.shape == (len(rows) - 1, len(rows[0])), frame.shape
+except ImportError:
+    pass
+print(len(rows) - 1, rows[0][1])
+"##;
+        match std::process::Command::new("python3")
+            .arg("-c")
+            .arg(script)
+            .arg(&path)
+            .output()
+        {
+            Ok(out) => {
+                let text = String::from_utf8_lossy(&out.stdout);
+                assert!(
+                    out.status.success(),
+                    "{}",
+                    String::from_utf8_lossy(&out.stderr)
+                );
+                let samples: usize = r.lanes.iter().map(|l| l.series.len()).sum();
+                assert_eq!(text.trim(), format!("{samples} t_s"));
+            }
+            Err(e) => eprintln!("python3 not run ({e}): the Rust reader above is the check"),
+        }
+        std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -46,8 +46,11 @@ fn config_then_run_gives_metrics_for_every_controller() {
         csv.to_str().unwrap(),
     ]);
     assert_eq!(code, 0);
+    // The table under the `#` lines of its config and metrics (issue 28).
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("# auvlab "), "{}", &text[..60]);
     assert_eq!(
-        std::fs::read_to_string(&csv).unwrap().lines().count(),
+        text.lines().filter(|l| !l.starts_with('#')).count(),
         1 + 3 * 301
     );
 }
@@ -85,12 +88,13 @@ fn issue_11_run_reports_saturation_and_pjm_error_and_reproduce_its_spread() {
     }
     let (code, csv, _) = auvlab(&["run", "--config", path.to_str().unwrap(), "--format", "csv"]);
     assert_eq!(code, 0);
-    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let mut table = csv.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = table.next().unwrap().split(',').collect();
     assert!(
         header.ends_with(&["phi_true32", "phi_true33"]),
         "{header:?}"
     );
-    let row: Vec<&str> = csv.lines().nth(5).unwrap().split(',').collect();
+    let row: Vec<&str> = table.nth(4).unwrap().split(',').collect();
     assert_eq!(row.len(), header.len());
     // Without the option the keys are absent rather than made up.
     v["recording"]["true_pjm"] = serde_json::json!(false);

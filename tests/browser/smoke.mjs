@@ -633,11 +633,16 @@ async function csvDownload(page) {
     ]);
     const name = download.suggestedFilename();
     const path = await download.path();
-    const firstLine = readFileSync(path, "utf8").split("\n")[0];
+    // The table's header is the first line after the # lines of the config and metrics.
+    const lines = readFileSync(path, "utf8").split("\n");
+    const firstLine = lines.find((l) => !l.startsWith("#")) ?? "";
+    const described = lines[0].startsWith("# auvlab ") && lines.some((l) => l.startsWith("# config,"));
     if (name !== "auvlab-results.csv") {
       fail(`the CSV export downloaded ${JSON.stringify(name)}, not auvlab-results.csv`);
     } else if (!firstLine.startsWith("controller,t_s,x_m,y_m,psi_rad")) {
-      fail(`the downloaded CSV starts with ${JSON.stringify(firstLine.slice(0, 80))}`);
+      fail(`the downloaded CSV's table starts with ${JSON.stringify(firstLine.slice(0, 80))}`);
+    } else if (!described) {
+      fail(`the downloaded CSV does not open with its config: ${JSON.stringify(lines[0].slice(0, 80))}`);
     } else {
       ok(`File → Export results (CSV) downloaded ${name} at the first click (${firstLine.split(",").length} columns)`);
     }

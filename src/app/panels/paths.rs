@@ -3,9 +3,7 @@
 //! click to add one at the end, select and delete), plus the waypoint table.
 
 use egui::{Color32, Ui};
-use egui_plot::{
-    AxisHints, Legend, Line, LineStyle, MarkerShape, Plot, PlotPoint, Points, Polygon,
-};
+use egui_plot::{Legend, Line, LineStyle, MarkerShape, Plot, PlotPoint, Points, Polygon};
 
 use crate::app::runner::RunView;
 use crate::app::style;
@@ -55,7 +53,7 @@ impl PathEditor {
             wp: traj.waypoints.iter().map(|w| [w.x, w.y]).collect(),
             selected: self.selected,
             refc: style::reference_colour(ui),
-            lines: pinned_lines(pins),
+            lines: pinned_lines(pins, view.map(|v| &v.result)),
             poses: Vec::new(),
         };
         if let Some(v) = view {
@@ -372,17 +370,27 @@ impl Drawing {
     }
 }
 
-/// The pinned runs' paths, faded. They come first, so that the live ones are drawn over
-/// them; no legend entry (an empty name), the chips above say what each pin is.
-fn pinned_lines(pins: &[(usize, std::sync::Arc<crate::core::sim::RunResult>)]) -> Vec<PathLine> {
+/// Legend entry of every pinned path (egui_plot merges entries of one name); the chips
+/// above the view say what each pin is.
+const PINNED_LEGEND: &str = "pinned runs (faded)";
+
+/// The pinned runs' paths, faded, of the controllers on in the `live` run (all while there
+/// is none). They come first, so that the live ones are drawn over them.
+fn pinned_lines(
+    pins: &[(usize, std::sync::Arc<crate::core::sim::RunResult>)],
+    live: Option<&crate::core::sim::RunResult>,
+) -> Vec<PathLine> {
     let mut lines = Vec::new();
     for (_, r) in pins {
-        for l in &r.lanes {
+        let on = |l: &&crate::core::sim::LaneResult| {
+            live.is_none_or(|v| crate::app::panels::plots::live_has(v, l.controller))
+        };
+        for l in r.lanes.iter().filter(on) {
             let s = &l.series;
             let stride = (s.len() / 4000).max(1);
             let pts: Vec<[f64; 2]> = s.eta.iter().step_by(stride).map(|e| [e[0], e[1]]).collect();
             lines.push((
-                String::new(),
+                PINNED_LEGEND.to_string(),
                 style::controller_colour(l.controller).gamma_multiply(0.35),
                 pts,
             ));
@@ -430,20 +438,15 @@ fn live_lines(
 /// The x–y plot: equal axes, legend in table order, dragging the view only while not
 /// editing.
 fn paths_plot(editing: bool) -> Plot<'static> {
-    Plot::new("paths")
+    use crate::app::panels::plots::{with_ticks, x_axis, y_axis};
+    with_ticks(Plot::new("paths"))
         .data_aspect(1.0)
         // Controllers in table order, as everywhere else.
         .legend(Legend::default().follow_insertion_order(true))
-        // Enough tick labels to read a position off (the default spacing left the
-        // hexagon's x axis with 0 and 100 only).
-        .custom_x_axes(vec![AxisHints::new_x()
-            .label("x (m)")
-            .label_spacing(32.0..=48.0)
-            .formatter(crate::app::panels::plots::tick_label)])
-        .custom_y_axes(vec![AxisHints::new_y()
-            .label("y (m)")
-            .label_spacing(24.0..=36.0)
-            .formatter(crate::app::panels::plots::tick_label)])
+        // The tick rule of every plot (the default spacing left the hexagon's x axis with
+        // 0 and 100 only).
+        .custom_x_axes(vec![x_axis("x (m)")])
+        .custom_y_axes(vec![y_axis("y (m)")])
         .allow_drag(!editing)
         .allow_double_click_reset(true)
 }

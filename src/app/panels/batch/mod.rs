@@ -93,6 +93,8 @@ pub struct BatchPanel {
     pub sweep: SweepSpec,
     /// Metric shown on the heat maps.
     pub metric: SweepMetric,
+    /// One colour scale for all heat maps (false: each its own, the default).
+    pub shared_scale: bool,
     /// The Monte Carlo study to run.
     pub monte_carlo: MonteCarloSpec,
     job: Option<Job>,
@@ -138,6 +140,7 @@ impl Default for BatchPanel {
                 y: axis(SweepParam::Lambda, 8),
             },
             metric: SweepMetric::MadX,
+            shared_scale: false,
             monte_carlo: MonteCarloSpec {
                 runs: 60,
                 ..Default::default()

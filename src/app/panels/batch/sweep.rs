@@ -38,17 +38,34 @@ impl BatchPanel {
                 None => [None; CONTROLLER_COUNT],
             })
             .collect();
-        let Some((lo, hi)) = finite_range(&values) else {
+        let Some(shared) = finite_range(&values, None) else {
             ui.label("No finished runs.");
             return;
         };
-        colour_bar_ui(ui, metric, lo, hi);
+        ui.horizontal_wrapped(|ui| {
+            ui.label("Colour scale:");
+            ui.radio_value(&mut self.shared_scale, false, "per panel")
+                .on_hover_text("Each heat map spans its own smallest to largest value, so that a controller whose values differ little still shows its pattern.");
+            ui.radio_value(&mut self.shared_scale, true, "shared")
+                .on_hover_text("One scale for all heat maps, so that equal colours are equal values across controllers.");
+        });
+        ui.small(format!(
+            "{} ({}); grey: diverged or failed. Hover a cell for its parameters and value.",
+            metric.key(),
+            metric.unit()
+        ));
+        let ranges = ControllerKind::ALL.map(|k| {
+            if self.shared_scale {
+                Some(shared)
+            } else {
+                finite_range(&values, Some(k))
+            }
+        });
         let heat = Heat {
             spec,
             metric,
             values: &values,
-            lo,
-            hi,
+            ranges,
         };
         heat_maps_ui(ui, &heat, enabled);
     }
@@ -76,13 +93,19 @@ impl BatchPanel {
     }
 }
 
-/// The smallest and largest finite value, if there is one.
-fn finite_range(values: &[[Option<f64>; CONTROLLER_COUNT]]) -> Option<(f64, f64)> {
+/// The smallest and largest finite value of controller `only` (of all with None), if there
+/// is one.
+fn finite_range(
+    values: &[[Option<f64>; CONTROLLER_COUNT]],
+    only: Option<ControllerKind>,
+) -> Option<(f64, f64)> {
     let finite = values
         .iter()
+        .flat_map(|v| match only {
+            Some(k) => vec![v[k.index()]],
+            None => v.to_vec(),
+        })
         .flatten()
-        .flatten()
-        .copied()
         .filter(|v| v.is_finite());
     let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
         (a.min(v), b.max(v))
@@ -96,13 +119,14 @@ struct Heat<'a> {
     metric: SweepMetric,
     /// Each run's value per controller.
     values: &'a [[Option<f64>; CONTROLLER_COUNT]],
-    lo: f64,
-    hi: f64,
+    /// Each controller's colour scale (low, high end); None where it has no finite value.
+    ranges: [Option<(f64, f64)>; CONTROLLER_COUNT],
 }
 
 /// One heat map per controller, side by side.
 fn heat_maps_ui(ui: &mut Ui, heat: &Heat<'_>, enabled: &[bool; CONTROLLER_COUNT]) {
-    let h = (ui.available_height() - 10.0).max(150.0);
+    // Below the controller's name and its colour bar (about 60 points); at least 150.
+    let h = (ui.available_height() - 70.0).max(150.0);
     // The paper's three always have a column (saying when they were off); the classical
     // references only when they ran.
     let shown: Vec<ControllerKind> = ControllerKind::ALL
@@ -112,10 +136,13 @@ fn heat_maps_ui(ui: &mut Ui, heat: &Heat<'_>, enabled: &[bool; CONTROLLER_COUNT]
     ui.columns(shown.len(), |cols| {
         for (col, &kind) in cols.iter_mut().zip(&shown) {
             col.horizontal(|ui| style::controller_label(ui, kind));
-            if enabled[kind.index()] {
-                heat_map_ui(col, heat, kind, h);
-            } else {
+            if !enabled[kind.index()] {
                 col.label("switched off: not run");
+            } else if let Some((lo, hi)) = heat.ranges[kind.index()] {
+                colour_bar_ui(col, lo, hi);
+                heat_map_ui(col, heat, kind, (lo, hi), h);
+            } else {
+                col.label("every run diverged or failed");
             }
         }
     });
@@ -125,8 +152,8 @@ fn heat_maps_ui(ui: &mut Ui, heat: &Heat<'_>, enabled: &[bool; CONTROLLER_COUNT]
 type Cell = (String, Color32, Vec<[f64; 2]>);
 
 /// The cells of `kind`'s heat map.
-fn heat_cells(heat: &Heat<'_>, kind: ControllerKind) -> Vec<Cell> {
-    let (spec, metric, lo, hi) = (heat.spec, heat.metric, heat.lo, heat.hi);
+fn heat_cells(heat: &Heat<'_>, kind: ControllerKind, (lo, hi): (f64, f64)) -> Vec<Cell> {
+    let (spec, metric) = (heat.spec, heat.metric);
     heat.values
         .iter()
         .enumerate()
@@ -157,14 +184,16 @@ fn heat_cells(heat: &Heat<'_>, kind: ControllerKind) -> Vec<Cell> {
         .collect()
 }
 
-/// `kind`'s heat map, `h` high, with the hovered cell's readout at the pointer.
-fn heat_map_ui(ui: &mut Ui, heat: &Heat<'_>, kind: ControllerKind, h: f32) {
-    let cells = heat_cells(heat, kind);
+/// `kind`'s heat map on the colour scale `range`, `h` high, with the hovered cell's readout
+/// at the pointer.
+fn heat_map_ui(ui: &mut Ui, heat: &Heat<'_>, kind: ControllerKind, range: (f64, f64), h: f32) {
+    use crate::app::panels::plots::{with_ticks, x_axis, y_axis};
+    let cells = heat_cells(heat, kind, range);
     let spec = heat.spec;
-    let resp = Plot::new(format!("heat{}", kind.index()))
+    let resp = with_ticks(Plot::new(format!("heat{}", kind.index())))
         .height(h)
-        .x_axis_label(spec.x.param.label())
-        .y_axis_label(spec.y.param.label())
+        .custom_x_axes(vec![x_axis(&spec.x.param.label())])
+        .custom_y_axes(vec![y_axis(&spec.y.param.label())])
         // The cell readout below replaces egui_plot's coordinates.
         .label_formatter(|_| None)
         .show(ui, move |p| {
@@ -273,45 +302,61 @@ fn colour_map(t: f64) -> Color32 {
     Color32::from_rgb(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
-/// The colour bar of the heat maps: the metric and its unit, the colours from `lo` to `hi` with
-/// five ticks under them.
-fn colour_bar_ui(ui: &mut Ui, metric: SweepMetric, lo: f64, hi: f64) {
-    ui.horizontal(|ui| {
-        ui.label(format!("{} ({})", metric.key(), metric.unit()));
-        let (rect, _) = ui.allocate_exact_size(egui::vec2(260.0, 30.0), egui::Sense::hover());
-        let bar =
-            egui::Rect::from_min_size(rect.min + egui::vec2(10.0, 0.0), egui::vec2(240.0, 12.0));
-        let steps = 48;
-        for i in 0..steps {
-            let w = bar.width() / steps as f32;
-            let r = egui::Rect::from_min_size(
-                bar.min + egui::vec2(w * i as f32, 0.0),
-                egui::vec2(w + 0.5, bar.height()),
-            );
-            ui.painter()
-                .rect_filled(r, 0.0, colour_map((i as f64 + 0.5) / steps as f64));
+/// Ticks of a colour bar from `lo` to `hi`: the multiples of the 1–2–5 step that gives
+/// at most `max_ticks` (≥ 2) of them, and that step.
+fn bar_ticks(lo: f64, hi: f64, max_ticks: usize) -> (Vec<f64>, f64) {
+    if hi <= lo {
+        return (vec![lo], 1.0);
+    }
+    let mut step = crate::app::panels::plots::ladder_step((hi - lo) / max_ticks as f64);
+    loop {
+        let first = (lo / step).ceil() as i64;
+        let last = (hi / step).floor() as i64;
+        if ((last - first + 1) as usize) <= max_ticks {
+            return ((first..=last).map(|k| k as f64 * step).collect(), step);
         }
-        let text = ui.visuals().text_color();
-        for j in 0..=4 {
-            let f = j as f64 / 4.0;
-            let x = bar.left() + bar.width() * f as f32;
-            ui.painter().line_segment(
-                [
-                    egui::pos2(x, bar.bottom()),
-                    egui::pos2(x, bar.bottom() + 3.0),
-                ],
-                egui::Stroke::new(1.0, text),
-            );
-            ui.painter().text(
-                egui::pos2(x, bar.bottom() + 4.0),
-                egui::Align2::CENTER_TOP,
-                crate::app::panels::plots::readout(lo + f * (hi - lo)),
-                egui::FontId::proportional(11.0),
-                text,
-            );
-        }
-        ui.label("grey: diverged or failed. Hover a cell for its parameters and value.");
-    });
+        step = crate::app::panels::plots::ladder_step(step * 1.01);
+    }
+}
+
+/// A heat map's colour bar, as wide as the column: the colours from `lo` to `hi` with
+/// ticks on the 1–2–5 rule under them.
+fn colour_bar_ui(ui: &mut Ui, lo: f64, hi: f64) {
+    let width = (ui.available_width() - 20.0).max(60.0);
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(width + 20.0, 30.0), egui::Sense::hover());
+    let bar = egui::Rect::from_min_size(rect.min + egui::vec2(10.0, 0.0), egui::vec2(width, 12.0));
+    let steps = 48;
+    for i in 0..steps {
+        let w = bar.width() / steps as f32;
+        let r = egui::Rect::from_min_size(
+            bar.min + egui::vec2(w * i as f32, 0.0),
+            egui::vec2(w + 0.5, bar.height()),
+        );
+        ui.painter()
+            .rect_filled(r, 0.0, colour_map((i as f64 + 0.5) / steps as f64));
+    }
+    let text = ui.visuals().text_color();
+    // A tick label is about 40 points wide.
+    let (ticks, step) = bar_ticks(lo, hi, ((width / 40.0) as usize).clamp(2, 6));
+    let decimals = (-step.log10().floor()).clamp(0.0, 12.0) as usize;
+    for v in ticks {
+        let f = if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
+        let x = bar.left() + bar.width() * f as f32;
+        ui.painter().line_segment(
+            [
+                egui::pos2(x, bar.bottom()),
+                egui::pos2(x, bar.bottom() + 3.0),
+            ],
+            egui::Stroke::new(1.0, text),
+        );
+        ui.painter().text(
+            egui::pos2(x, bar.bottom() + 4.0),
+            egui::Align2::CENTER_TOP,
+            format!("{v:.decimals$}"),
+            egui::FontId::proportional(11.0),
+            text,
+        );
+    }
 }
 
 #[cfg(test)]
@@ -348,5 +393,29 @@ mod tests {
         assert_eq!(cell_extent(&b, 4), (2.25, 2.75));
         let one = Axis { steps: 1, ..b };
         assert_eq!(cell_extent(&one, 0), (0.0, 1.0));
+    }
+
+    #[test]
+    fn colour_bar_ticks_are_round_steps_within_the_scale() {
+        let (ticks, step) = bar_ticks(0.137, 0.912, 5);
+        assert_eq!(step, 0.2);
+        assert_eq!(ticks.len(), 4, "{ticks:?}");
+        assert!(ticks.iter().all(|t| (0.137..=0.912).contains(t)));
+        let (ticks, _) = bar_ticks(3.0, 3.0, 5);
+        assert_eq!(ticks, vec![3.0]);
+    }
+
+    #[test]
+    fn per_panel_ranges_are_each_controllers_own() {
+        let row = |a: f64, b: f64| {
+            let mut r = [None; CONTROLLER_COUNT];
+            (r[0], r[1]) = (Some(a), Some(b));
+            r
+        };
+        let values = vec![row(1.0, 10.0), row(2.0, 30.0)];
+        let k = ControllerKind::ALL;
+        assert_eq!(finite_range(&values, Some(k[0])), Some((1.0, 2.0)));
+        assert_eq!(finite_range(&values, Some(k[1])), Some((10.0, 30.0)));
+        assert_eq!(finite_range(&values, None), Some((1.0, 30.0)));
     }
 }

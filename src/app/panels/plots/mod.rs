@@ -11,25 +11,38 @@ use crate::core::sim::{LaneResult, RunResult, Series};
 mod plot;
 
 pub use plot::{
-    decimated, legend_row_ui, nice_grid_spacer, readout, tick_label, time_plot_ui, Curve,
-    MAX_POINTS,
+    decimated, input_plot_ui, ladder_step, legend_row_ui, nice_grid_spacer, readout, tick_label,
+    time_plot_ui, truth_colour, with_ticks, x_axis, y_axis, Curve, MAX_POINTS, X_LABEL_SPACING,
+    Y_LABEL_SPACING,
 };
 use plot::{plot_ui, PIN_PREFIX};
 
 /// Pinned runs (pin number, run), drawn faded and dashed behind the live ones.
 pub type Pins = [(usize, std::sync::Arc<RunResult>)];
 
-/// One faded, dashed curve per controller of each pinned run: `value(series, i)` for the
-/// samples up to time `cursor` (s); with `pjm`, only for controllers that estimate a PJM.
+/// Whether `kind` is on in the live run: a pinned run's curves of a controller switched
+/// off since (or by a lesson) would compare against nothing on screen.
+pub fn live_has(live: &RunResult, kind: ControllerKind) -> bool {
+    live.lanes.iter().any(|l| l.controller == kind)
+}
+
+/// One faded, dashed curve per controller of each pinned run that is on in the `live` run:
+/// `value(series, i)` for the samples up to time `cursor` (s); with `pjm`, only for
+/// controllers that estimate a PJM.
 fn pinned_curves(
     pins: &Pins,
+    live: &RunResult,
     cursor: f64,
     pjm: bool,
     value: impl Fn(&crate::core::sim::Series, usize) -> f64,
 ) -> Vec<Curve> {
     let mut out = Vec::new();
     for (i, r) in pins {
-        for l in r.lanes.iter().filter(|l| !pjm || !l.series.phi.is_empty()) {
+        let shown = r
+            .lanes
+            .iter()
+            .filter(|l| (!pjm || !l.series.phi.is_empty()) && live_has(live, l.controller));
+        for l in shown {
             let s = &l.series;
             let ts = r.config.simulation.sample_time;
             let last = ((cursor / ts).floor().max(0.0) as usize).min(s.len().saturating_sub(1));
@@ -68,7 +81,9 @@ pub fn outputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     let refc = style::reference_colour(ui);
     let labels = ["x (m)", "y (m)", "ψ (°)"];
     for (axis, label) in labels.iter().enumerate() {
-        let mut curves = pinned_curves(pins, cursor, false, |s, i| scale(axis, s.eta[i][axis]));
+        let mut curves = pinned_curves(pins, &view.result, cursor, false, |s, i| {
+            scale(axis, s.eta[i][axis])
+        });
         if let Some(first) = view.result.lanes.first() {
             let s = &first.series;
             curves.push(Curve {
@@ -99,21 +114,25 @@ fn scale(axis: usize, v: f64) -> f64 {
     }
 }
 
-/// Control inputs F_u, F_v, M_r (paper Figures 1e–g, 3e–g).
+/// Control inputs F_u, F_v, M_r (paper Figures 1e–g, 3e–g), each on an axis that spans its
+/// actuator limit (`plant.vehicle.tau_max`) whatever the run uses of it.
 pub fn inputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     diverged_note(ui, view);
     let last = view.index_at(cursor);
     // Each plot has its legend row (about 22 px) above it.
     let h = (ui.available_height() / 3.0 - 30.0).max(100.0);
-    for (axis, label) in ["F_u (N)", "F_v (N)", "M_r (N·m)"].iter().enumerate() {
-        let mut curves = pinned_curves(pins, cursor, false, |s, i| s.tau[i][axis]);
+    let tau_max = view.result.config.plant.vehicle.tau_max;
+    let axes = [("F_u (N)", "N"), ("F_v (N)", "N"), ("M_r (N·m)", "N·m")];
+    for (axis, (label, unit)) in axes.iter().enumerate() {
+        let mut curves = pinned_curves(pins, &view.result, cursor, false, |s, i| s.tau[i][axis]);
         curves.extend(lanes(view).map(|l| Curve {
             name: l.controller.name().into(),
             colour: style::controller_colour(l.controller),
             points: decimated(&l.series.t, last, |i| l.series.tau[i][axis]),
             dashed: false,
         }));
-        time_plot_ui(ui, &format!("in{axis}"), label, curves, cursor, h);
+        let limit = (tau_max[axis], *unit);
+        input_plot_ui(ui, &format!("in{axis}"), label, curves, cursor, h, limit);
     }
 }
 
@@ -127,7 +146,9 @@ pub fn errors_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
         .iter()
         .enumerate()
     {
-        let mut curves = pinned_curves(pins, cursor, false, |s, i| scale(axis, s.error[i][axis]));
+        let mut curves = pinned_curves(pins, &view.result, cursor, false, |s, i| {
+            scale(axis, s.error[i][axis])
+        });
         curves.extend(lanes(view).map(|l| Curve {
             name: l.controller.name().into(),
             colour: style::controller_colour(l.controller),
@@ -144,7 +165,9 @@ pub fn velocities_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     // Each plot has its legend row (about 22 px) above it.
     let h = (ui.available_height() / 3.0 - 30.0).max(100.0);
     for (axis, label) in ["u (m/s)", "v (m/s)", "r (°/s)"].iter().enumerate() {
-        let mut curves = pinned_curves(pins, cursor, false, |s, i| scale(axis, s.nu[i][axis]));
+        let mut curves = pinned_curves(pins, &view.result, cursor, false, |s, i| {
+            scale(axis, s.nu[i][axis])
+        });
         for l in lanes(view) {
             let s = &l.series;
             let c = style::controller_colour(l.controller);
@@ -183,14 +206,16 @@ pub fn pjm_ui(
         .auto_shrink([false; 2])
         .show(ui, |ui| {
             rerun = pjm_header_ui(ui, view, show_predicted, true_pjm);
+            pjm_legend_ui(ui, view, *show_predicted, pins);
             let h = ((avail - 220.0) / 3.0 - 10.0).max(90.0);
             ui.columns(3, |cols| {
                 for (c, col) in cols.iter_mut().enumerate() {
                     for r in 0..3 {
                         let e = 3 * r + c;
-                        let curves = pjm_curves(view, cursor, e, *show_predicted, pins);
+                        let shown = (*show_predicted, truth_colour(col));
+                        let curves = pjm_curves(view, cursor, e, shown, pins);
                         let title = format!("φ{}{}", r + 1, c + 1);
-                        plot_ui(col, &format!("phi{e}"), &title, curves, cursor, h);
+                        plot_ui(col, &format!("phi{e}"), &title, curves, cursor, h, None);
                     }
                 }
             });
@@ -228,12 +253,42 @@ fn pjm_header_ui(
             ));
         }
     }
-    ui.horizontal(|ui| {
-        for l in lanes(view).filter(|l| !l.series.phi.is_empty()) {
-            style::controller_label(ui, l.controller);
-        }
-    });
     rerun
+}
+
+/// The legend of the nine PJM plots: each estimating controller, the truth (one neutral
+/// entry for every controller's), the AR prediction and the pinned runs, where drawn.
+fn pjm_legend_ui(ui: &mut Ui, view: &RunView, show_predicted: bool, pins: &Pins) {
+    let entry = |name: &str, colour: Color32, dashed: bool| Curve {
+        name: name.into(),
+        colour,
+        points: Vec::new(),
+        dashed,
+    };
+    let estimating: Vec<&LaneResult> = lanes(view).filter(|l| !l.series.phi.is_empty()).collect();
+    let mut legend: Vec<Curve> = estimating
+        .iter()
+        .map(|l| {
+            entry(
+                l.controller.name(),
+                style::controller_colour(l.controller),
+                false,
+            )
+        })
+        .collect();
+    if estimating.iter().any(|l| !l.series.phi_true.is_empty()) {
+        legend.push(entry("true Jacobian (each run's)", truth_colour(ui), true));
+    }
+    let predicting = estimating
+        .iter()
+        .find(|l| l.controller != ControllerKind::Mfac);
+    if let Some(l) = predicting.filter(|_| show_predicted) {
+        let paler = style::controller_colour(l.controller).gamma_multiply(0.6);
+        legend.push(entry("AR prediction (paler)", paler, true));
+    }
+    let pinned = pinned_curves(pins, &view.result, 0.0, true, |_, _| 0.0);
+    legend.extend(pinned);
+    legend_row_ui(ui, &legend);
 }
 
 /// The curves of Φ̂ element `e` (row-major): the pins', then each estimating controller's
@@ -242,11 +297,11 @@ fn pjm_curves(
     view: &RunView,
     cursor: f64,
     e: usize,
-    show_predicted: bool,
+    (show_predicted, truth): (bool, Color32),
     pins: &Pins,
 ) -> Vec<Curve> {
     let last = view.index_at(cursor);
-    let mut curves = pinned_curves(pins, cursor, true, |s, i| s.phi[i][e]);
+    let mut curves = pinned_curves(pins, &view.result, cursor, true, |s, i| s.phi[i][e]);
     // Controllers without a PJM estimate (the PI references) have nothing here.
     for l in lanes(view).filter(|l| !l.series.phi.is_empty()) {
         let colour = style::controller_colour(l.controller);
@@ -257,11 +312,11 @@ fn pjm_curves(
             dashed: false,
         });
         if !l.series.phi_true.is_empty() {
-            // Full colour, dashed: the truth must stand out against the solid
-            // estimate, so that an estimate far from it is seen at a glance.
+            // The neutral truth colour, dashed: never the estimate's colour, so that an
+            // estimate far from the truth is seen at a glance.
             curves.push(Curve {
                 name: format!("{} true", l.controller.name()),
-                colour,
+                colour: truth,
                 points: decimated(
                     &l.series.t,
                     last.min(l.series.phi_true.len().saturating_sub(1)),
@@ -322,8 +377,9 @@ pub fn observer_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
         cursor,
         h: ((ui.available_height() - 30.0) / 4.0 - 30.0).max(90.0),
         estimate: style::controller_colour(ControllerKind::Fmfapc),
-        measurement: Color32::from_gray(150),
-        truth: style::reference_colour(ui),
+        // Amber: neither grey (the truth's) nor a controller's colour.
+        measurement: Color32::from_rgb(230, 160, 40),
+        truth: truth_colour(ui),
     };
     ui.columns(2, |cols| {
         for (col, (axis, label)) in cols.iter_mut().zip([(3usize, "u (m/s)"), (5, "r (°/s)")]) {
@@ -429,7 +485,8 @@ impl ObserverPlots<'_> {
             return;
         }
         let names = ["u low", "u high"];
-        let curves = (0..s.weights[0].len())
+        let rules = s.weights[0].len();
+        let curves = (0..rules)
             .map(|r| Curve {
                 name: format!(
                     "rule {}: {}, |v| {}, |r| {}",
@@ -438,11 +495,19 @@ impl ObserverPlots<'_> {
                     ["low", "high"][(r >> 1) & 1],
                     ["low", "high"][(r >> 2) & 1]
                 ),
-                colour: egui_plot::color_from_strength(ui, r as f32 / 7.0),
+                colour: rule_colour(r, rules),
                 points: decimated(&s.t, last.min(s.weights.len() - 1), |i| s.weights[i][r]),
                 dashed: false,
             })
             .collect();
         time_plot_ui(ui, "weights", "h_i(z) (eq 7)", curves, self.cursor, self.h);
     }
+}
+
+/// Colour of fuzzy rule `r` of `rules`: hues evenly around the wheel, alternately lighter
+/// and darker so that neighbours differ in two ways (the weights' curves cross often).
+fn rule_colour(r: usize, rules: usize) -> Color32 {
+    let hue = r as f32 / rules.max(1) as f32;
+    let value = if r % 2 == 0 { 0.95 } else { 0.7 };
+    egui::ecolor::Hsva::new(hue, 0.8, value, 1.0).into()
 }

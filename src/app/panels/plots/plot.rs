@@ -41,7 +41,51 @@ pub fn time_plot_ui(
     height: f32,
 ) {
     legend_row_ui(ui, &curves);
-    plot_ui(ui, id, y_label, curves, cursor, height);
+    plot_ui(ui, id, y_label, curves, cursor, height, None);
+}
+
+/// [`time_plot_ui`] for an input whose actuator gives at most ±`limit`: the y axis always
+/// spans the limits, drawn as dotted lines with a legend entry, so that an input reads
+/// against what the thruster can give (a flat 0 on an axis of its own range says "unused",
+/// not "too small to see").
+#[allow(clippy::too_many_arguments)]
+pub fn input_plot_ui(
+    ui: &mut Ui,
+    id: &str,
+    y_label: &str,
+    curves: Vec<Curve>,
+    cursor: f64,
+    height: f32,
+    (limit, unit): (f64, &str),
+) {
+    let mut legend: Vec<Curve> = curves
+        .iter()
+        .map(|c| Curve {
+            name: c.name.clone(),
+            colour: c.colour,
+            points: Vec::new(),
+            dashed: c.dashed,
+        })
+        .collect();
+    legend.push(Curve {
+        name: format!("actuator limit ±{} {unit}", readout_short(limit)),
+        colour: limit_colour(ui),
+        points: Vec::new(),
+        dashed: true,
+    });
+    legend_row_ui(ui, &legend);
+    plot_ui(ui, id, y_label, curves, cursor, height, Some(limit));
+}
+
+/// A limit for a legend: as few digits as it needs (3.9, 20, 14).
+fn readout_short(v: f64) -> String {
+    let text = format!("{v:.3}");
+    text.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// The colour of the actuator-limit lines: the theme's faint text colour.
+fn limit_colour(ui: &Ui) -> Color32 {
+    ui.visuals().weak_text_color()
 }
 
 /// One swatch per distinct curve name, in the order the curves come (the table order for
@@ -136,30 +180,83 @@ pub fn tick_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f
     }
 }
 
-/// Grid steps on the 1–2–5 ladder (…, 0.01, 0.02, 0.05, 0.1, …), so that a small range gets
-/// intermediate labels; egui_plot's default ladder is powers of ten only, which leaves a
-/// 90 px plot of 0–0.1 with two labels.
-pub fn nice_grid_spacer<'a>() -> Box<dyn Fn(egui_plot::GridInput) -> Vec<egui_plot::GridMark> + 'a>
-{
-    egui_plot::uniform_grid_spacer(|input| {
-        let base = input.base_step_size.abs().max(1e-300);
-        let mut exp = base.log10().floor() as i32;
-        let ladder = [1.0, 2.0, 5.0];
-        let mut steps = Vec::with_capacity(3);
-        let mut k = 0;
-        while steps.len() < 3 {
-            let step = ladder[k] * 10f64.powi(exp);
-            if step >= base {
-                steps.push(step);
-            }
-            k += 1;
-            if k == ladder.len() {
-                k = 0;
-                exp += 1;
+/// Least distance (points) between two labelled ticks on an x axis: room for "100.0".
+pub const X_LABEL_SPACING: f32 = 34.0;
+/// Least distance (points) between two labelled ticks on a y axis: a line of text and a gap.
+pub const Y_LABEL_SPACING: f32 = 20.0;
+/// Least distance (points) between grid lines; egui_plot's `base_step_size` is this many
+/// points in data units, which is how the spacer learns the plot's scale.
+const GRID_SPACING: f32 = 8.0;
+
+/// The smallest step of the 1–2–5 ladder (…, 0.01, 0.02, 0.05, 0.1, …) that is at least
+/// `min_step` (> 0).
+pub fn ladder_step(min_step: f64) -> f64 {
+    let min_step = min_step.abs().max(1e-300);
+    let mut decade = 10f64.powi(min_step.log10().floor() as i32);
+    loop {
+        for m in [1.0, 2.0, 5.0] {
+            if m * decade >= min_step * (1.0 - 1e-9) {
+                return m * decade;
             }
         }
-        [steps[0], steps[1], steps[2]]
+        decade *= 10.0;
+    }
+}
+
+/// The one tick rule of every plot: labels every L, where L is the smallest 1–2–5 step at
+/// least `label_points` apart on screen, and finer, unlabelled grid lines at L/2 (L/5 when
+/// L is a 5). The steps divide one another, so the labelled ticks are evenly spaced
+/// (egui_plot's default mixes the labels of two steps, 0.10, 0.08, 0.06, 0.05, 0.04), and
+/// every label has the decimals of L. Use it with [`x_axis`]/[`y_axis`] and
+/// [`with_ticks`], which set the label spacing and grid spacing it assumes.
+pub fn nice_grid_spacer<'a>(
+    label_points: f32,
+) -> Box<dyn Fn(egui_plot::GridInput) -> Vec<egui_plot::GridMark> + 'a> {
+    egui_plot::uniform_grid_spacer(move |input| {
+        let per_point = input.base_step_size.abs() / GRID_SPACING as f64;
+        let label = ladder_step(per_point * label_points as f64);
+        let leading = label / 10f64.powi(label.log10().floor() as i32);
+        let fine = if leading > 4.0 {
+            label / 5.0
+        } else {
+            label / 2.0
+        };
+        [fine, label, label]
     })
+}
+
+/// An x axis titled `label` whose ticks follow [`nice_grid_spacer`] (labels from
+/// [`tick_label`]).
+pub fn x_axis(label: &str) -> AxisHints<'static> {
+    AxisHints::new_x()
+        .label(label.to_string())
+        .label_spacing(X_LABEL_SPACING - 0.01..=X_LABEL_SPACING)
+        .formatter(tick_label)
+}
+
+/// A y axis titled `label` whose ticks follow [`nice_grid_spacer`].
+pub fn y_axis(label: &str) -> AxisHints<'static> {
+    AxisHints::new_y()
+        .label(label.to_string())
+        .label_spacing(Y_LABEL_SPACING - 0.01..=Y_LABEL_SPACING)
+        .formatter(tick_label)
+}
+
+/// `plot` with the one tick rule ([`nice_grid_spacer`]) on both axes.
+pub fn with_ticks(plot: Plot<'_>) -> Plot<'_> {
+    plot.grid_spacing(GRID_SPACING..=300.0)
+        .x_grid_spacer(nice_grid_spacer(X_LABEL_SPACING))
+        .y_grid_spacer(nice_grid_spacer(Y_LABEL_SPACING))
+}
+
+/// The colour of every truth line (the plant's true Jacobian, the observer's true state): a
+/// neutral grey of the theme, never a controller's colour.
+pub fn truth_colour(ui: &Ui) -> Color32 {
+    if ui.visuals().dark_mode {
+        Color32::from_gray(200)
+    } else {
+        Color32::from_gray(70)
+    }
 }
 
 /// One time plot of `curves` with the playback cursor at `cursor` (s) and a hover readout.
@@ -170,24 +267,23 @@ pub(super) fn plot_ui(
     curves: Vec<Curve>,
     cursor: f64,
     height: f32,
+    limit: Option<f64>,
 ) {
-    // Labels 30–40 px apart at full strength (egui_plot's default wants 60–80 px, which
-    // leaves the narrow PJM plots with a lone "0"), and a y axis that reads off at least
-    // three values on a 90 px plot.
+    let limit_colour = limit_colour(ui);
+    // Labels 34 and 20 points apart (egui_plot's default wants 60–80, which leaves the
+    // narrow PJM plots with a lone "0"): a 90-point plot reads off at least three values.
     let (w, w_dashed) = (
         style::line_width(ui.ctx(), 1.2),
         style::line_width(ui.ctx(), 1.0),
     );
-    let response = Plot::new(id)
-        .height(height)
-        .custom_x_axes(vec![AxisHints::new_x()
-            .label("t (s)")
-            .label_spacing(30.0..=40.0)])
-        .custom_y_axes(vec![AxisHints::new_y()
-            .label(y_label)
-            .label_spacing(16.0..=26.0)
-            .formatter(tick_label)])
-        .y_grid_spacer(nice_grid_spacer())
+    let mut plot = with_ticks(Plot::new(id)).height(height);
+    if let Some(m) = limit {
+        // 8 % beyond the limits, so that an input at its limit is not drawn on the frame.
+        plot = plot.include_y(1.08 * m).include_y(-1.08 * m);
+    }
+    let response = plot
+        .custom_x_axes(vec![x_axis("t (s)")])
+        .custom_y_axes(vec![y_axis(y_label)])
         .link_axis(egui::Id::unique("time_axis"), [true, false])
         .link_cursor(egui::Id::unique("time_cursor"), [true, false])
         // Our readout below replaces the coordinates egui_plot would print.
@@ -210,6 +306,14 @@ pub(super) fn plot_ui(
                     line = line.style(LineStyle::dashed_dense()).width(w_dashed);
                 }
                 plot_ui.line(line);
+            }
+            for m in limit.into_iter().flat_map(|m| [m, -m]) {
+                plot_ui.hline(
+                    egui_plot::HLine::new("actuator limit", m)
+                        .color(limit_colour)
+                        .style(LineStyle::dotted_dense())
+                        .width(1.0),
+                );
             }
             plot_ui.vline(
                 VLine::new("", cursor)
@@ -247,5 +351,53 @@ mod tests {
         assert!(pts.windows(2).all(|w| w[0][0] <= w[1][0]));
         let short = decimated(&t, 9, |i| i as f64);
         assert_eq!(short.len(), 10);
+    }
+
+    #[test]
+    fn the_ladder_is_one_two_five() {
+        assert_eq!(ladder_step(0.013), 0.02);
+        assert_eq!(ladder_step(0.02), 0.02);
+        assert_eq!(ladder_step(0.021), 0.05);
+        assert_eq!(ladder_step(0.06), 0.1);
+        assert_eq!(ladder_step(3.0), 5.0);
+        assert_eq!(ladder_step(700.0), 1000.0);
+    }
+
+    /// The labelled ticks (those at least the label spacing apart) of a y axis over
+    /// `bounds`, `points` high.
+    fn labelled(bounds: (f64, f64), points: f64) -> Vec<f64> {
+        let per_point = (bounds.1 - bounds.0) / points;
+        let marks = nice_grid_spacer(Y_LABEL_SPACING)(egui_plot::GridInput {
+            bounds,
+            base_step_size: per_point * GRID_SPACING as f64,
+        });
+        marks
+            .iter()
+            .filter(|m| m.step_size / per_point > (Y_LABEL_SPACING - 0.01) as f64)
+            .map(|m| m.value)
+            .collect()
+    }
+
+    #[test]
+    fn labelled_ticks_are_evenly_spaced_on_a_one_two_five_step() {
+        // The PJM axis: 0.035..0.105 on 90 points gave 0.04, 0.05, 0.06, 0.08, 0.10.
+        for (bounds, points) in [
+            ((0.035, 0.105), 90.0),
+            ((-3.0, 41.0), 300.0),
+            ((0.0, 1.0), 57.0),
+        ] {
+            let ticks = labelled(bounds, points);
+            assert!(ticks.len() >= 3, "{bounds:?}: {ticks:?}");
+            let step = ticks[1] - ticks[0];
+            assert!(
+                ticks
+                    .windows(2)
+                    .all(|w| ((w[1] - w[0]) - step).abs() < 1e-9 * step),
+                "{bounds:?}: {ticks:?}"
+            );
+            assert!((ladder_step(step) - step).abs() < 1e-12, "{step}");
+            let apart = step * points / (bounds.1 - bounds.0);
+            assert!(apart >= Y_LABEL_SPACING as f64, "{apart} points apart");
+        }
     }
 }
