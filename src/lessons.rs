@@ -24,7 +24,7 @@
 //!   `auvlab config`) to their new values. The lesson's config is the preset with those
 //!   changes, validated as any config.
 //! * `tab` is one of `paths`, `outputs`, `velocities`, `inputs`, `errors`, `pjm`, `observer`,
-//!   `stability`, `step`, `sweep`, `montecarlo`.
+//!   `stability`, `step`, `sweep`, `montecarlo`, `script` (the script editor).
 //! * `answer` is a template. `{path}` inserts a number or text of the run: `FMFAPC.mad_x`
 //!   (any key of `auvlab run`'s metrics JSON, per controller; arrays by index, e.g.
 //!   `MFAC.saturated_fraction.0`), `config.current.speed` (any config value),
@@ -60,7 +60,7 @@ const BUILT_IN: [&str; 8] = [
 ];
 
 /// The tabs a lesson may open (the dashboard's, by their lower-case names).
-pub const TABS: [&str; 11] = [
+pub const TABS: [&str; 12] = [
     "paths",
     "outputs",
     "velocities",
@@ -72,6 +72,7 @@ pub const TABS: [&str; 11] = [
     "step",
     "sweep",
     "montecarlo",
+    "script",
 ];
 
 /// One lesson (see the module docs for the format).

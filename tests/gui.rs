@@ -883,3 +883,112 @@ fn an_imported_lesson_file_opens_as_a_lesson() {
         .query_by_label_contains("broken.json was not opened")
         .is_some());
 }
+
+// ---- Issue 29: the script editor (Script editor tab, src/app/panels/editor.rs) ----
+
+/// Steps until the run in progress has finished.
+fn issue29_finish_run(h: &mut Harness<'static, AuvLabApp>) {
+    for _ in 0..600 {
+        if !h.state().runner.busy() {
+            break;
+        }
+        h.step();
+    }
+    h.run_steps(3);
+}
+
+/// The MFAC template loaded and run from the editor flies beside the built-in MFAC with the
+/// same metrics; the editor shows both rows.
+#[test]
+fn issue29_the_editor_runs_the_mfac_template_beside_the_built_in() {
+    let mut h = harness();
+    h.get_by_label("Script").click();
+    h.run_steps(2);
+    assert_eq!(h.state().tab, Tab::Script);
+    assert!(h.query_by_label_contains("What a law can see and do").is_some());
+    // The picker starts at mfac.rhai.
+    h.get_by_label("Load").click();
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("Edited: press").is_some(),
+        "a loaded template is a draft until Run"
+    );
+    assert!(h.state().state.config.controllers.scripts.is_empty());
+    h.get_by_label("▶ Run").click();
+    h.run_steps(2);
+    issue29_finish_run(&mut h);
+    let c = &h.state().state.config.controllers;
+    assert_eq!(c.scripts.len(), 1);
+    assert_eq!(c.scripts[0].name, "MFAC script");
+    assert_eq!(
+        c.scripts[0].source,
+        auvlab::core::control::script::MFAC_TEMPLATE
+    );
+    assert!(c.enabled.includes(ControllerKind::Script1));
+    let (mine, builtin) = (
+        mad_x(h.state(), ControllerKind::Script1).unwrap(),
+        mad_x(h.state(), ControllerKind::Mfac).unwrap(),
+    );
+    assert!((mine - builtin).abs() <= 1e-9, "{mine} against {builtin}");
+    // The slot's tab, the verdict's rows and the controller list name it.
+    assert!(h.query_all_by_label("MFAC script").count() >= 2);
+    h.snapshot("script_editor_mfac");
+}
+
+/// A draft that does not parse is not run (the results stay) and its error names its line;
+/// a law that fails at run time names the sample and the line.
+#[test]
+fn issue29_a_broken_script_shows_its_error_at_its_line() {
+    let mut h = harness();
+    h.get_by_label("Script").click();
+    h.run_steps(2);
+    h.get_by_role(Role::MultilineTextInput).focus();
+    h.run_steps(1);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.run_steps(1);
+    h.get_by_role(Role::MultilineTextInput)
+        .type_text("let a = 1.0;\nlet oops = ;\n[a, 0.0, 0.0]\n");
+    h.run_steps(2);
+    h.get_by_label("▶ Run").click();
+    h.run_steps(2);
+    assert!(h.state().state.config.controllers.scripts.is_empty());
+    assert!(
+        h.query_by_label_contains("Does not parse – line 2, column").is_some(),
+        "the parse error names line 2"
+    );
+    assert!(h.state().runner.view.is_some(), "the results stay");
+
+    // A runtime error: index out of range at sample 5, line 2.
+    let source = "let a = [1.0];\nif k == 5 { a[7] }\n[0.0, 0.0, 0.0]\n";
+    let mut cfg = Config::preset(Preset::Comb);
+    cfg.controllers.scripts = vec![auvlab::core::control::script::ScriptSpec {
+        name: "Broken".into(),
+        source: source.into(),
+        uses_observer: false,
+    }];
+    cfg.controllers.enabled.set(ControllerKind::Script1, true);
+    let state = Persisted {
+        scenario: Scenario::Custom,
+        config: cfg.clone(),
+        custom: Some(cfg),
+        ..Persisted::default()
+    };
+    let mut h = harness_with(AuvLabApp::from_state(state, Vec::new(), Box::new(Desktop)));
+    issue29_finish_run(&mut h);
+    h.get_by_label("Script").click();
+    h.run_steps(3);
+    h.get_by_label_contains("Failed at sample 5, line 2 – stopped at t = 0.5 s: script controller 'Broken'");
+    // The built-in MFAC flew on.
+    assert!(h
+        .state()
+        .runner
+        .view
+        .as_ref()
+        .unwrap()
+        .result
+        .lane(ControllerKind::Mfac)
+        .unwrap()
+        .diverged
+        .is_none());
+    h.snapshot("script_editor_runtime_error");
+}

@@ -22,54 +22,31 @@ fn init(c) {
     }
 }
 
-// The vector helpers (dot, mat_vec, mat_t_vec, frobenius_sq, vec_add, vec_sub, vec_mul,
-// vec_scale) sum in the order of the built-in's matrix products, and run natively.
+// The vector and matrix helpers (dot, mat_vec, mat_t_vec, frobenius_sq, vec_*, outer,
+// mat_add, mat_scale, pjm_reset) run natively and sum in the order of the built-in's
+// matrix products, so this script gives its numbers to the last bit.
 
-// Eqs 12 and 17 and §3.2's reset on the state (called as `state.estimate(dx, p)`, so
-// `this` is the state): updates phi, f_d, resets and the trend dx_prev.
-fn estimate(dx, p) {
-    let du = this.du_prev;
-    let predicted = mat_vec(this.phi, du);
-    let disturbance = if p.estimator_disturbance == "trend" { this.dx_prev } else { this.f_d };
-    let f_d = vec_sub(dx, predicted);                                   // eq 12
-    let innovation = vec_sub(f_d, disturbance);
-    let gain = p.zeta / (p.mu + dot(du, du));
-    let phi = this.phi;
-    let phi1 = p.phi_init;
-    let beta1 = p.beta1;
-    let upper = p.alpha * p.beta1;
-    let beta2 = p.beta2;
-    let resets = 0;
-    for i in 0..3 {
-        let row = phi[i];
-        for j in 0..3 {
-            let v = row[j] + innovation[i] * du[j] * gain;                // eq 17
-            // The reset rule, with sign(0) = 0 as printed.
-            let v1 = phi1[i][j];
-            let a = abs(v);
-            let sign_differs = (v > 0.0) != (v1 > 0.0) || (v < 0.0) != (v1 < 0.0);
-            let sign_flipped = sign_differs && !(p.learn_couplings && v1 == 0.0);
-            let out = if i == j { a <= beta1 || a >= upper } else { a >= beta2 };
-            if !is_finite(a) || (p.reset_enabled && (out || sign_flipped)) {
-                row[j] = v1;
-                resets += 1 << (3 * i + j);
-            } else {
-                row[j] = v;
-            }
-        }
-        phi[i] = row;
-    }
-    this.phi = phi;
-    this.dx_prev = dx;
-    this.f_d = f_d;
-    this.resets = resets;
-}
-
-// One sample: Δx(k) (zero at the first sample), the estimate, then eq 34 with the clamp.
+// One sample. Δx(k) (zero at the first sample):
 let dx = if k > 0 { vec_sub(x, state.x_prev) } else { [0.0, 0.0, 0.0] };
 state.x_prev = x;
-state.estimate(dx, p);
 
+// The estimator (§3.2): eq 12's f̂_d(k), eq 17's update of Φ̂ with the innovation
+// Δx(k) − Φ̂(k−1)Δu(k−1) − d(k−1), then the reset rule (pjm_reset: φ_ii back to φ_ii(1) if
+// |φ_ii| ≤ β₁, |φ_ii| ≥ αβ₁ or its sign changed; φ_ij if |φ_ij| ≥ β₂ or its sign changed;
+// a non-finite element always).
+let du = state.du_prev;
+let f_d = vec_sub(dx, mat_vec(state.phi, du));                              // eq 12
+let d = if p.estimator_disturbance == "trend" { state.dx_prev } else { state.f_d };
+let gain = p.zeta / (p.mu + dot(du, du));
+let phi = mat_add(state.phi, mat_scale(outer(vec_sub(f_d, d), du), gain));  // eq 17
+let reset = pjm_reset(phi, p.phi_init, p.beta1, p.beta2, p.alpha, p.reset_enabled,
+                      p.learn_couplings);
+state.phi = reset.phi;
+state.resets = reset.resets;
+state.f_d = f_d;
+state.dx_prev = dx;
+
+// The law, eq 34, clamped to the actuator limits:
 let error = vec_sub(refs[0], x);
 let gain = 1.0 / (p.lambda + frobenius_sq(state.phi));
 let du = vec_mul(vec_scale(mat_t_vec(state.phi, error), gain), p.rho);   // eq 34

@@ -295,6 +295,7 @@ impl AuvLabApp {
         let cursor = self.runner.cursor;
         match self.tab {
             Tab::Sweep => return self.batch.sweep_ui(ui, &self.state.config, &*self.platform),
+            Tab::Script => return self.script_editor_ui(ui),
             Tab::MonteCarlo => {
                 return self
                     .batch
@@ -343,7 +344,7 @@ impl AuvLabApp {
             Tab::Step => self
                 .analysis
                 .teaching_ui(ui, &view, cursor, self.runner.generation),
-            Tab::Sweep | Tab::MonteCarlo => {}
+            Tab::Sweep | Tab::MonteCarlo | Tab::Script => {}
         }
     }
 

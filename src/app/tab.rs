@@ -26,6 +26,8 @@ pub enum Tab {
     Sweep,
     /// Monte Carlo study.
     MonteCarlo,
+    /// The script controllers' editor (issue 29).
+    Script,
 }
 
 impl Tab {
@@ -51,11 +53,12 @@ impl Tab {
             Tab::Step => "One controller sample, number by number: eqs 12, 16–17, 18–20, 15, 23–24 (or 34 for MFAC; SIMC for the PI references).",
             Tab::Sweep => "A two-parameter sweep: one metric (eq 35) per controller and grid cell, as a heat map.",
             Tab::MonteCarlo => "Seeded runs with a random current and delay jitter: the spread of one metric per controller, with the 95 % CI of its mean.",
+            Tab::Script => "Write a control law in Rhai and fly it beside the built-ins: same plant, delay, guidance and metrics (eq 35).",
         }
     }
 
     /// Every tab, in the order of the tab bar.
-    pub const ALL: [Tab; 11] = [
+    pub const ALL: [Tab; 12] = [
         Tab::Paths,
         Tab::Outputs,
         Tab::Velocities,
@@ -67,6 +70,7 @@ impl Tab {
         Tab::Step,
         Tab::Sweep,
         Tab::MonteCarlo,
+        Tab::Script,
     ];
 
     pub(super) fn label(self) -> &'static str {
@@ -82,6 +86,7 @@ impl Tab {
             Tab::Step => "Step by step",
             Tab::Sweep => "Sweep",
             Tab::MonteCarlo => "Monte Carlo",
+            Tab::Script => "Script",
         }
     }
 }

@@ -3,6 +3,7 @@
 pub mod analysis;
 pub mod batch;
 pub mod controls;
+pub mod editor;
 pub mod lessons;
 pub mod metrics_table;
 pub mod paths;

@@ -196,6 +196,7 @@ fn register_linear_algebra(e: &mut Engine) {
             Ok(float_array(a.iter().zip(&b).map(|(x, y)| f(*x, *y))))
         }
     };
+    register_matrix_helpers(e);
     e.register_fn("vec_add", zip("vec_add", |x, y| x + y));
     e.register_fn("vec_sub", zip("vec_sub", |x, y| x - y));
     e.register_fn("vec_mul", zip("vec_mul", |x, y| x * y));
@@ -204,6 +205,88 @@ fn register_linear_algebra(e: &mut Engine) {
             floats(&a, "vec_scale")?.into_iter().map(|x| x * s),
         ))
     });
+}
+
+/// A 3×3 matrix (array of rows) from a script value, or a runtime error naming `what`.
+fn mat3(m: &rhai::Array, what: &str) -> Result<crate::Mat3, Box<EvalAltResult>> {
+    let r = rows(m, what)?;
+    if r.len() != 3 || r[0].len() != 3 {
+        return Err(format!(
+            "{what}: a 3×3 matrix is needed, got {}×{}",
+            r.len(),
+            r[0].len()
+        )
+        .into());
+    }
+    Ok(crate::Mat3::from_fn(|i, j| r[i][j]))
+}
+
+fn matrix_array(rows: impl IntoIterator<Item = Vec<f64>>) -> rhai::Array {
+    rows.into_iter()
+        .map(|r| Dynamic::from_array(float_array(r)))
+        .collect()
+}
+
+/// Matrix helpers for estimators written as scripts (eq 17 in three calls, §3.2's reset in
+/// one): each runs natively, element by element in the built-in's order, so a script using
+/// them reproduces the built-in MFAC bit for bit at a fraction of an interpreted loop's cost.
+fn register_matrix_helpers(e: &mut Engine) {
+    type R<T> = Result<T, Box<EvalAltResult>>;
+    e.register_fn(
+        "outer",
+        |a: rhai::Array, b: rhai::Array| -> R<rhai::Array> {
+            let (a, b) = (floats(&a, "outer")?, floats(&b, "outer")?);
+            Ok(matrix_array(
+                a.iter().map(|x| b.iter().map(|y| x * y).collect()),
+            ))
+        },
+    );
+    e.register_fn(
+        "mat_add",
+        |a: rhai::Array, b: rhai::Array| -> R<rhai::Array> {
+            let (a, b) = (rows(&a, "mat_add")?, rows(&b, "mat_add")?);
+            if a.len() != b.len() || a[0].len() != b[0].len() {
+                return Err("mat_add: matrices of different sizes".into());
+            }
+            Ok(matrix_array(a.iter().zip(&b).map(|(x, y)| {
+                x.iter().zip(y).map(|(x, y)| x + y).collect()
+            })))
+        },
+    );
+    e.register_fn("mat_scale", |a: rhai::Array, s: f64| -> R<rhai::Array> {
+        let a = rows(&a, "mat_scale")?;
+        Ok(matrix_array(
+            a.into_iter()
+                .map(|r| r.into_iter().map(|x| x * s).collect()),
+        ))
+    });
+    // §3.2's reset rule, the built-in's own code (ResetConfig::apply); returns #{phi, resets}.
+    #[allow(clippy::too_many_arguments)]
+    fn pjm_reset(
+        phi: rhai::Array,
+        phi_init: rhai::Array,
+        beta1: f64,
+        beta2: f64,
+        alpha: f64,
+        enabled: bool,
+        learn_couplings: bool,
+    ) -> Result<rhai::Map, Box<EvalAltResult>> {
+        let rule = crate::control::ResetConfig {
+            beta1,
+            beta2,
+            alpha,
+            enabled,
+            learn_couplings,
+        };
+        let (mut phi, phi1) = (mat3(&phi, "pjm_reset")?, mat3(&phi_init, "pjm_reset")?);
+        let resets = rule.apply(&mut phi, &phi1);
+        let mut out = rhai::Map::new();
+        let rows = (0..3).map(|i| (0..3).map(|j| phi[(i, j)]).collect());
+        out.insert("phi".into(), Dynamic::from_array(matrix_array(rows)));
+        out.insert("resets".into(), Dynamic::from_int(resets.into()));
+        Ok(out)
+    }
+    e.register_fn("pjm_reset", pjm_reset);
 }
 
 /// Compiles `source` against the variables a body sees (so that strict variables accept

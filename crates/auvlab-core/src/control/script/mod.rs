@@ -136,6 +136,10 @@ pub const TEMPLATES: [(&str, &str); 4] = [
 /// built-in [`super::mfac::Mfac`], operation for operation.
 pub const MFAC_TEMPLATE: &str = include_str!("../../../../../assets/controllers/mfac.rhai");
 
+/// What a law can see and do, in plain text (`assets/controllers/interface.txt`): the
+/// dashboard editor's help; the README quotes it verbatim (a test compares them).
+pub const INTERFACE_HELP: &str = include_str!("../../../../../assets/controllers/interface.txt");
+
 /// A template's source by file name (e.g. `"mfac.rhai"`).
 pub fn template(name: &str) -> Option<&'static str> {
     TEMPLATES.iter().find(|(n, _)| *n == name).map(|(_, s)| *s)
@@ -285,3 +289,4 @@ mod tests {
         }
     }
 }
+
