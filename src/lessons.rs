@@ -16,7 +16,8 @@
 //!   "tab": "inputs",
 //!   "look_at": "Which tab and curves to look at.",
 //!   "question": "One question.",
-//!   "answer": "F_u is at its limit {MFAC.saturated_fraction.0:%0} % of the time …"
+//!   "answer": "F_u is at its limit {MFAC.saturated_fraction.0:%0} % of the time …",
+//!   "metrics": ["saturated_fraction", "input_reversals_per_min", "mad_x"]
 //! }
 //! ```
 //!
@@ -34,6 +35,11 @@
 //!   `stability.failed` (Theorem 1's checks on FMFAPC's run, or the first controller's).
 //!   `{path:2}` gives 2 decimals, `{path:%0}` a percentage with none. `{?a<b|yes|no}` (or
 //!   `>`, or a single path, true when it is neither null, false nor 0) picks a phrase.
+//! * `metrics` (optional) names the metrics table's columns the lesson refers to, by the
+//!   keys of [`METRIC_COLUMNS`]; the presentation mode's metrics strip shows those. Without
+//!   it the strip shows [`DEFAULT_METRICS`].
+//! * `compare_with` (optional) is the id of a lesson whose run this one compares with; the
+//!   lesson panel then offers to pin that run.
 //!
 //! A referenced number the run does not have is an error, never a blank.
 
@@ -75,6 +81,30 @@ pub const TABS: [&str; 12] = [
     "script",
 ];
 
+/// The metrics table's columns a lesson may name in `metrics` (the dashboard's table uses
+/// the same keys): eq 35's MAD and STD (m, m, °), RMSE and maximum error (x / y, m), the
+/// cross-track error (mean / max, m), the control effort, the share at each actuator limit,
+/// the input reversals per minute, the PJM estimate's error and the status.
+pub const METRIC_COLUMNS: [&str; 14] = [
+    "mad_x",
+    "mad_y",
+    "mad_yaw_deg",
+    "std_x",
+    "std_y",
+    "std_yaw_deg",
+    "rmse",
+    "max_abs",
+    "cross_track",
+    "control_effort",
+    "saturated_fraction",
+    "input_reversals_per_min",
+    "pjm_rel_error",
+    "status",
+];
+
+/// The metrics strip of a lesson without a `metrics` field: the MAD columns.
+pub const DEFAULT_METRICS: [&str; 3] = ["mad_x", "mad_y", "mad_yaw_deg"];
+
 /// One lesson (see the module docs for the format).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -98,6 +128,13 @@ pub struct Lesson {
     pub question: String,
     /// The answer's template.
     pub answer: String,
+    /// The metrics table's columns it refers to ([`METRIC_COLUMNS`] keys), if it names them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub metrics: Option<Vec<String>>,
+    /// The id of a lesson whose run this one compares with: the lesson panel offers to pin
+    /// it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compare_with: Option<u32>,
 }
 
 /// Why a lesson cannot be read, set up or answered.
@@ -113,6 +150,14 @@ pub enum LessonError {
         id: u32,
         /// The tab it names.
         tab: String,
+    },
+    /// The lesson names a metrics column the table does not have.
+    #[error("lesson {id}: metric {metric:?} is none of {}", METRIC_COLUMNS.join(", "))]
+    UnknownMetric {
+        /// The lesson's id.
+        id: u32,
+        /// The column it names.
+        metric: String,
     },
     /// A config could not be turned into JSON (a bug; configs are plain data).
     #[error("lesson {id}: {source}")]
@@ -178,8 +223,27 @@ impl Lesson {
                 tab: lesson.tab,
             });
         }
+        if let Some(bad) = lesson
+            .metrics
+            .iter()
+            .flatten()
+            .find(|m| !METRIC_COLUMNS.contains(&m.as_str()))
+        {
+            return Err(LessonError::UnknownMetric {
+                id: lesson.id,
+                metric: bad.clone(),
+            });
+        }
         lesson.config()?;
         Ok(lesson)
+    }
+
+    /// The metrics columns it refers to: its `metrics`, or [`DEFAULT_METRICS`].
+    pub fn metric_columns(&self) -> Vec<&str> {
+        match &self.metrics {
+            Some(m) => m.iter().map(String::as_str).collect(),
+            None => DEFAULT_METRICS.to_vec(),
+        }
     }
 
     /// The config it runs: its preset with its changes.
@@ -414,5 +478,12 @@ mod tests {
         v["tab"] = json!("nowhere");
         let err = Lesson::from_json(&v.to_string()).unwrap_err().to_string();
         assert!(err.contains("tab \"nowhere\" is none of paths"), "{err}");
+        v["tab"] = json!("paths");
+        v["metrics"] = json!(["mad_x", "share"]);
+        let err = Lesson::from_json(&v.to_string()).unwrap_err().to_string();
+        assert!(err.contains("metric \"share\" is none of mad_x"), "{err}");
+        v.as_object_mut().unwrap().remove("metrics");
+        let l = Lesson::from_json(&v.to_string()).unwrap();
+        assert_eq!(l.metric_columns(), DEFAULT_METRICS.to_vec());
     }
 }

@@ -782,9 +782,7 @@ fn pinning_a_run_and_changing_lambda_shows_the_change() {
         h.step();
     }
     h.run_steps(2);
-    assert!(h
-        .query_by_label_contains("pin 1: controllers.lambda 0.56 → 1")
-        .is_some());
+    assert!(h.query_by_label_contains("pin 1: λ 0.56 → 1").is_some());
     let after = mad_x(h.state(), ControllerKind::Fmfapc).unwrap();
     assert_ne!(before, after);
     assert!(
@@ -905,7 +903,9 @@ fn issue29_the_editor_runs_the_mfac_template_beside_the_built_in() {
     h.get_by_label("Script").click();
     h.run_steps(2);
     assert_eq!(h.state().tab, Tab::Script);
-    assert!(h.query_by_label_contains("What a law can see and do").is_some());
+    assert!(h
+        .query_by_label_contains("What a law can see and do")
+        .is_some());
     // The picker starts at mfac.rhai.
     h.get_by_label("Load").click();
     h.run_steps(2);
@@ -953,7 +953,8 @@ fn issue29_a_broken_script_shows_its_error_at_its_line() {
     h.run_steps(2);
     assert!(h.state().state.config.controllers.scripts.is_empty());
     assert!(
-        h.query_by_label_contains("Does not parse – line 2, column").is_some(),
+        h.query_by_label_contains("Does not parse – line 2, column")
+            .is_some(),
         "the parse error names line 2"
     );
     assert!(h.state().runner.view.is_some(), "the results stay");
@@ -977,7 +978,9 @@ fn issue29_a_broken_script_shows_its_error_at_its_line() {
     issue29_finish_run(&mut h);
     h.get_by_label("Script").click();
     h.run_steps(3);
-    h.get_by_label_contains("Failed at sample 5, line 2 – stopped at t = 0.5 s: script controller 'Broken'");
+    h.get_by_label_contains(
+        "Failed at sample 5, line 2 – stopped at t = 0.5 s: script controller 'Broken'",
+    );
     // The built-in MFAC flew on.
     assert!(h
         .state()
@@ -991,4 +994,268 @@ fn issue29_a_broken_script_shows_its_error_at_its_line() {
         .diverged
         .is_none());
     h.snapshot("script_editor_runtime_error");
+}
+
+// ---- Issue 28, part 1: lecture layout, the table, pins set aside, links, notices ----
+
+/// The app at `size` (points), with a finished first run.
+fn issue28_harness(app: AuvLabApp, size: [f32; 2]) -> Harness<'static, AuvLabApp> {
+    let mut h = Harness::builder()
+        .with_size(size)
+        .with_context_setup(auvlab::app::style::install_fonts)
+        .build_ui_state(|ui, app: &mut AuvLabApp| app.frame_ui(ui), app);
+    h.run_steps(3);
+    h
+}
+
+/// Steps until the run in progress (and the pins' re-simulation) has finished.
+fn issue28_finish(h: &mut Harness<'static, AuvLabApp>) {
+    for _ in 0..600 {
+        if !h.state().runner.busy() {
+            break;
+        }
+        h.step();
+    }
+    h.run_steps(6);
+}
+
+/// Opening a lesson sets the user's pins aside (no foreign pinned curves, no Δ rows, no
+/// pin labels against the lesson's config); closing it brings them back, and the lesson
+/// panel's "Bring them back" restores scenario and pins at once.
+#[test]
+fn issue28_opening_a_lesson_sets_the_pins_aside() {
+    let mut h = harness();
+    h.get_by_label("Pin this run").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "λ")
+        .set_value_accesskit(1.5);
+    issue28_finish(&mut h);
+    assert!(h.query_by_label_contains("pin 1: λ 0.56 → 1.5").is_some());
+    let mine = h.state().state.pins.clone();
+    h.state_mut().open_lesson(2);
+    issue28_finish(&mut h);
+    let app = h.state();
+    assert!(app.state.pins.is_empty(), "the pins are set aside");
+    assert!(app.pinned_results().is_empty(), "no pinned run is drawn");
+    assert!(h.query_by_label_contains("pin 1:").is_none());
+    assert!(h.query_by_label_contains("Δ vs pin").is_none());
+    assert!(h
+        .query_by_label_contains(
+            "Lesson 3 (Add the 1.2 s delay): your custom scenario and your pin are set aside"
+        )
+        .is_some());
+    // Every tab draws without a pin.
+    for tab in Tab::ALL {
+        h.state_mut().tab = tab;
+        h.run_steps(1);
+        assert!(h.state().pinned_results().is_empty());
+    }
+    // Moving on keeps them aside; closing brings them back (with their runs).
+    h.get_by_label("Next").click();
+    issue28_finish(&mut h);
+    assert!(h.state().state.pins.is_empty());
+    h.get_by_label("Close").click();
+    issue28_finish(&mut h);
+    assert_eq!(h.state().state.pins, mine);
+    assert_eq!(h.state().pinned_results().len(), 1);
+    assert!(h
+        .state()
+        .undo_offered()
+        .is_some_and(|u| u.contains("Lesson 3 replaced your custom scenario")));
+    // Bring them back from the lesson panel: the scenario from before the lessons too.
+    let before = h.state().state.clone();
+    h.state_mut().undo();
+    issue28_finish(&mut h);
+    let custom = h.state().state.config.clone();
+    assert_eq!(custom.controllers.lambda, 1.5);
+    h.state_mut().open_lesson(0);
+    issue28_finish(&mut h);
+    h.get_by_label("Bring them back").click();
+    issue28_finish(&mut h);
+    let app = h.state();
+    assert!(app.lessons.open.is_none());
+    assert_eq!(app.state.config, custom);
+    assert_eq!(app.state.pins, mine);
+    assert_ne!(app.state, before, "the lesson's scenario is gone again");
+}
+
+/// Lesson 6 offers to pin lesson 4's run, which is then drawn and compared.
+#[test]
+fn issue28_lesson_6_pins_lesson_4s_run() {
+    let mut h = harness();
+    h.state_mut().open_lesson(5);
+    issue28_finish(&mut h);
+    h.get_by_label("Pin lesson 4's run to compare").click();
+    issue28_finish(&mut h);
+    let app = h.state();
+    assert_eq!(app.state.pins.len(), 1);
+    assert_eq!(app.state.pins[0].delay.seconds, 1.2);
+    assert_eq!(app.pinned_results().len(), 1);
+    assert!(h.query_by_label_contains("d 1.2 → 2 s").is_some());
+    // Lesson 4 ran MFAPC and MFAC: a Δ row for each.
+    assert_eq!(h.query_all_by_label("  Δ vs pin 1").count(), 2);
+    assert!(h.query_by_label("Pin lesson 4's run to compare").is_none());
+}
+
+/// The link holds the config (or lesson), the pins and the presentation mode, and opening
+/// it gives back the same state.
+#[test]
+fn issue28_the_shared_link_carries_config_pins_lesson_and_presentation() {
+    use auvlab::app::state::split_hash;
+    let mut h = harness();
+    h.get_by_label("Pin this run").click();
+    h.get_by_role_and_label(Role::Slider, "λ")
+        .set_value_accesskit(2.0);
+    issue28_finish(&mut h);
+    let app = h.state();
+    let link = app.share_fragment(&app.state.config, true);
+    assert!(link.starts_with("#cfg=") && link.contains("&pins=") && link.ends_with("&present"));
+    let mut other = harness();
+    let ctx = other.ctx.clone();
+    let parts = split_hash(&link);
+    let mut state = Persisted::default();
+    let cfg = auvlab::app::state::config_from_hash(&parts.main)
+        .unwrap()
+        .unwrap();
+    state.adopt_link(cfg);
+    *other.state_mut() = AuvLabApp::from_state(state, Vec::new(), Box::new(Desktop));
+    other.state_mut().apply_link_parts(&ctx, &parts);
+    issue28_finish(&mut other);
+    assert_eq!(other.state().state.config, h.state().state.config);
+    assert_eq!(other.state().state.pins, h.state().state.pins);
+    assert!(auvlab::app::style::presenting(&other.ctx));
+    // With a lesson open, its number stands for its config.
+    h.state_mut().open_lesson(2);
+    issue28_finish(&mut h);
+    let app = h.state();
+    assert_eq!(app.share_fragment(&app.state.config, false), "#lesson=3");
+}
+
+/// Warnings fade like information; a lesson's notice names it and goes when another lesson
+/// opens.
+#[test]
+fn issue28_warnings_fade_and_lesson_notices_follow_the_lesson() {
+    let mut h = harness();
+    h.state_mut().state.custom = Some(my_custom());
+    h.get_by_label("Pin this run").click();
+    h.run_steps(2);
+    h.state_mut().open_lesson(0);
+    issue28_finish(&mut h);
+    let about_1 = "Lesson 1 (The vehicle";
+    assert!(h.query_by_label_contains(about_1).is_some());
+    h.state_mut().open_lesson(1);
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains(about_1).is_none(),
+        "lesson 1's notice went"
+    );
+    h.state_mut()
+        .notices
+        .push(auvlab::app::Notice::warning("A warning."));
+    h.run_steps(2);
+    assert!(h.query_by_label("A warning.").is_some());
+    let start = h.ctx.input(|i| i.time);
+    while h.ctx.input(|i| i.time) - start < auvlab::app::NOTICE_SECONDS + 1.0 {
+        h.step();
+    }
+    h.run_steps(2);
+    assert!(
+        h.query_by_label("A warning.").is_none(),
+        "the warning faded"
+    );
+}
+
+/// The presentation mode hides the side panel (the menu bar's Parameters toggles it back),
+/// and the metrics strip shows the lesson's columns; snapshots of the lecture layout with
+/// lesson 3 at 1366×768 and 1920×1080.
+#[test]
+fn issue28_lecture_layout_with_lesson_3() {
+    for (size, name) in [
+        ([1366.0, 768.0], "lecture_lesson3_1366x768"),
+        ([1920.0, 1080.0], "lecture_lesson3_1920x1080"),
+    ] {
+        let mut h = issue28_harness(app(), size);
+        auvlab::app::style::set_presenting(&h.ctx, true);
+        h.state_mut().open_lesson(2);
+        issue28_finish(&mut h);
+        assert!(!h.state().side_panel, "the side panel is closed");
+        assert!(h.query_all_by_label("λ").next().is_none());
+        for head in ["at limit F_u / F_v / M_r %", "reversals /min", "MAD_x m"] {
+            assert!(h.query_by_label(head).is_some(), "the strip shows {head}");
+        }
+        assert!(
+            h.query_by_label("STD_x m").is_none(),
+            "not in lesson 3's strip"
+        );
+        h.snapshot(name);
+        h.get_by_label("Parameters").click();
+        h.run_steps(3);
+        assert!(h.state().side_panel);
+        assert!(
+            h.query_all_by_label("λ").next().is_some(),
+            "the toggle opens it in presentation mode"
+        );
+    }
+}
+
+/// The table: MAD before STD, the best MAD marked, a column picker whose choice is kept in
+/// the persisted state; snapshot at 1366×768 scrolled to its right end, with the
+/// controller column still in view.
+#[test]
+fn issue28_the_table_keeps_its_controller_column_and_picks_columns() {
+    let mut h = issue28_harness(app(), [1366.0, 768.0]);
+    issue28_finish(&mut h);
+    let mad = h.get_by_label("MAD_x m").rect();
+    let std = h.get_by_label("STD_x m").rect();
+    assert!(mad.left() < std.left(), "MAD before STD");
+    assert!(h
+        .query_by_label("predicts, on the observer's estimate")
+        .is_some());
+    // The lowest MAD_x is marked (its hover says what best means).
+    let v = h.state().runner.view.clone().unwrap();
+    let best = v
+        .result
+        .lanes
+        .iter()
+        .map(|l| l.metrics.x.mad)
+        .fold(f64::INFINITY, f64::min);
+    assert!(h.query_by_label(&format!("{best:.3}")).is_some());
+    // Scroll the values to their right end: the controller names stay.
+    let pos = std.center();
+    h.hover_at(pos);
+    for _ in 0..20 {
+        h.event(egui::Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Point,
+            delta: egui::vec2(-200.0, 0.0),
+            phase: egui::TouchPhase::Move,
+            source: egui::MouseWheelSource::Unknown,
+            modifiers: egui::Modifiers::NONE,
+        });
+        h.step();
+    }
+    h.run_steps(3);
+    assert!(
+        h.get_by_label("STD_x m").rect().left() < std.left(),
+        "the values scrolled"
+    );
+    h.snapshot("table_fixed_column_1366x768");
+    // The table's FMFAPC (not the switch on the left, nor the plot's legend).
+    let names: Vec<_> = h.query_all_by_label("FMFAPC").map(|n| n.rect()).collect();
+    let name = names.iter().find(|r| r.top() > mad.top()).unwrap();
+    assert!(
+        name.left() >= 0.0 && name.right() < mad.left(),
+        "the controller column stayed: {names:?}, MAD_x at {mad:?}"
+    );
+    // The picker hides a column, and the choice is persisted.
+    h.get_by_label("Columns").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::CheckBox, "STD_x m").click();
+    h.run_steps(2);
+    h.key_press(egui::Key::Escape);
+    h.run_steps(2);
+    assert!(h.state().state.hidden_columns.iter().any(|c| c == "std_x"));
+    assert!(h.query_by_label("STD_x m").is_none());
+    let stored = h.state().state.to_storage().unwrap();
+    let restored = Persisted::restore(&stored).unwrap();
+    assert!(restored.hidden_columns.iter().any(|c| c == "std_x"));
 }

@@ -99,24 +99,27 @@ impl AuvLabApp {
         let Some(v) = &self.runner.view else {
             return;
         };
-        // While a lesson's own scenario is shown, the link opens the lesson.
-        let hash = match self.lessons.current() {
-            Some(l) if self.lessons.shows_lesson_run(&v.result) => format!("#lesson={}", l.id),
-            _ => state::config_to_hash(&v.result.config),
-        };
-        let hash = format!(
-            "{hash}{}{}",
-            state::pins_to_hash(&self.state.pins),
-            if style::presenting(ctx) {
-                "&present"
-            } else {
-                ""
-            }
-        );
+        let hash = self.share_fragment(&v.result.config, style::presenting(ctx));
         if hash != self.last_hash {
             self.platform.set_link_fragment(&hash);
             self.last_hash = hash;
         }
+    }
+
+    /// The link fragment that opens `cfg` with the pins, the open lesson and the
+    /// presentation mode `presenting`: `#cfg=…` (or `#lesson=N` while the lesson's own
+    /// scenario is `cfg`), then `&pins=…` and `&present`. The address bar and File → Copy
+    /// link both use it, so a copied link restores what the address bar would.
+    pub fn share_fragment(&self, cfg: &crate::core::config::Config, presenting: bool) -> String {
+        let main = match self.lessons.current() {
+            Some(l) if self.lessons.shows_lesson_config(cfg) => format!("#lesson={}", l.id),
+            _ => state::config_to_hash(cfg),
+        };
+        format!(
+            "{main}{}{}",
+            state::pins_to_hash(&self.state.pins),
+            if presenting { "&present" } else { "" }
+        )
     }
 }
 

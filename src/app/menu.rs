@@ -4,7 +4,7 @@
 use egui::Ui;
 
 use super::platform::IoEvent;
-use super::state::{self, Scenario};
+use super::state::Scenario;
 use super::{style, AuvLabApp, Notice};
 
 /// A figure of the run shown, as SVG text.
@@ -29,6 +29,8 @@ impl AuvLabApp {
             ui.separator();
             self.scenario_ui(ui);
             ui.menu_button("View", view_menu_ui);
+            ui.toggle_value(&mut self.side_panel, "Parameters")
+                .on_hover_text("Show or hide the parameter panel on the left (the presentation mode hides it).");
             ui.separator();
             theme_ui(ui);
             ui.hyperlink_to("paper", "https://doi.org/10.3390/jmse11010207")
@@ -120,7 +122,7 @@ impl AuvLabApp {
         if let Some(base) = self.platform.link_base() {
             if ui
                 .button("Copy link")
-                .on_hover_text("A link that opens this exact configuration.")
+                .on_hover_text("A link that opens this exact state: the configuration (or the open lesson), the pins and the presentation mode.")
                 .clicked()
             {
                 self.copy_link(ui.ctx(), &base);
@@ -140,9 +142,13 @@ impl AuvLabApp {
             let text = format!("No link copied: the configuration is not valid ({err}).");
             self.notify(Notice::error(text));
         } else {
-            let url = format!("{base}{}", state::config_to_hash(&self.state.config));
-            self.platform.copy_text(ctx, url);
-            self.notify(Notice::info("Link copied to the clipboard."));
+            let fragment = self.share_fragment(&self.state.config, style::presenting(ctx));
+            self.platform.copy_text(ctx, format!("{base}{fragment}"));
+            let pins = match self.state.pins.len() {
+                0 => String::new(),
+                n => format!(" with {n} pin(s)"),
+            };
+            self.notify(Notice::info(format!("Link copied to the clipboard{pins}.")));
         }
     }
 

@@ -14,6 +14,7 @@
 //! corner have a file each.
 
 pub mod io;
+mod lesson_state;
 mod menu;
 mod notices;
 pub mod panels;
@@ -70,6 +71,17 @@ pub struct AuvLabApp {
     last_hash: String,
     /// The last result generation published to the page (`window.auvlabShown`).
     published_generation: u64,
+    /// Whether the parameter panel on the left is open (the menu bar's *Parameters* toggles
+    /// it; the presentation mode closes it).
+    pub side_panel: bool,
+    /// Whether the presentation mode was on last frame (its switch closes or opens the side
+    /// panel once, so the toggle works in both modes).
+    was_presenting: bool,
+    /// What the first lesson opened set aside, until the lessons close.
+    aside: Option<lesson_state::Aside>,
+    /// The lesson (id) the Undo offer is about, if it is about one: it goes when another
+    /// lesson opens.
+    undo_lesson: Option<u32>,
 }
 
 impl AuvLabApp {
@@ -142,6 +154,10 @@ impl AuvLabApp {
             platform,
             last_hash: String::new(),
             published_generation: 0,
+            side_panel: true,
+            was_presenting: false,
+            aside: None,
+            undo_lesson: None,
         };
         app.rerun();
         app
@@ -151,6 +167,7 @@ impl AuvLabApp {
     fn offer_undo(&mut self, undo: Option<Undo>) {
         if undo.is_some() {
             self.undo = undo;
+            self.undo_lesson = None;
         }
     }
 
@@ -210,27 +227,6 @@ impl AuvLabApp {
                 let undo = scenario::import_config(&mut self.state, name, *cfg);
                 self.config_replaced();
                 self.notify(Notice::info(format!("Imported {name}.")));
-                self.offer_undo(undo);
-            }
-            Err(e) => self.notify(Notice::error(e.to_string())),
-        }
-    }
-
-    /// Opens lesson `index` (0-based): its config becomes the custom scenario (a different
-    /// custom scenario it replaces can be had back with Undo) and its tab is shown.
-    pub fn open_lesson(&mut self, index: usize) {
-        let Some(lesson) = self.lessons.lessons.get(index).cloned() else {
-            self.notify(Notice::error(format!("There is no lesson {}.", index + 1)));
-            return;
-        };
-        match lesson.config() {
-            Ok(cfg) => {
-                let undo = scenario::open_lesson(&mut self.state, &lesson, cfg);
-                self.config_replaced();
-                if let Some(t) = Tab::from_key(&lesson.tab) {
-                    self.tab = t;
-                }
-                self.lessons.set_open(index);
                 self.offer_undo(undo);
             }
             Err(e) => self.notify(Notice::error(e.to_string())),
@@ -348,6 +344,74 @@ impl AuvLabApp {
         }
     }
 
+    /// The presentation mode was switched (menu, link or test): it closes the side panel
+    /// when it comes on and opens it when it goes; the toggle works in between.
+    fn follow_presentation(&mut self, ctx: &egui::Context) {
+        let presenting = style::presenting(ctx);
+        if presenting != self.was_presenting {
+            self.was_presenting = presenting;
+            self.side_panel = !presenting;
+        }
+    }
+
+    /// The lesson panel on the right, while a lesson is open, and what it asks for.
+    fn lesson_panel_ui(&mut self, ui: &mut Ui) {
+        if self.lessons.open.is_none() {
+            return;
+        }
+        let view = self.runner.view.clone();
+        let aside = self.set_aside_summary();
+        let pinnable = self.comparison_to_offer();
+        let action = egui::Panel::right("lesson")
+            .resizable(true)
+            .default_size(340.0)
+            .min_size(240.0)
+            .show(ui, |ui| {
+                let context = panels::lessons::PanelContext {
+                    view: view.as_deref(),
+                    generation: self.runner.generation,
+                    busy: self.runner.busy(),
+                    set_aside: aside.as_deref(),
+                    pinnable,
+                };
+                self.lessons.ui(ui, &context)
+            })
+            .inner;
+        use panels::lessons::LessonAction;
+        match action {
+            Some(LessonAction::Open(i)) => self.open_lesson(i),
+            Some(LessonAction::Close) => self.close_lessons(),
+            Some(LessonAction::RestoreBefore) => self.restore_before_lessons(),
+            Some(LessonAction::PinLesson(id)) => self.pin_lesson_run(id),
+            None => {}
+        }
+    }
+
+    /// The metrics table (with its column picker) under the view.
+    fn metrics_panel_ui(&mut self, ui: &mut Ui) {
+        let Some(v) = self.runner.view.clone() else {
+            ui.label("No results yet.");
+            return;
+        };
+        // Judged on the result shown, which may lag behind the editor.
+        let pins = self.pinned_results();
+        let hidden = &mut self.state.hidden_columns;
+        panels::metrics_table::metrics_ui(ui, &v, v.paper, self.runner.cursor, &pins, hidden);
+    }
+
+    /// The presentation mode's metrics strip: the open lesson's columns, or the MAD columns.
+    fn metrics_strip_ui(&mut self, ui: &mut Ui) {
+        let Some(v) = self.runner.view.clone() else {
+            ui.label("No results yet.");
+            return;
+        };
+        let keys = match self.lessons.current() {
+            Some(l) => l.metric_columns(),
+            None => crate::lessons::DEFAULT_METRICS.to_vec(),
+        };
+        panels::metrics_table::metrics_strip_ui(ui, &v.result, &keys);
+    }
+
     /// Whether a sweep or Monte Carlo study is running.
     pub fn batch_running(&self) -> bool {
         self.batch.busy()
@@ -361,7 +425,9 @@ impl AuvLabApp {
     /// Advances the run in progress by a frame's budget; true when it completed now (the
     /// link then follows it, where the app has one).
     fn advance_run(&mut self, ctx: &egui::Context) -> bool {
-        let completed = self.runner.advance();
+        // No pointer button held: no drag going on, so a run owed its true Jacobian may start.
+        let settled = !ctx.input(|i| i.pointer.any_down());
+        let completed = self.runner.advance(settled);
         if completed {
             self.update_link(ctx);
         }
@@ -373,6 +439,7 @@ impl AuvLabApp {
         let ctx = ui.ctx().clone();
         self.handle_io(&ctx);
         self.keyboard(&ctx);
+        self.runner.show_truth(self.tab == Tab::Pjm);
         self.advance_run(&ctx);
         // Batch jobs progress whichever tab is open; pinned runs are re-simulated one a frame.
         self.batch.poll(&*self.platform);
@@ -385,53 +452,31 @@ impl AuvLabApp {
             ctx.request_repaint_after(after);
         }
 
+        self.follow_presentation(&ctx);
         egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
         egui::Panel::top("playback").show(ui, |ui| self.playback_ui(ui));
-        if self.lessons.open.is_some() {
-            let view = self.runner.view.clone();
-            let action = egui::Panel::right("lesson")
+        self.lesson_panel_ui(ui);
+        if self.side_panel {
+            egui::Panel::left("parameters")
                 .resizable(true)
-                .default_size(340.0)
+                .default_size(330.0)
                 .min_size(240.0)
-                .show(ui, |ui| {
-                    self.lessons.ui(
-                        ui,
-                        view.as_deref(),
-                        self.runner.generation,
-                        self.runner.busy(),
-                    )
-                })
-                .inner;
-            match action {
-                Some(panels::lessons::LessonAction::Open(i)) => self.open_lesson(i),
-                Some(panels::lessons::LessonAction::Close) => self.lessons.open = None,
-                None => {}
-            }
+                .show(ui, |ui| self.left_panel_ui(ui));
         }
-        egui::Panel::left("parameters")
-            .resizable(true)
-            .default_size(330.0)
-            .min_size(240.0)
-            .show(ui, |ui| self.left_panel_ui(ui));
         // A run this frame's menu, lesson or parameter edits asked for is computed now, so
         // the panels below show its result in this frame, not the next; one more frame
         // brings the panels above up to date.
         if self.runner.unstarted() && self.advance_run(&ctx) {
             ctx.request_repaint();
         }
-        egui::Panel::bottom("metrics")
-            .resizable(true)
-            .default_size(150.0)
-            .show(ui, |ui| match self.runner.view.clone() {
-                Some(v) => {
-                    // Judged on the result shown, which may lag behind the editor.
-                    let pins = self.pinned_results();
-                    panels::metrics_table::metrics_ui(ui, &v, v.paper, self.runner.cursor, &pins);
-                }
-                None => {
-                    ui.label("No results yet.");
-                }
-            });
+        if style::presenting(&ctx) {
+            egui::Panel::bottom("metrics_strip").show(ui, |ui| self.metrics_strip_ui(ui));
+        } else {
+            egui::Panel::bottom("metrics")
+                .resizable(true)
+                .default_size(210.0)
+                .show(ui, |ui| self.metrics_panel_ui(ui));
+        }
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui));
         self.notices_ui(&ctx);
         if self.runner.generation != self.published_generation {

@@ -1,5 +1,6 @@
-//! Notices: short messages in a corner over the view (information expires, errors stay
-//! until dismissed), with the pending Undo offer above them.
+//! Notices: short messages in a corner over the view (information and warnings expire,
+//! errors stay until dismissed), with the pending Undo offer above them. A notice about a
+//! lesson names it and goes when another lesson opens.
 
 use super::{style, AuvLabApp};
 
@@ -8,6 +9,9 @@ use super::{style, AuvLabApp};
 pub enum Severity {
     /// Information (saved, copied, loaded…).
     Info,
+    /// Something the user should know that changed their work (it expires like
+    /// information: the action it may offer is the Undo offer, which stays).
+    Warning,
     /// Something failed or was refused.
     Error,
 }
@@ -19,11 +23,14 @@ pub struct Notice {
     pub text: String,
     /// How it is shown.
     pub severity: Severity,
-    /// egui time (s) it was first drawn; information expires [`NOTICE_SECONDS`] later.
+    /// egui time (s) it was first drawn; information and warnings expire
+    /// [`NOTICE_SECONDS`] later.
     pub shown_at: Option<f64>,
+    /// The lesson (its id) it is about, if any: it goes when another lesson opens.
+    pub lesson: Option<u32>,
 }
 
-/// How long an information notice stays, s (errors stay until dismissed).
+/// How long an information notice or a warning stays, s (errors stay until dismissed).
 pub const NOTICE_SECONDS: f64 = 8.0;
 
 impl Notice {
@@ -33,7 +40,24 @@ impl Notice {
             text: text.into(),
             severity: Severity::Info,
             shown_at: None,
+            lesson: None,
         }
+    }
+
+    /// A warning line (expires as information does).
+    pub fn warning(text: impl Into<String>) -> Self {
+        Self {
+            text: text.into(),
+            severity: Severity::Warning,
+            shown_at: None,
+            lesson: None,
+        }
+    }
+
+    /// The same notice, about lesson `id`.
+    pub fn about_lesson(mut self, id: u32) -> Self {
+        self.lesson = Some(id);
+        self
     }
 
     /// An error line.
@@ -42,6 +66,7 @@ impl Notice {
             text: text.into(),
             severity: Severity::Error,
             shown_at: None,
+            lesson: None,
         }
     }
 }
@@ -55,9 +80,19 @@ impl AuvLabApp {
         }
     }
 
+    /// A lesson other than `id` opened: the notices and the Undo offer about another lesson
+    /// go (they would name the wrong one).
+    pub(super) fn forget_other_lessons(&mut self, id: u32) {
+        self.notices.retain(|n| n.lesson.is_none_or(|l| l == id));
+        if self.undo_lesson.is_some_and(|l| l != id) {
+            self.undo = None;
+            self.undo_lesson = None;
+        }
+    }
+
     /// The notice corner: an overlay at the bottom right of the window, so that a notice
     /// never moves what the user was about to click. Information expires after
-    /// [`NOTICE_SECONDS`]; errors and the Undo offer stay until dismissed.
+    /// [`NOTICE_SECONDS`], warnings too; errors and the Undo offer stay until dismissed.
     pub(super) fn notices_ui(&mut self, ctx: &egui::Context) {
         let now = ctx.input(|i| i.time);
         for n in &mut self.notices {
@@ -66,7 +101,7 @@ impl AuvLabApp {
         self.notices.retain(|n| {
             n.severity == Severity::Error || n.shown_at.is_none_or(|t| now - t < NOTICE_SECONDS)
         });
-        if self.notices.iter().any(|n| n.severity == Severity::Info) {
+        if self.notices.iter().any(|n| n.severity != Severity::Error) {
             ctx.request_repaint_after(std::time::Duration::from_millis(500));
         }
         if self.notices.is_empty() && self.undo.is_none() {
@@ -93,6 +128,7 @@ impl AuvLabApp {
                         ui.horizontal_wrapped(|ui| {
                             let text = match n.severity {
                                 Severity::Error => style::error_text(ui, &n.text),
+                                Severity::Warning => style::warn_text(ui, &n.text),
                                 Severity::Info => egui::RichText::new(&n.text),
                             };
                             ui.label(text);

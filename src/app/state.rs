@@ -113,7 +113,14 @@ pub struct Persisted {
     /// Pinned runs' configs (at most [`MAX_PINS`]), drawn faded behind the live run and
     /// compared in the metrics table; re-simulated when restored (runs are deterministic).
     pub pins: Vec<Config>,
+    /// The metrics table's columns the user switched off (keys of
+    /// [`crate::lessons::METRIC_COLUMNS`]); the column picker edits it.
+    pub hidden_columns: Vec<String>,
 }
+
+/// The columns hidden until the user picks: RMSE and the maximum error, which say what MAD
+/// says with more weight on the worst samples (the table then fits a 1366 px screen).
+pub const DEFAULT_HIDDEN_COLUMNS: [&str; 2] = ["rmse", "max_abs"];
 
 /// Most runs that can be pinned at once.
 pub const MAX_PINS: usize = 4;
@@ -132,6 +139,7 @@ impl Default for Persisted {
             speed: Speed::X30,
             show_vehicles: true,
             pins: Vec::new(),
+            hidden_columns: DEFAULT_HIDDEN_COLUMNS.map(String::from).to_vec(),
         }
     }
 }
@@ -290,11 +298,36 @@ pub fn pins_from_hash(payload: &str) -> Result<Vec<Config>, LinkError> {
         .collect()
 }
 
-/// What differs between a pinned config and the live one, in a few words:
-/// `delay.seconds 1.2 → 0.6, controllers.lambda 0.56 → 1` (the label and the recording
-/// options do not count; a changed trajectory is "trajectory").
+/// What differs between a pinned config and the live one, in a few words, pinned value
+/// first: `d 0.6 → 1.2 s, λ 0.56 → 1` (numbers by their symbol and unit in the parameter
+/// table, [`crate::core::params`]; a controller switched on or off by its name; the label
+/// and the recording options do not count; a changed trajectory is "trajectory").
 pub fn pin_label(pin: &Config, live: &Config) -> String {
-    fn leaves(v: &serde_json::Value, at: &str, out: &mut Vec<(String, String)>) {
+    let (a, b) = (config_leaves(pin), config_leaves(live));
+    let mut paths: Vec<&String> = a.keys().chain(b.keys()).collect();
+    paths.sort();
+    paths.dedup();
+    let diffs: Vec<String> = paths
+        .into_iter()
+        .filter(|p| a.get(*p) != b.get(*p))
+        .map(|path| difference_label(path, a.get(path), b.get(path)))
+        .collect();
+    match diffs.len() {
+        0 => "same as the live run".into(),
+        1..=3 => diffs.join(", "),
+        n => format!("{}, and {} more", diffs[..2].join(", "), n - 2),
+    }
+}
+
+/// Every leaf of `cfg` by its path as the parameter table writes it
+/// (`controllers.phi_init[1][1]`), the trajectory as one leaf; without the label and the
+/// recording options.
+fn config_leaves(cfg: &Config) -> std::collections::BTreeMap<String, serde_json::Value> {
+    fn walk(
+        v: &serde_json::Value,
+        at: &str,
+        out: &mut std::collections::BTreeMap<String, serde_json::Value>,
+    ) {
         match v {
             serde_json::Value::Object(m) => {
                 for (k, x) in m {
@@ -303,47 +336,82 @@ pub fn pin_label(pin: &Config, live: &Config) -> String {
                     } else {
                         format!("{at}.{k}")
                     };
-                    if path == "name" || path == "recording" {
-                        continue;
+                    match path.as_str() {
+                        "name" | "recording" => {}
+                        "trajectory" => {
+                            out.insert(path, x.clone());
+                        }
+                        _ => walk(x, &path, out),
                     }
-                    if path == "trajectory" {
-                        out.push((path, x.to_string()));
-                        continue;
-                    }
-                    leaves(x, &path, out);
                 }
             }
-            other => out.push((at.to_string(), other.to_string())),
+            serde_json::Value::Array(items) => {
+                for (i, x) in items.iter().enumerate() {
+                    walk(x, &format!("{at}[{i}]"), out);
+                }
+            }
+            other => {
+                out.insert(at.to_string(), other.clone());
+            }
         }
     }
-    let (mut a, mut b) = (Vec::new(), Vec::new());
-    // Configs always serialise (see `config_to_hash`): the defaults are never taken.
-    leaves(&serde_json::to_value(pin).unwrap_or_default(), "", &mut a);
-    leaves(&serde_json::to_value(live).unwrap_or_default(), "", &mut b);
-    let (a, b): (
-        std::collections::BTreeMap<_, _>,
-        std::collections::BTreeMap<_, _>,
-    ) = (a.into_iter().collect(), b.into_iter().collect());
-    let none = "–".to_string();
-    let mut paths: Vec<&String> = a.keys().chain(b.keys()).collect();
-    paths.sort();
-    paths.dedup();
-    let diffs: Vec<String> = paths
-        .into_iter()
-        .filter(|p| a.get(*p) != b.get(*p))
-        .map(|path| {
-            if path == "trajectory" {
-                "trajectory".to_string()
+    let mut out = std::collections::BTreeMap::new();
+    // Configs always serialise (see `config_to_hash`): the default is never taken.
+    walk(&serde_json::to_value(cfg).unwrap_or_default(), "", &mut out);
+    out
+}
+
+/// One difference: `λ 0.56 → 1`, `d 0.6 → 1.2 s`, `FMFAPC on → off`, `law "a" → "b"`.
+fn difference_label(
+    path: &str,
+    pinned: Option<&serde_json::Value>,
+    live: Option<&serde_json::Value>,
+) -> String {
+    use serde_json::Value;
+    if path == "trajectory" {
+        return "trajectory".into();
+    }
+    let text = |v: Option<&Value>| match v {
+        None | Some(Value::Null) => "–".to_string(),
+        Some(Value::Number(n)) => {
+            let x = n.as_f64().unwrap_or(f64::NAN);
+            // Four significant digits at most: a label, not a record.
+            let t = format!("{:.4}", x);
+            let t = t.trim_end_matches('0').trim_end_matches('.');
+            if t == "-0" {
+                "0".into()
             } else {
-                let (old, new) = (a.get(path).unwrap_or(&none), b.get(path).unwrap_or(&none));
-                format!("{path} {old} → {new}")
+                t.to_string()
             }
-        })
-        .collect();
-    match diffs.len() {
-        0 => "same as the live run".into(),
-        1..=3 => diffs.join(", "),
-        n => format!("{}, and {} more", diffs[..2].join(", "), n - 2),
+        }
+        Some(Value::String(s)) => s.clone(),
+        Some(other) => other.to_string(),
+    };
+    if let Some(key) = path.strip_prefix("controllers.enabled.") {
+        let name = crate::core::config::ControllerKind::from_key(key).map_or(key, |k| k.name());
+        let on = |v: Option<&Value>| {
+            if v == Some(&Value::Bool(true)) {
+                "on"
+            } else {
+                "off"
+            }
+        };
+        return format!("{name} {} → {}", on(pinned), on(live));
+    }
+    match crate::core::params::find_number(path) {
+        Some(spec) => {
+            let unit = if spec.unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {}", spec.unit)
+            };
+            format!("{} {} → {}{unit}", spec.symbol, text(pinned), text(live))
+        }
+        None => {
+            // Not a number of the table (a switch or a mode): its last name part.
+            let name = path.rsplit('.').next().unwrap_or(path);
+            format!("{name} {} → {}", text(pinned), text(live))
+        }
     }
 }
 
@@ -413,6 +481,7 @@ pub enum LinkError {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::core::config::ControllerKind;
 
     #[test]
     fn links_carry_pins_and_presentation_beside_the_config_or_lesson() {
@@ -435,7 +504,11 @@ mod tests {
             .to_string()
             .contains("damaged"));
         let live = Config::preset(Preset::Comb);
-        assert_eq!(pin_label(&a, &live), "delay.seconds 0.6 → 1.2");
+        assert_eq!(pin_label(&a, &live), "d 0.6 → 1.2 s");
+        let mut c = live.clone();
+        c.controllers.lambda = 1.5;
+        c.controllers.enabled.set(ControllerKind::Fmfapc, false);
+        assert_eq!(pin_label(&live, &c), "FMFAPC on → off, λ 0.56 → 1.5");
         assert_eq!(pin_label(&live, &live), "same as the live run");
         assert!(pin_label(&b, &live).contains("trajectory"));
     }

@@ -18,6 +18,9 @@
 //! end of that frame's UI pass (the GPU paint follows). The browser test times a slider drag
 //! from its `pointermove` event to this.
 //!
+//! `window.auvlabCopied` is the text the dashboard last put on the clipboard (File → Copy
+//! link, Copy config JSON): the browser test opens the copied link in a new page.
+//!
 //! While a sweep or Monte Carlo study runs and after it ends, `window.auvlabBatch` is
 //! `{runs, done, place, started, finished, frame_s, refresh_s}`: its size, the runs done (set
 //! at the end), where it runs (e.g. `"in 2 Web Workers"`), `performance.now()` (ms) when it
@@ -157,6 +160,11 @@ pub fn publish_shown(generation: u64) {
         ("at", now_ms().into()),
     ]);
     set_on_window("auvlabShown", &info);
+}
+
+/// Publishes `window.auvlabCopied = text` (see the module docs).
+pub fn publish_copied(text: &str) {
+    set_on_window("auvlabCopied", &text.into());
 }
 
 /// Publishes `window.auvlabBatch` (see the module docs) when a batch starts (`pacing`

@@ -88,6 +88,13 @@ impl Platform for Browser {
         });
     }
 
+    /// The clipboard, and `window.auvlabCopied` (the text last copied, for the browser test,
+    /// which cannot read a headless clipboard everywhere).
+    fn copy_text(&self, ctx: &egui::Context, text: String) {
+        super::publish_copied(&text);
+        ctx.copy_text(text);
+    }
+
     fn link_base(&self) -> Option<String> {
         // Without a readable address the link is the fragment alone.
         let href = web_sys::window().and_then(|w| w.location().href().ok());

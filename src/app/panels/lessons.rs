@@ -11,8 +11,27 @@ use crate::lessons::Lesson;
 pub enum LessonAction {
     /// Load lesson number `index` (0-based) into the dashboard.
     Open(usize),
-    /// Close the panel (the scenario stays).
+    /// Close the panel (the scenario stays; the pins set aside come back).
     Close,
+    /// Bring back everything from before the first lesson and close the panel.
+    RestoreBefore,
+    /// Pin the run of the lesson with this id (for a lesson that compares with it).
+    PinLesson(u32),
+}
+
+/// What the panel shows besides the lesson: the run and what the lessons set aside.
+#[derive(Clone, Copy, Debug)]
+pub struct PanelContext<'a> {
+    /// The run shown.
+    pub view: Option<&'a RunView>,
+    /// Its generation.
+    pub generation: u64,
+    /// Whether a run is in progress.
+    pub busy: bool,
+    /// What the lessons set aside, in a sentence, if anything.
+    pub set_aside: Option<&'a str>,
+    /// The lesson whose run the open one compares with, if it can still be pinned.
+    pub pinnable: Option<u32>,
 }
 
 /// The lessons and which one is open.
@@ -69,9 +88,20 @@ impl LessonPanel {
         self.config = self.lessons.get(index).and_then(|l| l.config().ok());
     }
 
+    /// The id of the lesson the open one compares with (its `compare_with`), if it exists.
+    pub fn comparison(&self) -> Option<u32> {
+        let id = self.current()?.compare_with?;
+        self.lessons.iter().any(|l| l.id == id).then_some(id)
+    }
+
     /// Whether `result` is the run of the open lesson's own scenario.
     pub fn shows_lesson_run(&self, result: &crate::core::sim::RunResult) -> bool {
-        self.open.is_some() && self.config.as_ref() == Some(&result.config)
+        self.shows_lesson_config(&result.config)
+    }
+
+    /// Whether `cfg` is the open lesson's own scenario.
+    pub fn shows_lesson_config(&self, cfg: &crate::core::config::Config) -> bool {
+        self.open.is_some() && self.config.as_ref() == Some(cfg)
     }
 
     /// The answer for the run `view` (generation `generation`) if that run is the open
@@ -99,13 +129,8 @@ impl LessonPanel {
     }
 
     /// The panel; returns what the user asked for.
-    pub fn ui(
-        &mut self,
-        ui: &mut Ui,
-        view: Option<&RunView>,
-        generation: u64,
-        busy: bool,
-    ) -> Option<LessonAction> {
+    pub fn ui(&mut self, ui: &mut Ui, context: &PanelContext<'_>) -> Option<LessonAction> {
+        let (view, generation, busy) = (context.view, context.generation, context.busy);
         let mut action = None;
         let n = self.lessons.len();
         let Some(i) = self.open.filter(|&i| i < n) else {
@@ -131,6 +156,22 @@ impl LessonPanel {
             }
         });
         ui.add(egui::ProgressBar::new((i + 1) as f32 / n as f32).desired_height(4.0));
+        if let Some(aside) = context.set_aside {
+            ui.horizontal_wrapped(|ui| {
+                let mut text = aside.to_string();
+                if let Some(c) = text.get_mut(0..1) {
+                    c.make_ascii_uppercase();
+                }
+                ui.label(RichText::new(format!("{text}.")).small());
+                if ui
+                    .small_button("Bring them back")
+                    .on_hover_text("Back to your own scenario and pins, as before the first lesson; closes the lesson.")
+                    .clicked()
+                {
+                    action = Some(LessonAction::RestoreBefore);
+                }
+            });
+        }
         let lesson = self.lessons[i].clone();
         egui::ScrollArea::vertical().id_salt("lesson_text").show(ui, |ui| {
             ui.heading(&lesson.title);
@@ -155,6 +196,16 @@ impl LessonPanel {
                 Some(Ok(_)) => {}
                 Some(Err(e)) => {
                     ui.label(crate::app::style::error_text(ui, e.to_string()));
+                }
+            }
+            if let Some(id) = context.pinnable {
+                ui.add_space(4.0);
+                if ui
+                    .button(format!("Pin lesson {id}'s run to compare"))
+                    .on_hover_text(format!("Runs lesson {id}'s scenario and pins it: drawn dashed behind this lesson's runs, with Δ rows in the table."))
+                    .clicked()
+                {
+                    action = Some(LessonAction::PinLesson(id));
                 }
             }
             ui.add_space(8.0);
