@@ -41,6 +41,11 @@
 //! * `compare_with` (optional) is the id of a lesson whose run this one compares with; the
 //!   lesson panel then offers to pin that run.
 //!
+//! * `script` (optional) starts the lesson with a script controller (slot 1, switched on):
+//!   `{"name": "My MFAC", "template": "mfac_partial.rhai"}` (a file of
+//!   `assets/controllers/`) or `{"name": …, "source": "…"}`. In the answer its metrics are
+//!   under `script1` (e.g. `{script1.mad_x:3}`) as well as under its name.
+//!
 //! A referenced number the run does not have is an error, never a blank.
 
 use serde::{Deserialize, Serialize};
@@ -54,7 +59,7 @@ use crate::core::valid::ValidConfig;
 use crate::core::ConfigError;
 
 /// The built-in lessons' files, in order.
-const BUILT_IN: [&str; 8] = [
+const BUILT_IN: [&str; 9] = [
     include_str!("../assets/lessons/01.json"),
     include_str!("../assets/lessons/02.json"),
     include_str!("../assets/lessons/03.json"),
@@ -63,6 +68,7 @@ const BUILT_IN: [&str; 8] = [
     include_str!("../assets/lessons/06.json"),
     include_str!("../assets/lessons/07.json"),
     include_str!("../assets/lessons/08.json"),
+    include_str!("../assets/lessons/09.json"),
 ];
 
 /// The tabs a lesson may open (the dashboard's, by their lower-case names).
@@ -135,6 +141,24 @@ pub struct Lesson {
     /// it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub compare_with: Option<u32>,
+    /// A script the lesson starts with: script controller 1, switched on (issue 29).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub script: Option<LessonScript>,
+}
+
+/// A lesson's starting script (`"script": {"name": …, "template": "mfac_partial.rhai"}`,
+/// or `"source"` instead of `"template"`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LessonScript {
+    /// The script's name (its row in the table; the answer reaches it as `script1`).
+    pub name: String,
+    /// A template of `assets/controllers/` by file name, e.g. `mfac_partial.rhai`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub template: Option<String>,
+    /// The source itself (when no template is named).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
 }
 
 /// Why a lesson cannot be read, set up or answered.
@@ -166,6 +190,12 @@ pub enum LessonError {
         id: u32,
         /// serde_json's error.
         source: serde_json::Error,
+    },
+    /// The starting script names no template of `assets/controllers/` and gives no source.
+    #[error("lesson {id}: its script needs a `source` or one of the templates {}", crate::core::control::script::TEMPLATES.map(|t| t.0).join(", "))]
+    NoScript {
+        /// The lesson's id.
+        id: u32,
     },
     /// A change names a path the config does not have.
     #[error("lesson {id}: the config has no `{path}`")]
@@ -264,6 +294,29 @@ impl Lesson {
             }
             *at = value.clone();
         }
+        if let Some(s) = &self.script {
+            let source = match (&s.template, &s.source) {
+                (Some(t), _) => crate::core::control::script::template(t),
+                (None, Some(src)) => Some(src.as_str()),
+                (None, None) => None,
+            };
+            let source = source.ok_or(LessonError::NoScript { id })?;
+            // No indexing (which panics on a value of another type): a bad `changes` entry
+            // for these paths is then the config check's error.
+            let controllers = v.get_mut("controllers").and_then(Value::as_object_mut);
+            let controllers = controllers.ok_or_else(|| LessonError::NoSuchPath {
+                id,
+                path: "controllers".into(),
+            })?;
+            let script = json!([{"name": s.name, "source": source}]);
+            controllers.insert("scripts".into(), script);
+            if let Some(e) = controllers
+                .get_mut("enabled")
+                .and_then(Value::as_object_mut)
+            {
+                e.insert("script1".into(), json!(true));
+            }
+        }
         let mut cfg = ValidConfig::from_json(&v.to_string())
             .map_err(|source| LessonError::InvalidConfig { id, source })?
             .into_inner();
@@ -308,6 +361,14 @@ pub fn context(r: &RunResult) -> Value {
         Value::Object(m) => m,
         _ => Map::new(),
     };
+    // A script controller is also under its slot's key (`script1` …), so that an answer
+    // reaches it whatever the student names the script.
+    for lane in r.lanes.iter().filter(|l| l.controller.is_script()) {
+        let name = r.config.controllers.name_of(lane.controller);
+        if let Some(v) = top.get(name).cloned() {
+            top.insert(lane.controller.spec().key.into(), v);
+        }
+    }
     top.insert(
         "config".into(),
         serde_json::to_value(&r.config).unwrap_or(Value::Null),

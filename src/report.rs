@@ -342,7 +342,9 @@ pub fn metrics_value(r: &RunResult) -> Value {
             obj.insert("pjm_within_factor2".into(), json!(w));
         }
         obj.insert("samples".into(), json!(m.samples));
-        top.insert(lane.controller.name().to_string(), Value::Object(obj));
+        // A script controller goes by its script's name (issue 29).
+        let name = r.config.controllers.name_of(lane.controller);
+        top.insert(name.to_string(), Value::Object(obj));
     }
     Value::Object(top)
 }
@@ -479,7 +481,7 @@ pub fn series_csv(r: &RunResult) -> String {
     s.push('\n');
     for lane in &r.lanes {
         let se = &lane.series;
-        let name = lane.controller.name();
+        let name = csv_cell(r.config.controllers.name_of(lane.controller));
         for i in 0..se.len() {
             write!(s, "{name},{}", se.t[i]);
             let groups: [&[f64]; 5] = [

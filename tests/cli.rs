@@ -425,3 +425,81 @@ fn issue_26_an_output_that_cannot_be_written_fails_with_its_path() {
     assert_ne!(result.status.code(), Some(0), "{err}");
     assert!(err.contains("cannot write to standard output"), "{err}");
 }
+
+// ---- Issue 29: script controllers on the command line ----
+
+/// A 40 s comb config with the built-in MFAC and `source` as script 1, named `name`,
+/// written to a fresh directory; (directory, config path).
+fn issue29_config(tag: &str, name: &str, source: &str) -> (std::path::PathBuf, String) {
+    let dir = std::env::temp_dir().join(format!("auvlab-cli-29-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (code, cfg, _) = auvlab(&["config", "--preset", "comb"]);
+    assert_eq!(code, 0);
+    let mut v: serde_json::Value = serde_json::from_str(&cfg).unwrap();
+    v["simulation"]["duration"] = serde_json::json!(40.0);
+    v["controllers"]["scripts"] = serde_json::json!([{"name": name, "source": source}]);
+    v["controllers"]["enabled"] =
+        serde_json::json!({"fmfapc": false, "mfapc": false, "mfac": true, "script1": true});
+    let path = dir.join("script.json");
+    std::fs::write(&path, v.to_string()).unwrap();
+    (dir, path.to_str().unwrap().to_string())
+}
+
+#[test]
+fn issue29_run_lists_a_script_controller_under_its_name_with_the_same_keys() {
+    let mfac = std::fs::read_to_string("assets/controllers/mfac.rhai").unwrap();
+    let (dir, path) = issue29_config("json", "My MFAC", &mfac);
+    let (code, out, err) = auvlab(&["run", "--config", &path]);
+    assert_eq!(code, 0, "{err}");
+    let m: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (mine, builtin) = (
+        m["My MFAC"].as_object().unwrap(),
+        m["MFAC"].as_object().unwrap(),
+    );
+    assert!(m.get("Script 1").is_none(), "named by its script: {out}");
+    let keys =
+        |o: &serde_json::Map<String, serde_json::Value>| o.keys().cloned().collect::<Vec<_>>();
+    assert_eq!(keys(mine), keys(builtin));
+    assert_eq!(mine["mad_x"], builtin["mad_x"], "the template is MFAC");
+    // The CSV names it too, and a sweep over a base config with a script runs it.
+    let (code, csv, err) = auvlab(&["run", "--config", &path, "--format", "csv"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(csv.lines().any(|l| l.starts_with("My MFAC,")));
+    let (code, sweep, err) = auvlab(&[
+        "sweep",
+        "--config",
+        &path,
+        "--x",
+        "lambda=0.5:1:2",
+        "--y",
+        "zeta=0.5:0.8:1",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(sweep.contains("My MFAC"), "{sweep}");
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn issue29_a_failing_script_makes_run_exit_non_zero_with_its_sample_and_line() {
+    let source = "let a = [1.0];\nif k == 5 { a[7] }\n[0.0, 0.0, 0.0]\n";
+    let (dir, path) = issue29_config("fail", "Broken", source);
+    let (code, out, err) = auvlab(&["run", "--config", &path]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("script controller 'Broken' failed at sample 5, line 2"),
+        "{err}"
+    );
+    // The output is still written: the other controllers' metrics stand.
+    let m: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(m["MFAC"]["diverged"].is_null());
+    // A script that does not parse is a config error naming its field and line.
+    let (dir2, path) = issue29_config("parse", "Typo", "let a = ;\n[0.0, 0.0, 0.0]");
+    let (code, _, err) = auvlab(&["run", "--config", &path]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("controllers.scripts[0].source") && err.contains("line 1"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(dir).ok();
+    std::fs::remove_dir_all(dir2).ok();
+}

@@ -263,3 +263,46 @@ fn every_template_parses_and_the_partial_one_runs() {
         .diverged
         .is_none());
 }
+
+/// Lesson 9 starts with the partial template beside the built-in MFAC; its answer tells the
+/// student the law is not eq 34 yet, and once it is (the full template), that it is.
+#[test]
+fn lesson_9_sets_the_exercise_and_its_answer_compares_with_the_built_in() {
+    let lessons = auvlab::lessons::built_in().unwrap();
+    let lesson = lessons.iter().find(|l| l.id == 9).expect("lesson 9");
+    assert_eq!(lesson.tab, "script");
+    let cfg = lesson.config().unwrap();
+    let partial = script::template("mfac_partial.rhai").unwrap();
+    assert_eq!(cfg.controllers.scripts[0].source, partial);
+    assert_eq!(cfg.controllers.scripts[0].name, "My MFAC");
+    assert!(cfg.controllers.enabled.includes(ControllerKind::Script1));
+    assert!(cfg.controllers.enabled.includes(ControllerKind::Mfac));
+    let unfinished = lesson.answer(&run(&cfg)).unwrap();
+    assert!(
+        unfinished.contains("larger than MFAC's") || unfinished.contains("stopped early"),
+        "{unfinished}"
+    );
+    let mut done = cfg.clone();
+    done.controllers.scripts[0].source = script::MFAC_TEMPLATE.into();
+    let finished = lesson.answer(&run(&done)).unwrap();
+    for phrase in ["larger than", "smaller than", "stopped early"] {
+        assert!(!finished.contains(phrase), "{finished}");
+    }
+    println!("unfinished: {unfinished}\nfinished: {finished}");
+}
+
+/// The editor's help (assets/controllers/interface.txt) is the README's, verbatim: one
+/// source of truth for what a law can see and do.
+#[test]
+fn the_readme_quotes_the_editors_help() {
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    // Quoted inside a list item: each line indented by two spaces.
+    let quoted: String = script::INTERFACE_HELP
+        .lines()
+        .map(|l| format!("  {l}\n"))
+        .collect();
+    assert!(
+        readme.contains(&quoted),
+        "README.md must quote assets/controllers/interface.txt verbatim (in a text block)"
+    );
+}

@@ -100,12 +100,14 @@ pub(super) fn run_jobs<T: Send>(
 }
 
 /// The controllers a batch runs (switched-off ones are left out of its reports rather than
-/// counted as diverged), with their index in [`RunMetrics::metrics`].
-pub(super) fn running(base: &Config) -> Vec<(usize, ControllerKind)> {
+/// counted as diverged), with their index in [`RunMetrics::metrics`] and their name (a
+/// script controller's is its script's).
+pub(super) fn running(base: &Config) -> Vec<(usize, String)> {
     ControllerKind::ALL
         .into_iter()
         .enumerate()
         .filter(|&(_, kind)| base.controllers.enabled.includes(kind))
+        .map(|(i, kind)| (i, base.controllers.name_of(kind).to_string()))
         .collect()
 }
 
@@ -113,12 +115,12 @@ pub(super) fn running(base: &Config) -> Vec<(usize, ControllerKind)> {
 pub(super) fn sweep_csv(
     spec: &SweepSpec,
     metric: SweepMetric,
-    kinds: &[(usize, ControllerKind)],
+    kinds: &[(usize, String)],
     results: &[RunMetrics],
 ) -> String {
     let mut s = format!("{},{}", spec.x.param.key(), spec.y.param.key());
-    for (_, kind) in kinds {
-        s.push_str(&format!(",{}_{}", kind.name(), metric.key()));
+    for (_, name) in kinds {
+        s.push_str(&format!(",{name}_{}", metric.key()));
     }
     s.push('\n');
     for (i, r) in results.iter().enumerate() {
@@ -153,12 +155,13 @@ pub(super) fn montecarlo_report(
             s.push('\n');
             for (i, r) in results.iter().enumerate() {
                 let c = spec.config(base, i);
-                for &(k, kind) in &kinds {
+                for (k, name) in &kinds {
+                    let k = *k;
                     s.push_str(&format!(
                         "{i},{},{},{},{}",
                         c.current.speed,
                         c.current.direction_deg,
-                        kind.name(),
+                        name,
                         r.metrics[k].is_none()
                     ));
                     for m in SweepMetric::ALL {
@@ -174,7 +177,8 @@ pub(super) fn montecarlo_report(
         }
         BatchFormat::Json => {
             let mut top = serde_json::Map::new();
-            for &(k, kind) in &kinds {
+            for (k, name) in &kinds {
+                let k = *k;
                 let mut per = serde_json::Map::new();
                 for m in SweepMetric::ALL {
                     let vals: Vec<f64> = results
@@ -189,7 +193,7 @@ pub(super) fn montecarlo_report(
                 }
                 let diverged = results.iter().filter(|r| r.metrics[k].is_none()).count();
                 per.insert("diverged_runs".into(), diverged.into());
-                top.insert(kind.name().into(), per.into());
+                top.insert(name.clone(), per.into());
             }
             serde_json::to_string_pretty(&top).context("cannot serialise the study")?
         }
@@ -201,7 +205,7 @@ pub(super) fn montecarlo_report(
 pub(super) fn sweep_json(
     spec: &SweepSpec,
     metric: SweepMetric,
-    kinds: &[(usize, ControllerKind)],
+    kinds: &[(usize, String)],
     results: &[RunMetrics],
 ) -> serde_json::Value {
     let cells: Vec<serde_json::Map<String, serde_json::Value>> = results
@@ -212,11 +216,9 @@ pub(super) fn sweep_json(
             let mut cell = serde_json::Map::new();
             cell.insert("x".into(), spec.x.value(ix).into());
             cell.insert("y".into(), spec.y.value(iy).into());
-            for &(k, kind) in kinds {
-                cell.insert(
-                    kind.name().into(),
-                    r.metrics[k].map(|m| metric.of(&m)).into(),
-                );
+            for (k, name) in kinds {
+                let k = *k;
+                cell.insert(name.clone(), r.metrics[k].map(|m| metric.of(&m)).into());
             }
             cell
         })

@@ -233,7 +233,32 @@ fn run_file(config: &Path, format: RunFormat, out: Option<&Path>) -> anyhow::Res
         RunFormat::Json => report::metrics_json(&result),
         RunFormat::Csv => report::series_csv(&result),
     };
-    write_out(out, &text)
+    write_out(out, &text)?;
+    script_failures(&result)
+}
+
+/// A script controller that failed (a runtime error, an operation or size limit, a bad
+/// output) makes `auvlab run` fail after writing its output, with the error's sample and
+/// line; a vehicle that merely left the path does not (that is a result).
+fn script_failures(result: &crate::core::sim::RunResult) -> anyhow::Result<()> {
+    use crate::core::control::script::failure_location;
+    let failed: Vec<String> = result
+        .lanes
+        .iter()
+        .filter_map(|lane| {
+            let text = lane.diverged.as_ref()?.to_string();
+            let (k, line, _) = failure_location(&text)?;
+            let name = result.config.controllers.name_of(lane.controller);
+            let at = line.map_or(String::new(), |l| format!(", line {l}"));
+            Some(format!(
+                "script controller '{name}' failed at sample {k}{at}: {text}"
+            ))
+        })
+        .collect();
+    if failed.is_empty() {
+        return Ok(());
+    }
+    bail!("{}", failed.join("; "))
 }
 
 /// `auvlab stability`: the checks of a config file or a preset.
