@@ -1259,3 +1259,148 @@ fn issue28_the_table_keeps_its_controller_column_and_picks_columns() {
     let restored = Persisted::restore(&stored).unwrap();
     assert!(restored.hidden_columns.iter().any(|c| c == "std_x"));
 }
+
+// ---- Issue 28, plots (helper A2): pins in plots, truth and limit lines, rule weights,
+// heat maps at 1024×768.
+
+/// The app at `size` (points), its first run finished.
+fn plots28_harness(size: [f32; 2]) -> Harness<'static, AuvLabApp> {
+    let mut h = Harness::builder()
+        .with_size(size)
+        .with_context_setup(auvlab::app::style::install_fonts)
+        .build_ui_state(|ui, app: &mut AuvLabApp| app.frame_ui(ui), app());
+    plots28_finish(&mut h);
+    h
+}
+
+/// Steps until the run in progress (and the pins' re-simulation) has finished.
+fn plots28_finish(h: &mut Harness<'static, AuvLabApp>) {
+    for _ in 0..600 {
+        if !h.state().runner.busy() {
+            break;
+        }
+        h.step();
+    }
+    h.run_steps(4);
+}
+
+/// The hover readout of the time plot under `pos`.
+fn plots28_readout(h: &mut Harness<'static, AuvLabApp>, pos: egui::Pos2) -> String {
+    h.input_mut().events.push(egui::Event::PointerMoved(pos));
+    h.run_steps(3);
+    h.query_by_label_contains("t = ")
+        .map(|n| n.accesskit_node().label().unwrap_or_default())
+        .unwrap_or_default()
+}
+
+/// A pinned run draws only the controllers that are on now: switch FMFAPC off after
+/// pinning, and the inputs plot reads off the pin's MFAPC and MFAC, not its FMFAPC; the
+/// legend says that pinned runs are drawn.
+#[test]
+fn issue28_pinned_curves_only_for_controllers_that_are_on() {
+    let mut h = plots28_harness([1280.0, 800.0]);
+    h.get_by_label("Pin this run").click();
+    plots28_finish(&mut h);
+    h.state_mut().tab = Tab::Inputs;
+    h.run_steps(2);
+    let before = plots28_readout(&mut h, egui::pos2(800.0, 190.0));
+    assert!(before.contains("pin 1 FMFAPC: "), "{before}");
+    h.query_all_by_role_and_label(Role::CheckBox, "FMFAPC")
+        .next()
+        .unwrap()
+        .click();
+    plots28_finish(&mut h);
+    let after = plots28_readout(&mut h, egui::pos2(800.0, 190.0));
+    assert!(
+        after.contains("pin 1 MFAPC: ") && after.contains("pin 1 MFAC: "),
+        "{after}"
+    );
+    assert!(!after.contains("FMFAPC"), "{after}");
+    assert!(
+        h.query_all_by_label_contains("faded, dashed: pinned runs")
+            .count()
+            >= 3,
+        "each input plot's legend names the pinned runs"
+    );
+    h.state_mut().tab = Tab::Paths;
+    h.run_steps(3);
+    assert!(
+        h.query_by_label("pinned runs (faded)").is_some(),
+        "the Paths legend names the pinned runs"
+    );
+}
+
+/// The inputs' axes span the actuator limits (a legend entry says which), the PJM truth
+/// has its own legend entry, every rule weight is in the observer's legend; snapshots.
+#[test]
+fn issue28_truth_limit_and_rule_weight_legends() {
+    let mut h = plots28_harness([1280.0, 800.0]);
+    h.state_mut().tab = Tab::Inputs;
+    h.run_steps(3);
+    for limit in ["±3.9 N", "±20 N", "±14 N·m"] {
+        let label = format!("actuator limit {limit}");
+        assert!(h.query_by_label(&label).is_some(), "{label}");
+    }
+    h.snapshot("inputs_limits");
+    h.state_mut().tab = Tab::Pjm;
+    h.run_steps(3);
+    assert!(h.query_by_label("true Jacobian (each run's)").is_some());
+    h.snapshot("pjm_truth_grey");
+    h.state_mut().tab = Tab::Observer;
+    h.run_steps(3);
+    for r in 1..=8 {
+        assert!(
+            h.query_by_label_contains(&format!("rule {r}: ")).is_some(),
+            "rule {r} in the legend"
+        );
+    }
+    h.snapshot("observer_rule_weights");
+}
+
+/// At 1024×768 a small sweep shows three heat maps, each with its colour bar on its own
+/// scale (the shared one offered), and the hover hint, all inside the window.
+#[test]
+fn issue28_heat_maps_fit_1024x768_each_with_its_scale() {
+    let mut h = plots28_harness([1024.0, 768.0]);
+    h.state_mut().tab = Tab::Sweep;
+    h.state_mut().state.config.simulation.duration = Some(20.0);
+    h.run_steps(2);
+    for steps in h
+        .query_all_by_value("9")
+        .chain(h.query_all_by_value("8"))
+        .collect::<Vec<_>>()
+    {
+        steps.set_value_accesskit(2.0);
+    }
+    h.run_steps(2);
+    h.get_by_label("Run sweep (4 runs)").click();
+    for _ in 0..600 {
+        h.run_steps(1);
+        if h.query_by_label_contains("Hover a cell").is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    h.run_steps(3);
+    let hint = h.get_by_label_contains("Hover a cell").rect();
+    assert!(hint.right() <= 1024.0, "the hint is cut off: {hint:?}");
+    assert!(
+        h.get_by_role_and_label(Role::RadioButton, "per panel")
+            .rect()
+            .right()
+            <= 1024.0
+    );
+    for kind in ["FMFAPC", "MFAPC", "MFAC"] {
+        let name = h
+            .query_all_by_label(kind)
+            .map(|n| n.rect())
+            .filter(|r| r.top() > hint.bottom() && r.left() >= hint.left())
+            .next()
+            .unwrap_or_else(|| panic!("no heat map column for {kind}"));
+        assert!(
+            name.right() <= 1024.0,
+            "{kind}'s heat map is cut off: {name:?}"
+        );
+    }
+    h.snapshot("sweep_1024x768");
+}

@@ -85,14 +85,16 @@ fn amount<'a>(v: &'a mut f64, lo: f64, hi: f64, unit: &str) -> egui::DragValue<'
 
 /// The choice of the metric shown.
 pub(super) fn metric_choice_ui(ui: &mut Ui, id: &str, metric: &mut SweepMetric) {
-    ui.label("metric");
+    let title = ui.label("metric");
     egui::ComboBox::from_id_salt(id)
         .selected_text(metric.key())
         .show_ui(ui, |ui| {
             for m in SweepMetric::ALL {
                 ui.selectable_value(metric, m, m.key());
             }
-        });
+        })
+        .response
+        .labelled_by(title.id);
 }
 
 /// The heads of the spread table.

@@ -15,8 +15,8 @@ impl BatchPanel {
     /// The sweep view: its axes, the run button, and the last sweep's heat maps.
     pub fn sweep_ui(&mut self, ui: &mut Ui, base: &Config, platform: &dyn Platform) {
         ui.small("Runs the current configuration over a grid of two parameters, three controllers per run, metrics only.");
-        axis_ui(ui, "sweep_x", &mut self.sweep.x);
-        axis_ui(ui, "sweep_y", &mut self.sweep.y);
+        axis_ui(ui, "x axis", &mut self.sweep.x);
+        axis_ui(ui, "y axis", &mut self.sweep.y);
         ui.horizontal(|ui| {
             metric_choice_ui(ui, "sweep_metric", &mut self.metric);
             self.run_sweep_ui(ui, base, platform);
@@ -229,10 +229,13 @@ fn axis_help_ui(ui: &mut Ui, p: SweepParam) {
     ui.label(format!("{}: {}", spec.path, spec.help));
 }
 
-fn axis_ui(ui: &mut Ui, id: &str, a: &mut Axis) {
+/// One sweep axis, named `name` ("x axis"): its parameter, range and steps, each widget
+/// labelled for screen readers by the text before it.
+fn axis_ui(ui: &mut Ui, name: &str, a: &mut Axis) {
     ui.horizontal(|ui| {
         let before = a.param;
-        egui::ComboBox::from_id_salt(id)
+        let title = ui.label(format!("{name}:"));
+        egui::ComboBox::from_id_salt(name)
             .selected_text(a.param.label())
             .show_ui(ui, |ui| {
                 for p in SweepParam::ALL {
@@ -242,16 +245,20 @@ fn axis_ui(ui: &mut Ui, id: &str, a: &mut Axis) {
                 }
             })
             .response
+            .labelled_by(title.id)
             .on_hover_ui(|ui| axis_help_ui(ui, a.param));
         if a.param != before {
             (a.from, a.to) = a.param.default_range();
         }
-        ui.label("from");
-        ui.add(egui::DragValue::new(&mut a.from).speed(0.01));
-        ui.label("to");
-        ui.add(egui::DragValue::new(&mut a.to).speed(0.01));
-        ui.label("steps");
-        ui.add(egui::DragValue::new(&mut a.steps).range(1..=60));
+        let from = ui.label("from");
+        ui.add(egui::DragValue::new(&mut a.from).speed(0.01))
+            .labelled_by(from.id);
+        let to = ui.label("to");
+        ui.add(egui::DragValue::new(&mut a.to).speed(0.01))
+            .labelled_by(to.id);
+        let steps = ui.label("steps");
+        ui.add(egui::DragValue::new(&mut a.steps).range(1..=60))
+            .labelled_by(steps.id);
     });
 }
 

@@ -371,23 +371,34 @@ pub fn observer_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
     let s = &l.series;
     let last = view.index_at(cursor).min(s.len().saturating_sub(1));
     ui.small("The observer corrects its estimate of the delayed state with the measurement, then predicts the present over the delay with the inputs it sent (module docs of core::observer). Its estimate targets the state when the next command acts.");
+    // Three rows of two plots, each with its legend and t axis (about 45 points); scrolled
+    // where the rule weights' longer legend does not fit.
+    let avail = ui.available_height();
     let plots = ObserverPlots {
         s,
         last,
         cursor,
-        h: ((ui.available_height() - 30.0) / 4.0 - 30.0).max(90.0),
+        h: ((avail - 20.0) / 3.0 - 45.0).max(90.0),
         estimate: style::controller_colour(ControllerKind::Fmfapc),
         // Amber: neither grey (the truth's) nor a controller's colour.
         measurement: Color32::from_rgb(230, 160, 40),
         truth: truth_colour(ui),
     };
-    ui.columns(2, |cols| {
-        for (col, (axis, label)) in cols.iter_mut().zip([(3usize, "u (m/s)"), (5, "r (°/s)")]) {
-            plots.axis_ui(col, axis, label);
-        }
-    });
-    plots.position_error_ui(ui);
-    plots.rule_weights_ui(ui);
+    egui::ScrollArea::vertical()
+        .id_salt("observer_scroll")
+        .auto_shrink([false; 2])
+        .show(ui, |ui| {
+            ui.columns(2, |cols| {
+                let axes = [(3usize, "u (m/s)"), (5, "r (°/s)")];
+                for (col, (axis, label)) in cols.iter_mut().zip(axes) {
+                    plots.axis_ui(col, axis, label);
+                }
+            });
+            ui.columns(2, |cols| {
+                plots.position_error_ui(&mut cols[0]);
+                plots.rule_weights_ui(&mut cols[1]);
+            });
+        });
 }
 
 /// The observer view's run, cursor, plot height and colours.
@@ -489,7 +500,7 @@ impl ObserverPlots<'_> {
         let curves = (0..rules)
             .map(|r| Curve {
                 name: format!(
-                    "rule {}: {}, |v| {}, |r| {}",
+                    "rule {}: {} |v| {} |r| {}",
                     r + 1,
                     names[r & 1],
                     ["low", "high"][(r >> 1) & 1],

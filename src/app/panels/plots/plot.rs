@@ -89,7 +89,7 @@ fn limit_colour(ui: &Ui) -> Color32 {
 }
 
 /// One swatch per distinct curve name, in the order the curves come (the table order for
-/// controllers); a dashed swatch for a dashed curve.
+/// controllers); a dashed swatch for a dashed curve; one entry for all pinned curves.
 pub fn legend_row_ui(ui: &mut Ui, curves: &[Curve]) {
     ui.horizontal_wrapped(|ui| {
         ui.spacing_mut().item_spacing.x = 4.0;
@@ -104,28 +104,43 @@ pub fn legend_row_ui(ui: &mut Ui, curves: &[Curve]) {
                 continue;
             }
             seen.push(&c.name);
-            let (rect, _) = ui.allocate_exact_size(egui::vec2(18.0, 10.0), egui::Sense::hover());
-            let y = rect.center().y;
-            let stroke = egui::Stroke::new(2.0, c.colour);
-            if c.dashed {
-                for k in 0..3 {
-                    let x0 = rect.left() + 7.0 * k as f32;
-                    ui.painter()
-                        .line_segment([egui::pos2(x0, y), egui::pos2(x0 + 4.0, y)], stroke);
-                }
-            } else {
-                ui.painter().line_segment(
-                    [egui::pos2(rect.left(), y), egui::pos2(rect.right(), y)],
-                    stroke,
-                );
+            // The row wraps between entries, never inside one (nor between swatch and name).
+            let font = egui::TextStyle::Small.resolve(ui.style());
+            let text_width = ui
+                .painter()
+                .layout_no_wrap(c.name.clone(), font, Color32::WHITE)
+                .size()
+                .x;
+            if ui.available_size_before_wrap().x < 18.0 + 2.0 * 4.0 + text_width {
+                ui.end_row();
             }
-            ui.small(&c.name);
+            swatch_ui(ui, c.colour, c.dashed);
+            ui.add(egui::Label::new(egui::RichText::new(&c.name).small()).extend());
             ui.add_space(6.0);
         }
         if pinned {
             ui.small("faded, dashed: pinned runs");
         }
     });
+}
+
+/// A legend swatch: a short line in `colour`, dashed or solid.
+fn swatch_ui(ui: &mut Ui, colour: Color32, dashed: bool) {
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(18.0, 10.0), egui::Sense::hover());
+    let y = rect.center().y;
+    let stroke = egui::Stroke::new(2.0, colour);
+    if dashed {
+        for k in 0..3 {
+            let x0 = rect.left() + 7.0 * k as f32;
+            ui.painter()
+                .line_segment([egui::pos2(x0, y), egui::pos2(x0 + 4.0, y)], stroke);
+        }
+    } else {
+        ui.painter().line_segment(
+            [egui::pos2(rect.left(), y), egui::pos2(rect.right(), y)],
+            stroke,
+        );
+    }
 }
 
 /// The value of a curve at time `t`: its point nearest in t, if `t` lies within the span of
@@ -182,8 +197,9 @@ pub fn tick_label(mark: egui_plot::GridMark, _range: &std::ops::RangeInclusive<f
 
 /// Least distance (points) between two labelled ticks on an x axis: room for "100.0".
 pub const X_LABEL_SPACING: f32 = 34.0;
-/// Least distance (points) between two labelled ticks on a y axis: a line of text and a gap.
-pub const Y_LABEL_SPACING: f32 = 20.0;
+/// Least distance (points) between two labelled ticks on a y axis: a line of text and a
+/// small gap (a 75-point F_u plot of ±4.2 N reads −2, 0, 2).
+pub const Y_LABEL_SPACING: f32 = 16.0;
 /// Least distance (points) between grid lines; egui_plot's `base_step_size` is this many
 /// points in data units, which is how the spacer learns the plot's scale.
 const GRID_SPACING: f32 = 8.0;
