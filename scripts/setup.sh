@@ -4,8 +4,8 @@
 #   * Debian packages: a C toolchain, headless Chromium, Xvfb, Mesa's Vulkan/GL software
 #     renderers (lavapipe, llvmpipe), ImageMagick, a font (apt-get; sudo when not root);
 #   * the Rust wasm32-unknown-unknown target and the rustfmt and clippy components (rustup);
-#   * trunk 0.21.14 and wasm-bindgen-cli at the wasm-bindgen version of Cargo.lock
-#     (cargo install; ~10 and ~7 minutes from cold on 2 cores);
+#   * trunk 0.21.14 and wasm-bindgen-cli at the wasm-bindgen version of Cargo.lock (cargo
+#     install, side by side and built cheaply: see below);
 #   * npm's binaryen (wasm-opt) and playwright-core in tests/browser (npm ci).
 # Needs rustup, cargo, Node.js >= 20 and npm already installed.
 #
@@ -114,12 +114,35 @@ for component in rustfmt clippy; do
   fi
 done
 
+# trunk and wasm-bindgen-cli, built side by side (with the web app's first build beside them
+# for `--web`: it needs neither tool). Neither tool needs speed: trunk copies files and serves,
+# and wasm-bindgen takes ~3 s a build at opt-level 1 against ~2 s at 3. So both are built
+# cheaply: opt-level 1, no LTO, 16 codegen units, and without their default features (update
+# check and TLS: Trunk runs offline here and downloads nothing). Trunk's own release profile
+# (fat LTO, one codegen unit) made it the slowest step of a cold start (25 min; 11 min so, on a
+# busy machine; issue 30, README).
+cheap_install=(env CARGO_PROFILE_RELEASE_OPT_LEVEL=1 CARGO_PROFILE_RELEASE_LTO=false
+  CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 CARGO_PROFILE_RELEASE_DEBUG=false)
+log_dir=$AUVLAB_ROOT/target/setup-logs
+jobs_names=()
+jobs_pids=()
+# background NAME COMMAND...: runs the command with its output in target/setup-logs/NAME.log.
+background() {
+  local name=$1
+  shift
+  mkdir -p "$log_dir"
+  "$@" >"$log_dir/$name.log" 2>&1 &
+  jobs_names+=("$name")
+  jobs_pids+=("$!")
+}
+
 # trunk: 0.22 needs a newer rustc than ours; --locked builds with trunk's own lock file.
 if [ "$(trunk --version 2>/dev/null || true)" = "trunk $AUVLAB_TRUNK_VERSION" ]; then
   say "trunk $AUVLAB_TRUNK_VERSION: present"
 else
-  say "installing trunk $AUVLAB_TRUNK_VERSION (found: $(trunk --version 2>/dev/null || echo none); ~10 min)"
-  cargo install trunk --version "$AUVLAB_TRUNK_VERSION" --locked
+  say "installing trunk $AUVLAB_TRUNK_VERSION (found: $(trunk --version 2>/dev/null || echo none); log: target/setup-logs/trunk.log)"
+  background trunk "${cheap_install[@]}" \
+    cargo install trunk --version "$AUVLAB_TRUNK_VERSION" --locked --no-default-features
 fi
 
 # wasm-bindgen-cli must match the wasm-bindgen crate exactly (Trunk runs offline and checks).
@@ -131,10 +154,28 @@ wb_version=$(auvlab_wasm_bindgen_version)
 if [ "$(wasm-bindgen --version 2>/dev/null || true)" = "wasm-bindgen $wb_version" ]; then
   say "wasm-bindgen-cli $wb_version: present"
 else
-  say "installing wasm-bindgen-cli $wb_version (found: $(wasm-bindgen --version 2>/dev/null || echo none); ~7 min)"
-  CARGO_RESOLVER_INCOMPATIBLE_RUST_VERSIONS=fallback \
-    cargo install wasm-bindgen-cli --version "$wb_version" --force
+  say "installing wasm-bindgen-cli $wb_version (found: $(wasm-bindgen --version 2>/dev/null || echo none); log: target/setup-logs/wasm-bindgen.log)"
+  background wasm-bindgen "${cheap_install[@]}" CARGO_RESOLVER_INCOMPATIBLE_RUST_VERSIONS=fallback \
+    cargo install wasm-bindgen-cli --version "$wb_version" --no-default-features --force
 fi
+
+# The first `trunk serve` build is this cargo command (Trunk adds --offline and --manifest-path,
+# which change nothing it builds), so Trunk then finds it done.
+if $web_only && [ "${#jobs_pids[@]}" -gt 0 ]; then
+  say "building the web app (debug) beside them (log: target/setup-logs/web-build.log)"
+  background web-build cargo build --target wasm32-unknown-unknown --bin auvlab
+fi
+
+failed=()
+for i in "${!jobs_pids[@]}"; do
+  if ! wait "${jobs_pids[$i]}"; then
+    failed+=("${jobs_names[$i]}")
+    echo "---- target/setup-logs/${jobs_names[$i]}.log (last 30 lines) ----" >&2
+    tail -n 30 "$log_dir/${jobs_names[$i]}.log" >&2
+  fi
+done
+[ "${#failed[@]}" -eq 0 ] || die "failed: ${failed[*]} (logs above and in target/setup-logs/)"
+[ "${#jobs_pids[@]}" -eq 0 ] || say "built: ${jobs_names[*]}"
 
 # ---------------------------------------------------------------------------------------------
 # npm: wasm-opt (binaryen) and playwright-core, at the versions of tests/browser/package-lock.json.

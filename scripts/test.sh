@@ -103,6 +103,15 @@ native_metrics() {
   awk -v s="$start" -v e="$end" -v t="$(nproc)" \
     'BEGIN { printf "{\"runs\": 1000, \"seconds\": %.3f, \"threads\": %d}\n", e - s, t }' >"$OUT/native-sweep.json"
   echo "wrote $OUT/native-comb-config.json, $OUT/native-comb-metrics.json and $OUT/native-sweep.json: $(cat "$OUT/native-sweep.json")"
+  # Theorem 2's observer design for both presets with the LMI gains, natively, for the
+  # browser's wasm design to equal (issue 27).
+  local preset
+  for preset in comb hexagon; do
+    "$cli" config --preset "$preset" |
+      python3 -c 'import json, sys; c = json.load(sys.stdin); c["observer"]["gains"] = "lmi"; json.dump(c, sys.stdout, indent=2)' \
+        >"$OUT/native-$preset-lmi-config.json"
+    "$cli" stability --config "$OUT/native-$preset-lmi-config.json" --format json >"$OUT/native-$preset-lmi-stability.json"
+  done
 }
 
 web_build() {
@@ -138,6 +147,9 @@ browser_test() {
     --native-config "$OUT/native-comb-config.json" \
     --native-metrics "$OUT/native-comb-metrics.json" \
     --native-sweep "$OUT/native-sweep.json"
+  limit 5 node tests/browser/observer_lmi.mjs --dist dist \
+    "$OUT/native-comb-lmi-config.json" "$OUT/native-comb-lmi-stability.json" \
+    "$OUT/native-hexagon-lmi-config.json" "$OUT/native-hexagon-lmi-stability.json"
 }
 
 stage "setup" scripts/setup.sh

@@ -4,6 +4,11 @@
 //! per frame (a chunk larger than a paper scenario, so those appear at once), so a long run
 //! shows its progress and the window never freezes. The last complete result stays on screen
 //! until the new one is ready. Playback only moves a cursor over the finished result.
+//!
+//! The plant's true Jacobian (`recording.true_pjm`, three extra plant steps a sample: half
+//! as much work again) is left out of a run unless a panel that shows it is open; the run
+//! with it follows once the pointer is released, so a slider drag pays only for the paths
+//! and the metrics table (issue 30).
 
 use std::sync::Arc;
 
@@ -71,20 +76,56 @@ pub struct Runner {
     pub generation: u64,
     /// The result before the latest, whose buffers the next run records into.
     spare: Option<RunResult>,
+    /// The run still owed when the one in progress leaves out the true Jacobian that its
+    /// config asks for: the config as asked.
+    owed: Option<ValidConfig>,
+    /// Whether a panel showing the true Jacobian is open (runs then include it at once).
+    truth_shown: bool,
 }
 
 impl Runner {
     /// Starts simulating `cfg` (dropping any run in progress, but not its buffers).
+    /// Without a panel that shows the true Jacobian, a config asking for it runs first
+    /// without it and the run with it is owed (see [`Runner::advance`]).
     pub fn request(&mut self, cfg: &Config) -> Result<(), ConfigError> {
         // An invalid config must leave the run in progress (of the last valid one) alone.
         let cfg = ValidConfig::new(cfg.clone())?;
+        if cfg.recording.true_pjm && !self.truth_shown {
+            self.start(&cfg.with_true_pjm(false));
+            self.owed = Some(cfg);
+        } else {
+            self.start(&cfg);
+            self.owed = None;
+        }
+        Ok(())
+    }
+
+    /// Starts `cfg`, recording into the buffers of the run in progress or of the spare.
+    fn start(&mut self, cfg: &ValidConfig) {
         let old = self.job.take().map(Simulation::into_result);
         let recording = match old.or_else(|| self.spare.take()) {
             Some(old) => Recording::Into(Box::new(old)),
             None => Recording::Series,
         };
-        self.job = Some(Simulation::start(&cfg, recording));
-        Ok(())
+        self.job = Some(Simulation::start(cfg, recording));
+    }
+
+    /// Says whether a panel showing the true Jacobian is open; when one opens over a result
+    /// without the truth that its config asked for, that run starts now.
+    pub fn show_truth(&mut self, shown: bool) {
+        self.truth_shown = shown;
+        if shown {
+            self.pay_owed();
+        }
+    }
+
+    /// Starts the owed run (with the true Jacobian), if any, unless a run is in progress.
+    fn pay_owed(&mut self) {
+        if self.job.is_none() {
+            if let Some(cfg) = self.owed.take() {
+                self.start(&cfg);
+            }
+        }
     }
 
     /// Whether a run was requested and has not been stepped yet.
@@ -97,6 +138,11 @@ impl Runner {
         self.job.is_some()
     }
 
+    /// Whether a run with the true Jacobian is owed (it starts when the pointer is released).
+    pub fn truth_owed(&self) -> bool {
+        self.owed.is_some()
+    }
+
     /// Fraction of the run in progress that is done.
     pub fn progress(&self) -> Option<f32> {
         self.job
@@ -105,7 +151,12 @@ impl Runner {
     }
 
     /// Advances the run in progress by one frame's worth; returns true when it completed now.
-    pub fn advance(&mut self) -> bool {
+    /// With `settled` (no pointer button held: no drag going on) a run owed its true
+    /// Jacobian starts first; during a drag each new value asks for a run of its own anyway.
+    pub fn advance(&mut self, settled: bool) -> bool {
+        if settled {
+            self.pay_owed();
+        }
         let Some(job) = self.job.as_mut() else {
             return false;
         };
@@ -198,7 +249,7 @@ mod tests {
         cfg.simulation.duration = Some(20.0);
         let mut r = Runner::default();
         r.request(&cfg).unwrap();
-        while !r.advance() {}
+        while !r.advance(true) {}
         let v = r.view.clone().unwrap();
         assert_eq!(v.result.lanes.len(), 3);
         assert_eq!(r.cursor, 20.0);
@@ -224,10 +275,10 @@ mod tests {
         cfg.simulation.duration = Some(10.0);
         let mut r = Runner::default();
         r.request(&cfg).unwrap();
-        while !r.advance() {}
+        while !r.advance(true) {}
         cfg.controllers.lambda = 1.0;
         r.request(&cfg).unwrap();
-        while !r.advance() {}
+        while !r.advance(true) {}
         // The first result was replaced and nobody holds it: it waits as the spare.
         assert!(r.spare.is_some());
         cfg.controllers.lambda = 2.0;
@@ -237,7 +288,7 @@ mod tests {
         bad.controllers.zeta = 3.0;
         assert!(r.request(&bad).is_err());
         assert!(r.busy(), "the valid run in progress was dropped");
-        while !r.advance() {}
+        while !r.advance(true) {}
         let fresh = Simulation::new(&cfg).unwrap().run();
         assert_eq!(r.view.as_ref().unwrap().result, fresh);
     }
@@ -246,17 +297,67 @@ mod tests {
     fn a_paper_run_appears_in_one_frame_and_a_long_one_in_bounded_chunks() {
         let mut r = Runner::default();
         r.request(&Config::default()).unwrap();
-        assert!(r.advance(), "the comb scenario took more than one frame");
+        assert!(
+            r.advance(true),
+            "the comb scenario took more than one frame"
+        );
         let mut long = Config::default();
         long.simulation.duration = Some(2000.0);
         r.request(&long).unwrap();
-        assert!(!r.advance(), "20,001 samples in one frame");
+        assert!(!r.advance(true), "20,001 samples in one frame");
         let p = r.progress().unwrap();
         let expected = SAMPLES_PER_FRAME as f32 / 20_001.0;
         assert!(
             (p - expected).abs() < 1e-3,
             "progress {p}, expected {expected}"
         );
+    }
+
+    #[test]
+    fn issue_30_the_true_jacobian_follows_once_settled_and_changes_nothing_else() {
+        let mut cfg = Config::default();
+        cfg.simulation.duration = Some(30.0);
+        cfg.recording.true_pjm = true;
+        let full = Simulation::new(&cfg).unwrap().run();
+        let mut r = Runner::default();
+        r.request(&cfg).unwrap();
+        // A drag: the pointer is held, so the run without the truth is all there is.
+        while !r.advance(false) {}
+        assert!(r.truth_owed() && !r.busy());
+        assert!(
+            !r.advance(false),
+            "a run started while the pointer was held"
+        );
+        let fast = r.view.clone().unwrap();
+        assert!(!fast.result.config.recording.true_pjm);
+        for (a, b) in fast.result.lanes.iter().zip(&full.lanes) {
+            assert!(a.series.phi_true.is_empty() && !b.series.phi_true.is_empty());
+            assert_eq!(a.series.eta, b.series.eta, "{:?}", a.controller);
+            assert_eq!(a.series.tau, b.series.tau, "{:?}", a.controller);
+            assert_eq!(a.metrics.x, b.metrics.x, "{:?}", a.controller);
+            assert_eq!(a.metrics.control_effort, b.metrics.control_effort);
+        }
+        // Released: the owed run comes, and it is the full one.
+        while !r.advance(true) {}
+        assert!(!r.truth_owed());
+        assert_eq!(r.view.as_ref().unwrap().result, full);
+        // With the PJM tab open the truth is part of the first run.
+        cfg.controllers.lambda = 1.0;
+        r.show_truth(true);
+        r.request(&cfg).unwrap();
+        assert!(!r.truth_owed());
+        while !r.advance(false) {}
+        assert_eq!(
+            r.view.as_ref().unwrap().result,
+            Simulation::new(&cfg).unwrap().run()
+        );
+        // A tab showing the truth opened over a result without it starts the owed run.
+        r.show_truth(false);
+        cfg.controllers.lambda = 2.0;
+        r.request(&cfg).unwrap();
+        while !r.advance(false) {}
+        r.show_truth(true);
+        assert!(r.busy() && !r.truth_owed());
     }
 
     #[test]

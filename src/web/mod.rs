@@ -12,6 +12,8 @@
 //! The metrics JSON is the same as `auvlab run --format json` prints natively.
 //! `batch_run(configJson)` is what the dashboard's batch workers ([`workers`]) call: one run's
 //! metrics as JSON of [`RunMetrics`] (`null` for a controller that is off or diverged).
+//! `observer_lmi(configJson)` is Theorem 2's certificate of the config's observer, the
+//! `observer_lmi` object of `auvlab stability --format json`.
 //!
 //! After each frame that shows a new result, `window.auvlabShown` is
 //! `{generation, at}`: the count of results shown so far and `performance.now()` (ms) at the
@@ -124,6 +126,18 @@ pub fn simulate(config_json: &str) -> Result<String, JsValue> {
 #[wasm_bindgen]
 pub fn batch_run(config_json: &str) -> Result<String, JsValue> {
     serde_json::to_string(&RunMetrics::of(&run_json(config_json)?)).map_err(js_error)
+}
+
+/// Theorem 2's certificate for the observer a config (JSON text) builds, as JSON text: the
+/// `observer_lmi` object of `auvlab stability --format json` (with `observer.gains` `"lmi"`
+/// the gains are designed here, in wasm; the browser test compares them with the native
+/// ones). Throws a JS error with the validation message on bad input.
+#[wasm_bindgen]
+pub fn observer_lmi(config_json: &str) -> Result<String, JsValue> {
+    use crate::core::stability;
+    let cfg = ValidConfig::from_json(config_json).map_err(js_error)?;
+    let certificate = stability::certificate(&cfg, &stability::build_observer(&cfg));
+    serde_json::to_string(&certificate).map_err(js_error)
 }
 
 /// Reads a config (JSON text) and runs it to the end, metrics only.

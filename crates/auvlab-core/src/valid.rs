@@ -33,6 +33,15 @@ impl ValidConfig {
         &self.0
     }
 
+    /// The same config with the recording of the plant's true Jacobian (`recording.true_pjm`)
+    /// on or off. A recording option changes no value the check reads, so the result needs
+    /// no second check (the dashboard runs without the truth first: issue 30).
+    pub fn with_true_pjm(&self, on: bool) -> Self {
+        let mut cfg = self.0.clone();
+        cfg.recording.true_pjm = on;
+        Self(cfg)
+    }
+
     /// The config, to edit (and check again).
     pub fn into_inner(self) -> Config {
         self.0

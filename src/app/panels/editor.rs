@@ -610,7 +610,8 @@ mod tests {
                 source: "[0.0, 0.0, 0.0]".into(),
                 uses_observer: false,
             };
-            commit(&mut cfg, cfg.controllers.scripts.len(), &spec);
+            let slot = cfg.controllers.scripts.len();
+            commit(&mut cfg, slot, &spec);
         }
         cfg.controllers.enabled.set(ControllerKind::Script2, false);
         remove_slot(&mut cfg, 0);

@@ -1,0 +1,123 @@
+// Browser test of Theorem 2's observer design in wasm (issue 27): for each config given, the
+// page's `wasmBindings.observer_lmi(config)` must give the certificate that the native
+// `auvlab stability --config FILE --format json` gives as its `observer_lmi` (gains, P, decay
+// rate, every error matrix) to 1e-9, absolute or relative; it also times the design in the
+// page (median of 7, a benchmark figure printed for the README, not a pass/fail).
+//
+//   node tests/browser/observer_lmi.mjs --dist DIR CONFIG.json NATIVE-STABILITY.json [...]
+//
+// scripts/test.sh writes the pairs (the presets with `observer.gains` "lmi") in its native CLI
+// stage. Exit 1 on any mismatch.
+
+import { mkdtempSync, readFileSync, rmSync } from "node:fs";
+import { createServer } from "node:http";
+import { tmpdir } from "node:os";
+import { extname, join, normalize, resolve, sep } from "node:path";
+
+import { chromium } from "playwright-core";
+
+const TOLERANCE = 1e-9;
+const MIME = { ".html": "text/html", ".js": "text/javascript", ".wasm": "application/wasm", ".json": "application/json", ".css": "text/css", ".png": "image/png", ".ttf": "font/ttf", ".txt": "text/plain" };
+
+function parseArgs(argv) {
+  const pairs = [];
+  let dist = null;
+  for (let i = 0; i < argv.length; i++) {
+    if (argv[i] === "--dist") dist = resolve(argv[++i]);
+    else pairs.push(resolve(argv[i]));
+  }
+  if (!dist || pairs.length === 0 || pairs.length % 2 !== 0) {
+    console.error("usage: node tests/browser/observer_lmi.mjs --dist DIR CONFIG.json NATIVE-STABILITY.json [...]");
+    process.exit(2);
+  }
+  return { dist, pairs };
+}
+
+function serve(root) {
+  const server = createServer((req, res) => {
+    let path = decodeURIComponent(new URL(req.url, "http://localhost").pathname);
+    if (path.endsWith("/")) path += "index.html";
+    const file = normalize(join(root, path));
+    if (!file.startsWith(root + sep)) return res.writeHead(403).end();
+    try {
+      const body = readFileSync(file);
+      res.writeHead(200, { "content-type": MIME[extname(file)] ?? "application/octet-stream" }).end(body);
+    } catch {
+      res.writeHead(404).end();
+    }
+  });
+  return new Promise((ok) => server.listen(0, "127.0.0.1", () => ok(server)));
+}
+
+// Walks two JSON values side by side; numbers must agree to TOLERANCE (absolute or relative).
+function compare(a, b, path, out) {
+  if (typeof a === "number" && typeof b === "number") {
+    const d = Math.abs(a - b);
+    if (!(d <= TOLERANCE || d <= TOLERANCE * Math.max(Math.abs(a), Math.abs(b)))) out.push(`${path}: wasm ${a}, native ${b}`);
+    return 1;
+  }
+  if (Array.isArray(a) && Array.isArray(b)) {
+    if (a.length !== b.length) return out.push(`${path}: length ${a.length} against ${b.length}`), 0;
+    return a.reduce((n, x, i) => n + compare(x, b[i], `${path}[${i}]`, out), 0);
+  }
+  if (a && b && typeof a === "object" && typeof b === "object") {
+    const keys = new Set([...Object.keys(a), ...Object.keys(b)]);
+    let n = 0;
+    for (const k of keys) {
+      if (!(k in a) || !(k in b)) out.push(`${path}.${k}: only in ${k in a ? "wasm" : "native"}`);
+      else n += compare(a[k], b[k], `${path}.${k}`, out);
+    }
+    return n;
+  }
+  if (a !== b) out.push(`${path}: wasm ${JSON.stringify(a)}, native ${JSON.stringify(b)}`);
+  return 0;
+}
+
+const { dist, pairs } = parseArgs(process.argv.slice(2));
+const server = await serve(dist);
+const userDataDir = mkdtempSync(join(tmpdir(), "auvlab-lmi-"));
+const context = await chromium.launchPersistentContext(userDataDir, {
+  executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
+  headless: true,
+  args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync"],
+});
+const failures = [];
+try {
+  const page = context.pages()[0] ?? (await context.newPage());
+  await page.goto(`http://127.0.0.1:${server.address().port}/`, { waitUntil: "load", timeout: 60000 });
+  await page.waitForFunction(() => window.wasmBindings?.observer_lmi, null, { timeout: 60000 });
+  for (let i = 0; i < pairs.length; i += 2) {
+    const config = readFileSync(pairs[i], "utf8");
+    const native = JSON.parse(readFileSync(pairs[i + 1], "utf8")).observer_lmi;
+    const { text, ms } = await page.evaluate((cfg) => {
+      const times = [];
+      let text = null;
+      for (let k = 0; k < 7; k++) {
+        const start = performance.now();
+        text = window.wasmBindings.observer_lmi(cfg);
+        times.push(performance.now() - start);
+      }
+      times.sort((x, y) => x - y);
+      return { text, ms: times[3] };
+    }, config);
+    const wasm = JSON.parse(text);
+    const mismatches = [];
+    const n = compare(wasm, native, "observer_lmi", mismatches);
+    const name = pairs[i].split(sep).pop();
+    if (!native.feasible || !wasm.feasible) failures.push(`${name}: not feasible (wasm ${wasm.feasible}, native ${native.feasible})`);
+    if (mismatches.length) failures.push(`${name}: wasm differs from native:\n    ${mismatches.slice(0, 20).join("\n    ")}`);
+    else console.log(`ok: ${name}: the wasm certificate (${wasm.method}, gains, P, ${wasm.error_matrices.length} error matrices) equals the native one (${n} numbers, to ${TOLERANCE})`);
+    console.log(`  Theorem 2's certificate in the page (${wasm.method} gains), ${name}: median ${ms.toFixed(1)} ms of 7`);
+  }
+} catch (e) {
+  failures.push(`the page failed: ${e.message}`);
+} finally {
+  await context.close().catch(() => {});
+  server.close();
+  rmSync(userDataDir, { recursive: true, force: true });
+}
+if (failures.length) {
+  console.error(`observer LMI browser test FAILED:\n  - ${failures.join("\n  - ")}`);
+  process.exit(1);
+}
+console.log("observer LMI browser test passed");
