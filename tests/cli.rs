@@ -277,9 +277,13 @@ fn batch_reports_leave_out_controllers_that_are_off() {
         "mu=0.5:1:2",
     ]);
     assert_eq!(code, 0, "{err}");
-    let header = csv.lines().next().unwrap();
-    assert_eq!(header, "lambda,mu,FMFAPC_mad_x,MFAPC_mad_x");
-    assert_eq!(csv.lines().count(), 5);
+    // Under the `#` lines of its base config (issue 28).
+    assert!(csv
+        .lines()
+        .any(|l| l == "# config,controllers.enabled.mfac,false"));
+    let mut table = csv.lines().filter(|l| !l.starts_with('#'));
+    assert_eq!(table.next(), Some("lambda,mu,FMFAPC_mad_x,MFAPC_mad_x"));
+    assert_eq!(table.count(), 4);
     let (code, json, err) = auvlab(&[
         "montecarlo",
         "--config",

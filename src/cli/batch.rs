@@ -111,14 +111,23 @@ pub(super) fn running(base: &Config) -> Vec<(usize, String)> {
         .collect()
 }
 
-/// The CSV of a sweep: one row per cell, one column per controller that ran.
+/// The CSV of a sweep: one row per cell, one column per controller that ran, under the `#`
+/// lines of the base config it varied ([`crate::report::config_comment_lines`]).
 pub(super) fn sweep_csv(
+    base: &Config,
     spec: &SweepSpec,
     metric: SweepMetric,
     kinds: &[(usize, String)],
     results: &[RunMetrics],
 ) -> String {
-    let mut s = format!("{},{}", spec.x.param.key(), spec.y.param.key());
+    let what = format!(
+        "sweep of {} over {} and {}, one row per grid cell, on this base config",
+        metric.key(),
+        spec.x.param.key(),
+        spec.y.param.key()
+    );
+    let mut s = crate::report::config_comment_lines(&what, base);
+    s.push_str(&format!("{},{}", spec.x.param.key(), spec.y.param.key()));
     for (_, name) in kinds {
         s.push_str(&format!(",{name}_{}", metric.key()));
     }
@@ -147,7 +156,12 @@ pub(super) fn montecarlo_report(
     let kinds = running(base);
     Ok(match format {
         BatchFormat::Csv => {
-            let mut s = String::from("run,current_speed,current_direction_deg,controller,diverged");
+            let what = format!(
+                "Monte Carlo study of {} runs, one row per run and controller, around this base config",
+                spec.runs
+            );
+            let mut s = crate::report::config_comment_lines(&what, base);
+            s.push_str("run,current_speed,current_direction_deg,controller,diverged");
             for m in SweepMetric::ALL {
                 s.push(',');
                 s.push_str(m.key());

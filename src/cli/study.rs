@@ -66,7 +66,7 @@ impl Runs for SweepStudy {
     fn render(&self, results: Vec<RunMetrics>) -> anyhow::Result<String> {
         let kinds = running(&self.base);
         Ok(match self.format {
-            BatchFormat::Csv => sweep_csv(&self.spec, self.metric, &kinds, &results),
+            BatchFormat::Csv => sweep_csv(&self.base, &self.spec, self.metric, &kinds, &results),
             BatchFormat::Json => pretty_json(
                 &sweep_json(&self.spec, self.metric, &kinds, &results),
                 "the sweep",
