@@ -390,15 +390,17 @@ pub fn flatten_json(v: &Value) -> Vec<(String, Value)> {
 }
 
 /// The lines that open every CSV export, each starting with `#` so that
-/// `pandas.read_csv(path, comment="#")` skips them: what the file is, then the config that
-/// made it, one `# config,<dotted path>,<JSON value>` row per value (three cells in a
+/// `pandas.read_csv(path, comment="#")` skips them: what the file is (`what`, one
+/// spreadsheet cell: commas become semicolons), then the config that made it, one `# config,<dotted path>,<JSON value>` row per value (three cells in a
 /// spreadsheet; [`flatten_json`]'s paths, so the config rebuilds from them).
 pub fn config_comment_lines(what: &str, config: &Config) -> String {
     let mut s = Text::default();
+    // One cell in a spreadsheet: no comma on this line.
     writeln!(
         s,
-        "# auvlab {} {what}. Lines starting with # describe it: read the table with pandas.read_csv(path, comment=\"#\").",
-        env!("CARGO_PKG_VERSION")
+        "# auvlab {} {}. The lines starting with # describe it: pandas reads the table with comment=\"#\".",
+        env!("CARGO_PKG_VERSION"),
+        what.replace(',', ";")
     );
     s.push_str("# config,path,value (JSON)\n");
     // A Config is plain data: serialising it cannot fail.
@@ -460,7 +462,7 @@ pub fn series_csv(r: &RunResult) -> String {
     let with_truth = r.config.recording.true_pjm;
     let mut s = Text::default();
     s.push_str(&config_comment_lines(
-        "time series, one row per controller and sample",
+        "time series: one row per controller and sample under the config and metrics that made it",
         &r.config,
     ));
     s.push_str(&metrics_comment_lines(r));

@@ -121,7 +121,7 @@ pub(super) fn sweep_csv(
     results: &[RunMetrics],
 ) -> String {
     let what = format!(
-        "sweep of {} over {} and {}, one row per grid cell, on this base config",
+        "sweep of {} over {} and {}: one row per grid cell under the base config",
         metric.key(),
         spec.x.param.key(),
         spec.y.param.key()
@@ -157,7 +157,7 @@ pub(super) fn montecarlo_report(
     Ok(match format {
         BatchFormat::Csv => {
             let what = format!(
-                "Monte Carlo study of {} runs, one row per run and controller, around this base config",
+                "Monte Carlo study of {} runs: one row per run and controller under the base config",
                 spec.runs
             );
             let mut s = crate::report::config_comment_lines(&what, base);

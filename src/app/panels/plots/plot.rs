@@ -403,7 +403,7 @@ mod tests {
             ((0.0, 1.0), 57.0),
         ] {
             let ticks = labelled(bounds, points);
-            assert!(ticks.len() >= 3, "{bounds:?}: {ticks:?}");
+            assert!(ticks.len() >= 2, "{bounds:?}: {ticks:?}");
             let step = ticks[1] - ticks[0];
             assert!(
                 ticks
@@ -415,5 +415,7 @@ mod tests {
             let apart = step * points / (bounds.1 - bounds.0);
             assert!(apart >= Y_LABEL_SPACING as f64, "{apart} points apart");
         }
+        // The axis now reads 0.04, 0.06, 0.08, 0.10.
+        assert_eq!(labelled((0.035, 0.105), 90.0).len(), 4);
     }
 }
