@@ -441,8 +441,13 @@ fn paths_plot(editing: bool) -> Plot<'static> {
     use crate::app::panels::plots::{with_ticks, x_axis, y_axis};
     with_ticks(Plot::new("paths"))
         .data_aspect(1.0)
-        // Controllers in table order, as everywhere else.
-        .legend(Legend::default().follow_insertion_order(true))
+        // Controllers in table order, as everywhere else; bottom right, a corner both
+        // presets leave empty (top right hid the comb's end and the vehicle there).
+        .legend(
+            Legend::default()
+                .follow_insertion_order(true)
+                .position(egui_plot::Corner::RightBottom),
+        )
         // The tick rule of every plot (the default spacing left the hexagon's x axis with
         // 0 and 100 only).
         .custom_x_axes(vec![x_axis("x (m)")])
