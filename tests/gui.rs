@@ -80,10 +80,11 @@ fn issue16_a_lambda_change_shows_its_result_in_the_same_frame() {
     let view = app.runner.view.as_ref().unwrap();
     assert_eq!(view.result.config.controllers.lambda, 3.0);
     let m = &view.result.lane(ControllerKind::Mfac).unwrap().metrics;
-    let shown = format!("{:.3} / {:.3}", m.x.rmse, m.y.rmse);
+    // MAD_y's cell (issue 28: one label per value; RMSE is hidden until picked).
+    let shown = format!("{:.3}", m.y.mad);
     assert!(
-        h.query_by_label(&shown).is_some(),
-        "the frame's metrics table does not show the new RMSE {shown}"
+        h.query_all_by_label(&shown).next().is_some(),
+        "the frame's metrics table does not show the new MAD_y {shown}"
     );
 }
 
@@ -1044,6 +1045,16 @@ fn issue28_opening_a_lesson_sets_the_pins_aside() {
             "Lesson 3 (Add the 1.2 s delay): your custom scenario and your pin are set aside"
         )
         .is_some());
+    // A reload with the lesson open (its link reopens it) keeps the pins aside.
+    let stored = h.state().state.clone();
+    assert_eq!(stored.pins_aside, mine);
+    let mut again = harness_with(AuvLabApp::from_state(stored, Vec::new(), Box::new(Desktop)));
+    again.state_mut().open_lesson(2);
+    issue28_finish(&mut again);
+    assert!(again.state().state.pins.is_empty());
+    again.get_by_label("Close").click();
+    issue28_finish(&mut again);
+    assert_eq!(again.state().state.pins, mine, "back after the reload too");
     // Every tab draws without a pin.
     for tab in Tab::ALL {
         h.state_mut().tab = tab;

@@ -1,46 +1,41 @@
 //! What opening, moving between and closing lessons does to the user's own work: the first
 //! lesson opened sets the pins aside (a lesson shows its own runs, never someone else's
-//! dashed curves) and keeps the state from before it, so that the lesson panel can bring
-//! everything back; closing the lessons restores the pins. Notices about a lesson name it and
-//! go when another lesson opens.
+//! dashed curves; the pins set aside are part of the persisted state) and keeps the state
+//! from before it, so that the lesson panel can bring everything back; closing the lessons
+//! restores the pins. Notices about a lesson name it and go when another lesson opens.
 
 use std::sync::Arc;
 
 use super::{scenario, state, AuvLabApp, Notice, Tab};
-use crate::core::config::Config;
 use crate::core::sim::RunResult;
 use crate::lessons::Lesson;
 
-/// What the first lesson opened set aside.
+/// What the first lesson opened keeps besides the pins (which are in
+/// [`state::Persisted::pins_aside`]).
 #[derive(Clone, Debug)]
 pub struct Aside {
-    /// The pins shown before the lessons.
-    pins: Vec<Config>,
-    /// Their runs, as far as they were simulated.
+    /// The runs of the pins set aside, as far as they were simulated (they need not be
+    /// simulated again when the pins come back).
     runs: Vec<Option<Arc<RunResult>>>,
     /// The whole state before the first lesson, when a lesson replaced the user's custom
-    /// scenario (otherwise the pins are all there is to bring back).
+    /// scenario.
     before: Option<state::Persisted>,
     /// The first lesson's id (named in the notices).
     lesson: u32,
 }
 
-impl Aside {
-    /// A sentence on what is set aside (`None` when nothing is).
-    pub fn summary(&self) -> Option<String> {
-        let pins = match self.pins.len() {
-            0 => None,
-            1 => Some("your pin is".to_string()),
-            n => Some(format!("your {n} pins are")),
-        };
-        let what = match (self.before.is_some(), pins) {
-            (false, None) => return None,
-            (false, Some(p)) => p,
-            (true, None) => "your custom scenario is".into(),
-            (true, Some(p)) => format!("your custom scenario and {}", p.replace(" is", " are")),
-        };
-        Some(format!("{what} set aside while the lessons are open"))
-    }
+/// A sentence on what is set aside: `pins` pins and, if `scenario`, the custom scenario
+/// (`None` when nothing is).
+fn summary(pins: usize, scenario: bool) -> Option<String> {
+    let what = match (scenario, pins) {
+        (false, 0) => return None,
+        (false, 1) => "your pin is".to_string(),
+        (false, n) => format!("your {n} pins are"),
+        (true, 0) => "your custom scenario is".into(),
+        (true, 1) => "your custom scenario and your pin are".into(),
+        (true, n) => format!("your custom scenario and your {n} pins are"),
+    };
+    Some(format!("{what} set aside while the lessons are open"))
 }
 
 impl AuvLabApp {
@@ -68,10 +63,15 @@ impl AuvLabApp {
         let replaced = scenario::open_lesson(&mut self.state, &lesson, cfg);
         let runs = std::mem::take(&mut self.pinned);
         let pins = std::mem::take(&mut self.state.pins);
-        if first && (replaced.is_some() || carried.is_some() || !pins.is_empty()) {
+        // Pins already aside (restored with a lesson open) are the user's; those shown then
+        // are a lesson's.
+        let setting_aside = first && self.state.pins_aside.is_empty();
+        if setting_aside {
+            self.state.pins_aside = pins;
+        }
+        if first {
             self.aside = Some(Aside {
-                pins,
-                runs,
+                runs: if setting_aside { runs } else { Vec::new() },
                 before: replaced.map(|u| u.before).or(carried),
                 lesson: lesson.id,
             });
@@ -93,7 +93,7 @@ impl AuvLabApp {
     fn set_aside_notice(&self, first: bool, removed: usize, lesson: &Lesson) -> Option<String> {
         let head = format!("Lesson {} ({})", lesson.id, lesson.title);
         if first {
-            let what = self.aside.as_ref()?.summary()?;
+            let what = self.set_aside_summary()?;
             Some(format!(
                 "{head}: {what}; the lesson panel brings them back."
             ))
@@ -111,21 +111,24 @@ impl AuvLabApp {
     pub fn close_lessons(&mut self) {
         let id = self.lessons.current().map(|l| l.id);
         self.lessons.open = None;
-        let Some(aside) = self.aside.take() else {
-            return;
-        };
-        self.state.pins = aside.pins;
-        self.pinned = aside.runs;
-        if let Some(mut before) = aside.before {
+        let aside = self.aside.take();
+        self.state.pins = std::mem::take(&mut self.state.pins_aside);
+        self.pinned = aside.as_ref().map_or_else(Vec::new, |a| a.runs.clone());
+        if let Some(Aside {
+            before: Some(mut before),
+            lesson,
+            ..
+        }) = aside
+        {
             before.pins.clone_from(&self.state.pins);
+            before.pins_aside.clear();
             self.undo = Some(scenario::Undo {
                 what: format!(
-                    "Lesson {} replaced your custom scenario; Undo brings it back.",
-                    aside.lesson
+                    "Lesson {lesson} replaced your custom scenario; Undo brings it back."
                 ),
                 before,
             });
-            self.undo_lesson = Some(aside.lesson);
+            self.undo_lesson = Some(lesson);
         }
         if !self.state.pins.is_empty() {
             let n = self.state.pins.len();
@@ -137,24 +140,32 @@ impl AuvLabApp {
     /// Brings back everything from before the first lesson (scenario, pins) and closes the
     /// lessons.
     pub fn restore_before_lessons(&mut self) {
-        let Some(aside) = self.aside.take() else {
-            return;
-        };
+        let aside = self.aside.take();
         self.lessons.open = None;
-        if let Some(before) = aside.before {
-            self.state = before;
-            self.config_replaced();
-        }
-        self.state.pins = aside.pins;
-        self.pinned = aside.runs;
-        self.notify(Notice::info(
-            "Your scenario and pins from before the lessons are back.",
-        ));
+        let pins = std::mem::take(&mut self.state.pins_aside);
+        let scenario_back = match aside.as_ref().and_then(|a| a.before.clone()) {
+            Some(before) => {
+                self.state = before;
+                self.config_replaced();
+                true
+            }
+            None => false,
+        };
+        self.state.pins = pins;
+        self.state.pins_aside.clear();
+        self.pinned = aside.map_or_else(Vec::new, |a| a.runs);
+        self.notify(Notice::info(if scenario_back {
+            "Your scenario and pins from before the lessons are back."
+        } else {
+            "Your pins are back; the lesson's scenario stays."
+        }));
     }
 
-    /// What the lessons set aside, in a line for the lesson panel.
+    /// What the lessons set aside, in a sentence for the lesson panel (`None` when nothing
+    /// is).
     pub fn set_aside_summary(&self) -> Option<String> {
-        self.aside.as_ref().and_then(Aside::summary)
+        let scenario = self.aside.as_ref().is_some_and(|a| a.before.is_some());
+        summary(self.state.pins_aside.len(), scenario)
     }
 
     /// The lesson whose run the open one compares with, while that run is not pinned yet.
@@ -181,11 +192,9 @@ impl AuvLabApp {
                 state::MAX_PINS
             )));
         }
-        if self.state.pins.contains(&cfg) {
-            return;
+        if !self.state.pins.contains(&cfg) {
+            self.state.pins.push(cfg);
+            self.pinned.resize(self.state.pins.len(), None);
         }
-        self.state.pins.push(cfg);
-        self.pinned.resize(self.state.pins.len() - 1, None);
-        self.pinned.push(None);
     }
 }

@@ -317,29 +317,46 @@ impl AuvLabApp {
             ui.label("No results yet.");
             return;
         };
+        if style::presenting(ui.ctx()) {
+            // Enlarged, the plots of a tab may not all fit a 1366×768 screen: the rest is a
+            // scroll away instead of cut off.
+            egui::ScrollArea::vertical()
+                .id_salt("central_present")
+                .show(ui, |ui| self.result_view_ui(ui, &view, cursor, &pins));
+        } else {
+            self.result_view_ui(ui, &view, cursor, &pins);
+        }
+    }
+
+    /// The tabs that show the run `view` (all but the paths, the batches and the script
+    /// editor).
+    fn result_view_ui(
+        &mut self,
+        ui: &mut Ui,
+        view: &runner::RunView,
+        cursor: f64,
+        pins: &[(usize, Arc<RunResult>)],
+    ) {
         match self.tab {
             Tab::Paths => {}
-            Tab::Outputs => panels::plots::outputs_ui(ui, &view, cursor, &pins),
-            Tab::Velocities => panels::plots::velocities_ui(ui, &view, cursor, &pins),
-            Tab::Inputs => panels::plots::inputs_ui(ui, &view, cursor, &pins),
-            Tab::Errors => panels::plots::errors_ui(ui, &view, cursor, &pins),
+            Tab::Outputs => panels::plots::outputs_ui(ui, view, cursor, pins),
+            Tab::Velocities => panels::plots::velocities_ui(ui, view, cursor, pins),
+            Tab::Inputs => panels::plots::inputs_ui(ui, view, cursor, pins),
+            Tab::Errors => panels::plots::errors_ui(ui, view, cursor, pins),
             Tab::Pjm => {
                 let mut t = self.state.config.recording.true_pjm;
-                if panels::plots::pjm_ui(ui, &view, cursor, &mut self.show_predicted, &mut t, &pins)
-                {
+                if panels::plots::pjm_ui(ui, view, cursor, &mut self.show_predicted, &mut t, pins) {
                     scenario::set_true_pjm(&mut self.state, t);
                     self.rerun();
                 }
             }
-            Tab::Observer => panels::plots::observer_ui(ui, &view, cursor),
+            Tab::Observer => panels::plots::observer_ui(ui, view, cursor),
             // The analyses explain the result on screen, so they use its config (the
             // editor's may be invalid or still running).
-            Tab::Stability => self
-                .analysis
-                .stability_ui(ui, &view, self.runner.generation),
+            Tab::Stability => self.analysis.stability_ui(ui, view, self.runner.generation),
             Tab::Step => self
                 .analysis
-                .teaching_ui(ui, &view, cursor, self.runner.generation),
+                .teaching_ui(ui, view, cursor, self.runner.generation),
             Tab::Sweep | Tab::MonteCarlo | Tab::Script => {}
         }
     }

@@ -113,6 +113,9 @@ pub struct Persisted {
     /// Pinned runs' configs (at most [`MAX_PINS`]), drawn faded behind the live run and
     /// compared in the metrics table; re-simulated when restored (runs are deterministic).
     pub pins: Vec<Config>,
+    /// The pins the first lesson opened set aside (shown again when the lessons close; kept
+    /// here so that a reload with a lesson open does not lose them).
+    pub pins_aside: Vec<Config>,
     /// The metrics table's columns the user switched off (keys of
     /// [`crate::lessons::METRIC_COLUMNS`]); the column picker edits it.
     pub hidden_columns: Vec<String>,
@@ -139,6 +142,7 @@ impl Default for Persisted {
             speed: Speed::X30,
             show_vehicles: true,
             pins: Vec::new(),
+            pins_aside: Vec::new(),
             hidden_columns: DEFAULT_HIDDEN_COLUMNS.map(String::from).to_vec(),
         }
     }

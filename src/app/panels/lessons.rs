@@ -136,41 +136,10 @@ impl LessonPanel {
         let Some(i) = self.open.filter(|&i| i < n) else {
             return Some(LessonAction::Close);
         };
-        ui.horizontal(|ui| {
-            if ui.add_enabled(i > 0, egui::Button::new("Back")).clicked() {
-                action = Some(LessonAction::Open(i - 1));
-            }
-            ui.label(format!("Lesson {} of {n}", i + 1));
-            if ui
-                .add_enabled(i + 1 < n, egui::Button::new("Next"))
-                .clicked()
-            {
-                action = Some(LessonAction::Open(i + 1));
-            }
-            if ui
-                .button("Close")
-                .on_hover_text("Close the lesson; the scenario stays.")
-                .clicked()
-            {
-                action = Some(LessonAction::Close);
-            }
-        });
+        nav_ui(ui, i, n, &mut action);
         ui.add(egui::ProgressBar::new((i + 1) as f32 / n as f32).desired_height(4.0));
         if let Some(aside) = context.set_aside {
-            ui.horizontal_wrapped(|ui| {
-                let mut text = aside.to_string();
-                if let Some(c) = text.get_mut(0..1) {
-                    c.make_ascii_uppercase();
-                }
-                ui.label(RichText::new(format!("{text}.")).small());
-                if ui
-                    .small_button("Bring them back")
-                    .on_hover_text("Back to your own scenario and pins, as before the first lesson; closes the lesson.")
-                    .clicked()
-                {
-                    action = Some(LessonAction::RestoreBefore);
-                }
-            });
+            aside_ui(ui, aside, &mut action);
         }
         let lesson = self.lessons[i].clone();
         egui::ScrollArea::vertical().id_salt("lesson_text").show(ui, |ui| {
@@ -182,6 +151,16 @@ impl LessonPanel {
             ui.add_space(4.0);
             ui.label(RichText::new("Question").strong());
             ui.label(&lesson.question);
+            if let Some(id) = context.pinnable {
+                ui.add_space(4.0);
+                if ui
+                    .button(format!("Pin lesson {id}'s run to compare"))
+                    .on_hover_text(format!("Runs lesson {id}'s scenario and pins it: drawn dashed behind this lesson's runs, with Δ rows in the table."))
+                    .clicked()
+                {
+                    action = Some(LessonAction::PinLesson(id));
+                }
+            }
             ui.add_space(4.0);
             let show = &mut self.show_answer;
             ui.checkbox(show, "Show the answer (from this run's numbers)");
@@ -198,19 +177,52 @@ impl LessonPanel {
                     ui.label(crate::app::style::error_text(ui, e.to_string()));
                 }
             }
-            if let Some(id) = context.pinnable {
-                ui.add_space(4.0);
-                if ui
-                    .button(format!("Pin lesson {id}'s run to compare"))
-                    .on_hover_text(format!("Runs lesson {id}'s scenario and pins it: drawn dashed behind this lesson's runs, with Δ rows in the table."))
-                    .clicked()
-                {
-                    action = Some(LessonAction::PinLesson(id));
-                }
-            }
             ui.add_space(8.0);
             ui.label(RichText::new(format!("Link to this lesson: #lesson={}. Lessons are JSON files in assets/lessons/ (see the README).", lesson.id)).weak());
         });
         action
     }
+}
+
+/// Back, "Lesson i of n", Next and Close.
+fn nav_ui(ui: &mut Ui, i: usize, n: usize, action: &mut Option<LessonAction>) {
+    ui.horizontal(|ui| {
+        if ui.add_enabled(i > 0, egui::Button::new("Back")).clicked() {
+            *action = Some(LessonAction::Open(i - 1));
+        }
+        ui.label(format!("Lesson {} of {n}", i + 1));
+        if ui
+            .add_enabled(i + 1 < n, egui::Button::new("Next"))
+            .clicked()
+        {
+            *action = Some(LessonAction::Open(i + 1));
+        }
+        if ui
+            .button("Close")
+            .on_hover_text(
+                "Close the lesson; its scenario stays and your pins set aside come back.",
+            )
+            .clicked()
+        {
+            *action = Some(LessonAction::Close);
+        }
+    });
+}
+
+/// The line on what the lessons set aside, with its button.
+fn aside_ui(ui: &mut Ui, aside: &str, action: &mut Option<LessonAction>) {
+    ui.horizontal_wrapped(|ui| {
+        let mut text = aside.to_string();
+        if let Some(c) = text.get_mut(0..1) {
+            c.make_ascii_uppercase();
+        }
+        ui.label(RichText::new(format!("{text}.")).small());
+        if ui
+            .small_button("Bring them back")
+            .on_hover_text("Back to your own scenario and pins, as before the first lesson; closes the lesson.")
+            .clicked()
+        {
+            *action = Some(LessonAction::RestoreBefore);
+        }
+    });
 }

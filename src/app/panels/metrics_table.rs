@@ -42,7 +42,7 @@ enum Best {
     /// where the tracking error is low too.
     LowestEffort,
     /// No best: a spread of the output itself, or a status.
-    None,
+    Unmarked,
 }
 
 /// One column: its key (as a lesson's `metrics` names it, [`crate::lessons::METRIC_COLUMNS`]),
@@ -63,9 +63,9 @@ const COLUMNS: [Column; 13] = [
     Column { key: "mad_x", head: "MAD_x m", hover: "Eq 35: mean absolute tracking error in x over the whole run. Best: the lowest.", best: Best::LowestError, decimals: 3, values: |m| vec![Some(m.x.mad)] },
     Column { key: "mad_y", head: "MAD_y m", hover: "Eq 35: mean absolute tracking error in y. Best: the lowest.", best: Best::LowestError, decimals: 3, values: |m| vec![Some(m.y.mad)] },
     Column { key: "mad_yaw_deg", head: "MAD_ψ °", hover: "Eq 35: mean absolute heading error. Best: the lowest.", best: Best::LowestError, decimals: 3, values: |m| vec![Some(m.yaw.mad)] },
-    Column { key: "std_x", head: "STD_x m", hover: "Eq 35: standard deviation of the output x itself (the paper's STD), about the same for every controller that follows the path: not a score, so no best is marked.", best: Best::None, decimals: 3, values: |m| vec![Some(m.x.std)] },
-    Column { key: "std_y", head: "STD_y m", hover: "Eq 35: standard deviation of the output y itself: not a score, no best marked.", best: Best::None, decimals: 3, values: |m| vec![Some(m.y.std)] },
-    Column { key: "std_yaw_deg", head: "STD_ψ °", hover: "Eq 35: spread of the heading itself: not a score, no best marked.", best: Best::None, decimals: 3, values: |m| vec![Some(m.yaw.std)] },
+    Column { key: "std_x", head: "STD_x m", hover: "Eq 35: standard deviation of the output x itself (the paper's STD), about the same for every controller that follows the path: not a score, so no best is marked.", best: Best::Unmarked, decimals: 3, values: |m| vec![Some(m.x.std)] },
+    Column { key: "std_y", head: "STD_y m", hover: "Eq 35: standard deviation of the output y itself: not a score, no best marked.", best: Best::Unmarked, decimals: 3, values: |m| vec![Some(m.y.std)] },
+    Column { key: "std_yaw_deg", head: "STD_ψ °", hover: "Eq 35: spread of the heading itself: not a score, no best marked.", best: Best::Unmarked, decimals: 3, values: |m| vec![Some(m.yaw.std)] },
     Column { key: "rmse", head: "RMSE x / y m", hover: "Root mean square tracking error in x and y (weighs the worst samples more than MAD). Best: the lowest, per axis.", best: Best::LowestError, decimals: 3, values: |m| vec![Some(m.x.rmse), Some(m.y.rmse)] },
     Column { key: "max_abs", head: "max |e| x / y m", hover: "The largest tracking error in x and y. Best: the lowest, per axis.", best: Best::LowestError, decimals: 3, values: |m| vec![Some(m.x.max_abs), Some(m.y.max_abs)] },
     Column { key: "cross_track", head: "cross-track mean / max m", hover: "Distance to the reference path, mean and maximum. Best: the lowest.", best: Best::LowestError, decimals: 3, values: |m| vec![Some(m.cross_track_mean), Some(m.cross_track_max)] },
@@ -328,7 +328,7 @@ fn best_of(c: &Column, result: &RunResult) -> Vec<Option<f64>> {
     let parts = lanes.first().map_or(0, Vec::len);
     (0..parts)
         .map(|i| {
-            if c.best == Best::None || lanes.len() < 2 {
+            if c.best == Best::Unmarked || lanes.len() < 2 {
                 return None;
             }
             lanes
