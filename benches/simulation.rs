@@ -55,15 +55,9 @@ fn lmi_design(reps: usize) {
     });
 }
 
-fn main() {
-    // `cargo test --benches` runs this with --bench absent; keep that quick.
-    let quick = !std::env::args().any(|a| a == "--bench");
-    let reps = if quick { 3 } else { 50 };
-    lmi_design(reps);
-    // `cargo bench --bench simulation -- lmi`: the LMI design only.
-    if std::env::args().any(|a| a == "lmi") {
-        return;
-    }
+/// Whole runs of both presets, then (not in the quick mode) a sweep and an ablation study on
+/// every core.
+fn whole_runs(reps: usize, quick: bool) {
     for preset in [Preset::Comb, Preset::Hexagon] {
         let cfg = Config::preset(preset);
         time_runs(
@@ -156,8 +150,29 @@ fn main() {
             rayon::current_num_threads()
         );
     }
+}
+
+fn main() {
+    // `cargo test --benches` runs this with --bench absent; keep that quick.
+    let quick = !std::env::args().any(|a| a == "--bench");
+    let reps = if quick { 3 } else { 50 };
+    // `cargo bench --bench simulation -- script`: the script controller's entries only.
+    let script_only = std::env::args().any(|a| a == "script");
+    if !script_only {
+        lmi_design(reps);
+    }
+    // `cargo bench --bench simulation -- lmi`: the LMI design only.
+    if std::env::args().any(|a| a == "lmi") {
+        return;
+    }
+    if !script_only {
+        whole_runs(reps, quick);
+    }
     let mut one = Config::preset(Preset::Comb);
-    for kind in ControllerKind::ALL.into_iter().filter(|k| !k.is_script()) {
+    for kind in ControllerKind::ALL
+        .into_iter()
+        .filter(|k| !k.is_script() && (!script_only || *k == ControllerKind::Mfac))
+    {
         let name = kind.name();
         one.controllers.enabled = Enabled::only(&[kind]);
         time_runs(&format!("Comb: {name} alone, metrics only"), reps, || {
