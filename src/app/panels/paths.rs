@@ -409,7 +409,9 @@ fn live_lines(
     poses: &mut Vec<(Color32, Vec<[f64; 2]>)>,
 ) {
     let last = v.index_at(cursor);
-    for l in &v.result.lanes {
+    // In reverse table order: the legend (bottom up) then reads in table order, and the
+    // first controller is drawn on top.
+    for l in v.result.lanes.iter().rev() {
         let s = &l.series;
         let n = (last + 1).min(s.len());
         let stride = (n / 4000).max(1);
@@ -441,8 +443,9 @@ fn paths_plot(editing: bool) -> Plot<'static> {
     use crate::app::panels::plots::{with_ticks, x_axis, y_axis};
     with_ticks(Plot::new("paths"))
         .data_aspect(1.0)
-        // Controllers in table order, as everywhere else; bottom right, a corner both
-        // presets leave empty (top right hid the comb's end and the vehicle there).
+        // Bottom right, a corner both presets leave empty (top right hid the comb's end and
+        // the vehicle there). A bottom corner lists the entries bottom up: `live_lines`
+        // adds the controllers in reverse, so that they read in table order.
         .legend(
             Legend::default()
                 .follow_insertion_order(true)

@@ -233,7 +233,9 @@ fn pjm_header_ui(
     true_pjm: &mut bool,
 ) -> bool {
     let mut rerun = false;
-    ui.horizontal(|ui| {
+    // Wrapped: a row wider than a narrow view (1024 points with a lesson open) would widen
+    // the scrolled content and push the third PJM column out of sight.
+    ui.horizontal_wrapped(|ui| {
         ui.checkbox(show_predicted, "AR prediction Φ̂(k+1) (eqs 18–20), dashed, paler");
         rerun = ui
             .checkbox(true_pjm, "true Jacobian ∂x̄(k+1)/∂ū(k) of the plant, dashed")

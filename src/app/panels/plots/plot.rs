@@ -219,9 +219,13 @@ pub fn ladder_step(min_step: f64) -> f64 {
     }
 }
 
+/// Most labels an axis gets, however long.
+const MAX_LABELS: f64 = 12.0;
+
 /// The one tick rule of every plot: labels every L, where L is the smallest 1–2–5 step at
-/// least `label_points` apart on screen, and finer, unlabelled grid lines at L/2 (L/5 when
-/// L is a 5). The steps divide one another, so the labelled ticks are evenly spaced
+/// least `label_points` apart on screen (and giving at most [`MAX_LABELS`]), and finer,
+/// unlabelled grid lines at the largest 1–2–5 step that divides L and is too close for a
+/// label. The steps divide one another, so the labelled ticks are evenly spaced
 /// (egui_plot's default mixes the labels of two steps, 0.10, 0.08, 0.06, 0.05, 0.04), and
 /// every label has the decimals of L. Use it with [`x_axis`]/[`y_axis`] and
 /// [`with_ticks`], which set the label spacing and grid spacing it assumes.
@@ -230,13 +234,17 @@ pub fn nice_grid_spacer<'a>(
 ) -> Box<dyn Fn(egui_plot::GridInput) -> Vec<egui_plot::GridMark> + 'a> {
     egui_plot::uniform_grid_spacer(move |input| {
         let per_point = input.base_step_size.abs() / GRID_SPACING as f64;
-        let label = ladder_step(per_point * label_points as f64);
-        let leading = label / 10f64.powi(label.log10().floor() as i32);
-        let fine = if leading > 4.0 {
-            label / 5.0
-        } else {
-            label / 2.0
-        };
+        // At most about MAX_LABELS labels on a long axis (a 1080-point paths plot at
+        // 16 points had 33).
+        let span = (input.bounds.1 - input.bounds.0).abs();
+        let label = ladder_step((per_point * label_points as f64).max(span / MAX_LABELS));
+        // The largest 1–2–5 step that divides L and is too close for a label (else it would
+        // be labelled too, in its own decimals).
+        let fine = [label / 2.0, label / 5.0, label / 10.0]
+            .into_iter()
+            .filter(|&f| (ladder_step(f) - f).abs() <= 1e-9 * f)
+            .find(|&f| f / per_point < label_points as f64)
+            .unwrap_or(label);
         [fine, label, label]
     })
 }
@@ -271,7 +279,7 @@ pub fn truth_colour(ui: &Ui) -> Color32 {
     if ui.visuals().dark_mode {
         Color32::from_gray(200)
     } else {
-        Color32::from_gray(70)
+        Color32::from_gray(100)
     }
 }
 
@@ -415,6 +423,11 @@ mod tests {
             let apart = step * points / (bounds.1 - bounds.0);
             assert!(apart >= Y_LABEL_SPACING as f64, "{apart} points apart");
         }
+        // A long axis gets at most about 12 labels: 0–70 m on 1000 points reads every 10 m.
+        assert_eq!(
+            labelled((-3.0, 68.0), 1000.0),
+            vec![0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0]
+        );
         // The axis now reads 0.04, 0.06, 0.08, 0.10.
         assert_eq!(labelled((0.035, 0.105), 90.0).len(), 4);
     }
