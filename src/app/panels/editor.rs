@@ -36,6 +36,8 @@ struct EditorState {
     drafts: [Option<Draft>; MAX_SCRIPTS],
     /// The last source checked and its verdict (checked again only when it changes).
     checked: Option<(String, Result<(), ScriptError>)>,
+    /// A script Run could not put into the config, and why (shown while it is unchanged).
+    refused: Option<(ScriptSpec, String)>,
 }
 
 /// One slot's edit in progress.
@@ -97,13 +99,29 @@ fn editor_body(
         busy,
         edited: entry.as_ref() != Some(&spec),
     };
-    verdict_ui(ui, cfg, slot, &verdict, &shown);
+    match st.refused.as_ref().filter(|(s, _)| *s == spec) {
+        Some((_, why)) => {
+            let text = format!("Not run – {why}");
+            ui.label(style::error_text(ui, text));
+        }
+        None => verdict_ui(ui, cfg, slot, &verdict, &shown),
+    }
     let marked = marked_line(&verdict, &spec, entry.as_ref(), view, slot);
     run |= code_ui(ui, &mut spec.source, marked);
     help_ui(ui);
     if run && check_cached(st, &spec.source).is_ok() {
-        commit(cfg, slot, &spec);
-        changed = true;
+        // Checked as a whole before it replaces the config (a name taken by another
+        // controller, say): a refused script leaves the config, and the results, as they are.
+        let mut candidate = cfg.clone();
+        commit(&mut candidate, slot, &spec);
+        match crate::core::valid::ValidConfig::new(candidate.clone()) {
+            Ok(_) => {
+                *cfg = candidate;
+                st.refused = None;
+                changed = true;
+            }
+            Err(e) => st.refused = Some((spec.clone(), e.to_string())),
+        }
     }
     st.drafts[slot] = Some(Draft {
         base: cfg.controllers.scripts.get(slot).cloned(),
