@@ -1346,13 +1346,20 @@ fn issue28_pinned_curves_only_for_controllers_that_are_on() {
 #[test]
 fn issue28_truth_limit_and_rule_weight_legends() {
     let mut h = plots28_harness([1280.0, 800.0]);
+    // Lesson 3's run (MFAC alone, 1.2 s delay): F_v flat at 0 on its ±20 N axis.
+    let lesson3 = auvlab::lessons::built_in().unwrap()[2].config().unwrap();
+    h.state_mut()
+        .import_config("lesson3.json", &lesson3.to_json());
     h.state_mut().tab = Tab::Inputs;
-    h.run_steps(3);
+    plots28_finish(&mut h);
     for limit in ["±3.9 N", "±20 N", "±14 N·m"] {
         let label = format!("actuator limit {limit}");
         assert!(h.query_by_label(&label).is_some(), "{label}");
     }
-    h.snapshot("inputs_limits");
+    assert_eq!(h.state().enabled(), vec![ControllerKind::Mfac]);
+    h.snapshot("inputs_lesson3_limits");
+    h.state_mut().select_scenario(Scenario::Comb);
+    plots28_finish(&mut h);
     h.state_mut().tab = Tab::Pjm;
     h.run_steps(3);
     assert!(h.query_by_label("true Jacobian (each run's)").is_some());
