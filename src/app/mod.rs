@@ -219,9 +219,11 @@ impl AuvLabApp {
     pub fn import_config(&mut self, name: &str, text: &str) {
         match scenario::read_import(name, text) {
             Ok(scenario::Import::Lesson(lesson)) => {
+                let (id, title) = (lesson.id, lesson.title.clone());
                 self.lessons.lessons.push(*lesson);
                 self.open_lesson(self.lessons.lessons.len() - 1);
-                self.notify(Notice::info(format!("Opened the lesson in {name}.")));
+                let text = format!("Opened lesson {id} ({title}) from {name}.");
+                self.notify(Notice::info(text).about_lesson(id));
             }
             Ok(scenario::Import::Config(cfg)) => {
                 let undo = scenario::import_config(&mut self.state, name, *cfg);

@@ -16,6 +16,9 @@
 //   * simulate("{") does not throw an Error about the config, or the page dies afterwards.
 //   * dragging the λ slider does not show a new result (the drag-to-frame time is printed, a
 //     figure for the README, not a pass mark);
+//   * File → Copy link does not copy what the address bar holds (config or lesson, pins,
+//     presentation mode), or the copied link, opened in a new page, does not come back to the
+//     same state (config JSON, pins, lesson, presentation);
 //   * a 1,000-run sweep of the comb started from the Sweep tab does not finish in Web Workers
 //     (its time, and the native CLI's for the same sweep from --native-sweep, are printed: a
 //     figure for the README, not a pass mark), or, in a page without `Worker`, a small sweep
@@ -378,11 +381,115 @@ async function run(context, url, args) {
     fail(`opening #lesson=1 failed: ${e.message}`);
   }
 
-  // 8. Without Web Workers a sweep still runs, stepped in the page's frames.
+  // 8. File → Copy link carries everything: config, pins and presentation; lesson, pins and
+  // presentation.
+  await copyLinkRoundTrip(context, page, url);
+
+  // 9. Without Web Workers a sweep still runs, stepped in the page's frames.
   await sweepWithoutWorkers(context, url, errors);
 
   for (const e of errors) fail(e);
   if (errors.length === 0) ok("no console errors, page errors or failed requests");
+}
+
+// ---------------------------------------------------------------------------------------------
+// File → Copy link (issue 28): the copied link (window.auvlabCopied, which the web platform
+// sets beside the clipboard) holds exactly what the address bar holds, and a new page opened
+// with it shows the same state.
+
+// Where File and its Copy link item are in presentation mode (zoom 1.4): the menu bar's
+// coordinates times 1.4 (see FILE_MENU), the item found on file-menu-present.png.
+const PRESENT_ZOOM = 1.4;
+const COPY_LINK_ITEM = { x: 210, y: 262 };
+
+// The state a fragment holds: {main, config, pins, lesson, present}, with config and pins
+// decoded from their base64url JSON.
+function fragmentState(fragment) {
+  const parts = fragment.replace(/^#/, "").split("&");
+  const state = { config: null, pins: [], lesson: null, present: false };
+  const decode = (b64) => JSON.parse(Buffer.from(b64, "base64url").toString("utf8"));
+  parts.forEach((part, i) => {
+    if (part === "present") state.present = true;
+    else if (part.startsWith("pins=")) state.pins = decode(part.slice(5));
+    else if (i === 0 && part.startsWith("cfg=")) state.config = decode(part.slice(4));
+    else if (i === 0 && part.startsWith("lesson=")) state.lesson = Number(part.slice(7));
+  });
+  return state;
+}
+
+// Opens `link` in a fresh page (no saved state), waits for its run, and returns the page and
+// its address bar's fragment.
+async function openFresh(context, link) {
+  const page = await context.newPage();
+  await page.addInitScript(() => localStorage.clear());
+  await page.goto(link, { waitUntil: "load", timeout: LOAD_TIMEOUT_MS });
+  await page.waitForFunction(() => !document.getElementById("loading"), null, { timeout: LOAD_TIMEOUT_MS });
+  await page.waitForFunction(() => (window.auvlabShown?.generation ?? 0) >= 1, null, { timeout: LOAD_TIMEOUT_MS });
+  await page.waitForTimeout(SETTLE_MS);
+  return { page, hash: await page.evaluate(() => location.hash) };
+}
+
+async function copyLinkCase(context, url, name, fragment) {
+  const { page, hash } = await openFresh(context, url + fragment);
+  try {
+    await page.evaluate(() => { window.auvlabCopied = undefined; });
+    await page.mouse.click(Math.round(FILE_MENU.x * PRESENT_ZOOM), Math.round(FILE_MENU.y * PRESENT_ZOOM));
+    await page.waitForTimeout(1500);
+    await page.screenshot({ path: join(outDir, `file-menu-present-${name}.png`) });
+    await page.mouse.click(COPY_LINK_ITEM.x, COPY_LINK_ITEM.y);
+    await page.waitForFunction(() => typeof window.auvlabCopied === "string", null, { timeout: 10000 });
+    const copied = await page.evaluate(() => window.auvlabCopied);
+    const copiedHash = "#" + (copied.split("#")[1] ?? "");
+    const asked = fragmentState(fragment);
+    const got = fragmentState(copiedHash);
+    // The app writes configs in its own form: the copied state is compared with what was
+    // asked for by its parts, and with the reopened page exactly.
+    const want = got;
+    const bar = fragmentState(hash);
+    const same = (a, b) => JSON.stringify(a) === JSON.stringify(b);
+    if (!copied.startsWith(url)) {
+      fail(`Copy link (${name}) copied ${JSON.stringify(copied.slice(0, 80))}, which is not a link to ${url}`);
+      return;
+    }
+    if (!same(got, bar)) {
+      fail(`Copy link (${name}) copied ${JSON.stringify(copiedHash.slice(0, 60))}…, not what the address bar holds (${JSON.stringify(hash.slice(0, 60))}…)`);
+      return;
+    }
+    const { page: second, hash: reopened } = await openFresh(context, copied);
+    await second.screenshot({ path: join(outDir, `copied-link-${name}.png`) });
+    await second.close();
+    const again = fragmentState(reopened);
+    const checks = [
+      ["the copied config", (asked.config === null) === (got.config === null) && (asked.config?.controllers?.lambda ?? null) === (got.config?.controllers?.lambda ?? null)],
+      ["the copied pins", got.pins.length === asked.pins.length && got.pins.every((p, i) => p.delay.seconds === asked.pins[i].delay.seconds)],
+      ["the copied lesson", got.lesson === asked.lesson],
+      ["config JSON", same(again.config, want.config)],
+      ["pins", same(again.pins, want.pins) && want.pins.length > 0],
+      ["lesson", again.lesson === want.lesson],
+      ["presentation", again.present === want.present && want.present],
+    ];
+    const bad = checks.filter(([, okay]) => !okay).map(([what]) => what);
+    if (bad.length > 0) {
+      fail(`the copied link (${name}), opened in a new page, differs in: ${bad.join(", ")}`);
+    } else {
+      ok(`Copy link (${name}) holds what the address bar holds, and a new page opens to the same config, ${want.pins.length} pin(s), lesson ${want.lesson ?? "none"} and presentation mode`);
+    }
+  } catch (e) {
+    fail(`Copy link (${name}) failed: ${e.message} (see ${join(outDir, `file-menu-present-${name}.png`)})`);
+  } finally {
+    await page.close();
+  }
+}
+
+async function copyLinkRoundTrip(context, page, url) {
+  const encode = (v) => Buffer.from(JSON.stringify(v)).toString("base64url");
+  const hexagon = JSON.parse(await page.evaluate(() => window.wasmBindings.preset_config("hexagon")));
+  const comb = JSON.parse(await page.evaluate(() => window.wasmBindings.preset_config("comb")));
+  const mine = { ...hexagon, controllers: { ...hexagon.controllers, lambda: 1.5 } };
+  const pinned = { ...comb, delay: { ...comb.delay, seconds: 0.6 } };
+  // The app writes configs in its own order and form; the round trip compares what it wrote.
+  await copyLinkCase(context, url, "config", `#cfg=${encode(mine)}&pins=${encode([pinned, hexagon])}&present`);
+  await copyLinkCase(context, url, "lesson", `#lesson=3&pins=${encode([pinned])}&present`);
 }
 
 // Opens the app in a page whose `Worker` is gone, runs a 2 × 2 sweep, and checks that it
@@ -414,8 +521,8 @@ async function sweepWithoutWorkers(context, url, errors) {
 // The Sweep tab, its two "steps" fields and its Run button (see tests/browser/out/sweep.png).
 const SWEEP_TAB = { x: 1085, y: 69 };
 const PATHS_TAB = { x: 347, y: 69 };
-const SWEEP_STEPS_X = { x: 644, y: 135 };
-const SWEEP_STEPS_Y = { x: 644, y: 158 };
+const SWEEP_STEPS_X = { x: 690, y: 135 };
+const SWEEP_STEPS_Y = { x: 690, y: 158 };
 const SWEEP_RUN = { x: 540, y: 181 };
 // The sweep the README's benchmark table quotes: d from 0 to 2 s in 40 steps × λ from 0.1
 // to 3 in 25 (the tab's default ranges), 1,000 comb runs, three controllers each.
