@@ -1412,8 +1412,7 @@ fn issue28_heat_maps_fit_1024x768_each_with_its_scale() {
         let name = h
             .query_all_by_label(kind)
             .map(|n| n.rect())
-            .filter(|r| r.top() > hint.bottom() && r.left() >= hint.left())
-            .next()
+            .find(|r| r.top() > hint.bottom() && r.left() >= hint.left())
             .unwrap_or_else(|| panic!("no heat map column for {kind}"));
         assert!(
             name.right() <= 1024.0,

@@ -521,6 +521,6 @@ impl ObserverPlots<'_> {
 /// and darker so that neighbours differ in two ways (the weights' curves cross often).
 fn rule_colour(r: usize, rules: usize) -> Color32 {
     let hue = r as f32 / rules.max(1) as f32;
-    let value = if r % 2 == 0 { 0.95 } else { 0.7 };
+    let value = if r.is_multiple_of(2) { 0.95 } else { 0.7 };
     egui::ecolor::Hsva::new(hue, 0.8, value, 1.0).into()
 }
