@@ -982,6 +982,8 @@ fn issue29_a_broken_script_shows_its_error_at_its_line() {
     h.get_by_label_contains(
         "Failed at sample 5, line 2 – stopped at t = 0.5 s: script controller 'Broken'",
     );
+    // The playback bar names it by its script, as failed rather than diverged.
+    h.get_by_label("Broken failed (script error) at 0.5 s");
     // The built-in MFAC flew on.
     assert!(h
         .state()

@@ -208,11 +208,18 @@ fn divergences_ui(ui: &mut Ui, r: &Runner) {
     };
     for l in &v.result.lanes {
         if let Some(d) = &l.diverged {
+            // A script controller by its script's name; its own error is no divergence.
+            let name = v.result.config.controllers.name_of(l.controller);
+            let text = d.to_string();
+            let what = match crate::core::control::script::failure_location(&text) {
+                Some(_) => "failed (script error)",
+                None => "diverged",
+            };
             ui.label(style::error_text(
                 ui,
-                format!("{} diverged at {:.1} s", l.controller, d.time),
+                format!("{name} {what} at {:.1} s", d.time),
             ))
-            .on_hover_text(d.to_string());
+            .on_hover_text(text);
         }
     }
 }

@@ -429,9 +429,11 @@ fn live_lines(
                 ));
             }
         }
+        // A script controller goes by its script's name (issue 29).
+        let name = v.result.config.controllers.name_of(l.controller);
         let name = match &l.diverged {
-            Some(d) => format!("{} (diverged at {:.0} s)", l.controller, d.time),
-            None => l.controller.name().to_string(),
+            Some(d) => format!("{name} (diverged at {:.0} s)", d.time),
+            None => name.to_string(),
         };
         lines.push((name, style::controller_colour(l.controller), pts));
     }
