@@ -306,3 +306,34 @@ fn the_readme_quotes_the_editors_help() {
         "README.md must quote assets/controllers/interface.txt verbatim (in a text block)"
     );
 }
+
+/// The matrix helpers the MFAC template uses compute what they say and refuse wrong shapes
+/// with a message (a runtime error at that sample, never a panic).
+#[test]
+fn the_matrix_helpers_compute_and_refuse_wrong_shapes() {
+    // outer, mat_add, mat_scale: a bᵀ, A + B, s A; pjm_reset puts back an element out of
+    // its bounds (φ_11 = 5 ≥ αβ₁) and keeps one within them.
+    let ok = r#"
+        let m = mat_add(mat_scale(outer([1.0, 2.0], [3.0, 4.0]), 2.0), [[1.0, 1.0], [1.0, 1.0]]);
+        if m != [[7.0, 9.0], [13.0, 17.0]] { throw "outer/mat_add/mat_scale: " + m; }
+        let phi1 = p.phi_init;
+        let phi = phi1;
+        phi[0][0] = 5.0;
+        let r = pjm_reset(phi, phi1, p.beta1, p.beta2, p.alpha, true, false);
+        if r.phi != phi1 || r.resets != 1 { throw "pjm_reset: " + r; }
+        [0.0, 0.0, 0.0]
+    "#;
+    let mut cfg = with_script(Preset::Comb, ok);
+    cfg.simulation.duration = Some(2.0);
+    let r = run(&cfg);
+    assert_eq!(r.lane(ControllerKind::Script1).unwrap().diverged, None);
+    fails_with(
+        "pjm_reset([[1.0]], p.phi_init, p.beta1, p.beta2, p.alpha, true, false)",
+        "pjm_reset: a 3×3 matrix is needed, got 1×1",
+    );
+    fails_with(
+        "mat_add([[1.0, 2.0]], [[1.0]]); [0.0, 0.0, 0.0]",
+        "mat_add: matrices of different sizes",
+    );
+    fails_with("mat_scale([1.0], 2.0)", "mat_scale: a matrix row is a");
+}
