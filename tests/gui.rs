@@ -934,6 +934,29 @@ fn issue29_the_editor_runs_the_mfac_template_beside_the_built_in() {
     // The slot's tab, the verdict's rows and the controller list name it.
     assert!(h.query_all_by_label("MFAC script").count() >= 2);
     h.snapshot("script_editor_mfac");
+
+    // A name another controller has is refused with the reason; the config stays.
+    let name_box = h
+        .query_all_by_role(Role::TextInput)
+        .find(|n| n.value().as_deref() == Some("MFAC script"))
+        .expect("the name field");
+    name_box.focus();
+    h.run_steps(1);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.run_steps(1);
+    h.query_all_by_role(Role::TextInput)
+        .find(|n| n.is_focused())
+        .expect("the focused name field")
+        .type_text("mfac");
+    h.run_steps(2);
+    h.get_by_label("▶ Run").click();
+    h.run_steps(2);
+    h.get_by_label_contains("Not run – ");
+    assert!(h.query_by_label_contains("controllers.scripts[0].name").is_some());
+    assert_eq!(
+        h.state().state.config.controllers.scripts[0].name,
+        "MFAC script"
+    );
 }
 
 /// A draft that does not parse is not run (the results stay) and its error names its line;
@@ -1024,7 +1047,7 @@ fn issue28_finish(h: &mut Harness<'static, AuvLabApp>) {
 
 /// Opening a lesson sets the user's pins aside (no foreign pinned curves, no Δ rows, no
 /// pin labels against the lesson's config); closing it brings them back, and the lesson
-/// panel's "Bring them back" restores scenario and pins at once.
+/// panel's "Bring back" restores scenario and pins at once.
 #[test]
 fn issue28_opening_a_lesson_sets_the_pins_aside() {
     let mut h = harness();
@@ -1075,7 +1098,7 @@ fn issue28_opening_a_lesson_sets_the_pins_aside() {
         .state()
         .undo_offered()
         .is_some_and(|u| u.contains("Lesson 3 replaced your custom scenario")));
-    // Bring them back from the lesson panel: the scenario from before the lessons too.
+    // Bring back from the lesson panel: the scenario from before the lessons too.
     let before = h.state().state.clone();
     h.state_mut().undo();
     issue28_finish(&mut h);
@@ -1083,7 +1106,7 @@ fn issue28_opening_a_lesson_sets_the_pins_aside() {
     assert_eq!(custom.controllers.lambda, 1.5);
     h.state_mut().open_lesson(0);
     issue28_finish(&mut h);
-    h.get_by_label("Bring them back").click();
+    h.get_by_label("Bring back").click();
     issue28_finish(&mut h);
     let app = h.state();
     assert!(app.lessons.open.is_none());
