@@ -102,6 +102,10 @@ pub struct BatchPanel {
     mc_result: Option<Finished<MonteCarloSpec>>,
     message: Option<String>,
     pacer: ProgressPacer,
+    /// Frames still to paint after a batch finished: egui_plot sizes its axes from the
+    /// frame before, so the first frame of new heat maps or box plots draws their axis
+    /// labels over the ticks until something else repaints.
+    settle_frames: u8,
 }
 
 /// The outcome of a batch job.
@@ -150,6 +154,7 @@ impl Default for BatchPanel {
             mc_result: None,
             message: None,
             pacer: ProgressPacer::default(),
+            settle_frames: 0,
         }
     }
 }
@@ -162,10 +167,15 @@ impl BatchPanel {
 
     /// How soon the next frame is needed, asked at egui time `now` (s): at once while runs
     /// are stepped in frames, every 0.5–3 s (for the progress bar, see [`ProgressPacer`])
-    /// while a pool or workers do them; `None` when no batch runs.
+    /// while a pool or workers do them; at once for two frames after one finished; `None`
+    /// otherwise.
     pub fn repaint_after(&mut self, now: f64) -> Option<std::time::Duration> {
         let Some(job) = self.job.as_ref() else {
             self.pacer = ProgressPacer::default();
+            if self.settle_frames > 0 {
+                self.settle_frames -= 1;
+                return Some(std::time::Duration::ZERO);
+            }
             return None;
         };
         Some(if job.steps_in_frames() {
@@ -205,6 +215,7 @@ impl BatchPanel {
             .cancelled()
             .then(|| format!("Cancelled: {n_done} runs done."));
         self.job = None;
+        self.settle_frames = 2;
     }
 
     /// Starts `kind` over `base` (`total` runs), unless one is running.

@@ -198,9 +198,17 @@ fn controller_box(k: usize, kind: ControllerKind, s: &Spread) -> BoxPlot {
 
 /// The box plots, one per controller.
 fn box_plot_ui(ui: &mut Ui, metric: SweepMetric, boxes: Vec<BoxPlot>) {
+    use crate::app::panels::plots::{nice_grid_spacer, y_axis, Y_LABEL_SPACING};
     Plot::new("mc_box")
         .legend(Legend::default().follow_insertion_order(true))
-        .y_axis_label(metric.key())
+        // The tick rule of every plot on the value axis; the other is one place per
+        // controller.
+        .custom_y_axes(vec![y_axis(&format!(
+            "{} ({})",
+            metric.key(),
+            metric.unit()
+        ))])
+        .y_grid_spacer(nice_grid_spacer(Y_LABEL_SPACING))
         .x_axis_formatter(|m, _| {
             ControllerKind::ALL
                 .get(m.value.round() as usize)
