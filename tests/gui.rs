@@ -1202,36 +1202,40 @@ fn issue28_warnings_fade_and_lesson_notices_follow_the_lesson() {
 }
 
 /// The presentation mode hides the side panel (the menu bar's Parameters toggles it back),
-/// and the metrics strip shows the lesson's columns; snapshots of the lecture layout with
-/// lesson 3 at 1366×768 and 1920×1080.
-#[test]
-fn issue28_lecture_layout_with_lesson_3() {
-    for (size, name) in [
-        ([1366.0, 768.0], "lecture_lesson3_1366x768"),
-        ([1920.0, 1080.0], "lecture_lesson3_1920x1080"),
-    ] {
-        let mut h = issue28_harness(app(), size);
-        auvlab::app::style::set_presenting(&h.ctx, true);
-        h.state_mut().open_lesson(2);
-        issue28_finish(&mut h);
-        assert!(!h.state().side_panel, "the side panel is closed");
-        assert!(h.query_all_by_label("λ").next().is_none());
-        for head in ["at limit F_u / F_v / M_r %", "reversals /min", "MAD_x m"] {
-            assert!(h.query_by_label(head).is_some(), "the strip shows {head}");
-        }
-        assert!(
-            h.query_by_label("STD_x m").is_none(),
-            "not in lesson 3's strip"
-        );
-        h.snapshot(name);
-        h.get_by_label("Parameters").click();
-        h.run_steps(3);
-        assert!(h.state().side_panel);
-        assert!(
-            h.query_all_by_label("λ").next().is_some(),
-            "the toggle opens it in presentation mode"
-        );
+/// and the metrics strip shows the lesson's columns; a snapshot of the lecture layout with
+/// lesson 3 at `size`, named `name`.
+fn issue28_lecture_layout_with_lesson_3(size: [f32; 2], name: &str) {
+    let mut h = issue28_harness(app(), size);
+    auvlab::app::style::set_presenting(&h.ctx, true);
+    h.state_mut().open_lesson(2);
+    issue28_finish(&mut h);
+    assert!(!h.state().side_panel, "the side panel is closed");
+    assert!(h.query_all_by_label("λ").next().is_none());
+    for head in ["at limit F_u / F_v / M_r %", "reversals /min", "MAD_x m"] {
+        assert!(h.query_by_label(head).is_some(), "the strip shows {head}");
     }
+    assert!(
+        h.query_by_label("STD_x m").is_none(),
+        "not in lesson 3's strip"
+    );
+    h.snapshot(name);
+    h.get_by_label("Parameters").click();
+    h.run_steps(3);
+    assert!(h.state().side_panel);
+    assert!(
+        h.query_all_by_label("λ").next().is_some(),
+        "the toggle opens it in presentation mode"
+    );
+}
+
+#[test]
+fn issue28_lecture_layout_with_lesson_3_at_1366x768() {
+    issue28_lecture_layout_with_lesson_3([1366.0, 768.0], "lecture_lesson3_1366x768");
+}
+
+#[test]
+fn issue28_lecture_layout_with_lesson_3_at_1920x1080() {
+    issue28_lecture_layout_with_lesson_3([1920.0, 1080.0], "lecture_lesson3_1920x1080");
 }
 
 /// The table: MAD before STD, the best MAD marked, a column picker whose choice is kept in

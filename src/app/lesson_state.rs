@@ -94,8 +94,9 @@ impl AuvLabApp {
         let head = format!("Lesson {} ({})", lesson.id, lesson.title);
         if first {
             let what = self.set_aside_summary()?;
+            let them = if what.contains(" are ") { "them" } else { "it" };
             Some(format!(
-                "{head}: {what}; the lesson panel brings them back."
+                "{head}: {what}; the lesson panel brings {them} back."
             ))
         } else if removed > 0 {
             Some(format!(

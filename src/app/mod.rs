@@ -322,6 +322,8 @@ impl AuvLabApp {
         if style::presenting(ui.ctx()) {
             // Enlarged, the plots of a tab may not all fit a 1366×768 screen: the rest is a
             // scroll away instead of cut off.
+            // A solid bar: that there is more below is seen.
+            ui.spacing_mut().scroll = egui::style::ScrollStyle::solid();
             egui::ScrollArea::vertical()
                 .id_salt("central_present")
                 .show(ui, |ui| self.result_view_ui(ui, &view, cursor, &pins));
@@ -381,10 +383,18 @@ impl AuvLabApp {
         let view = self.runner.view.clone();
         let aside = self.set_aside_summary();
         let pinnable = self.comparison_to_offer();
-        let action = egui::Panel::right("lesson")
+        // Presenting, the panel has its own width, a share of the (enlarged) screen, so the
+        // plots keep most of a 1024 px projector.
+        let (id, width) = if style::presenting(ui.ctx()) {
+            let share = 0.3 * ui.ctx().content_rect().width();
+            ("lesson_present", share.clamp(200.0, 340.0))
+        } else {
+            ("lesson", 340.0)
+        };
+        let action = egui::Panel::right(id)
             .resizable(true)
-            .default_size(340.0)
-            .min_size(240.0)
+            .default_size(width)
+            .min_size(200.0)
             .show(ui, |ui| {
                 let context = panels::lessons::PanelContext {
                     view: view.as_deref(),
@@ -491,9 +501,11 @@ impl AuvLabApp {
         if style::presenting(&ctx) {
             egui::Panel::bottom("metrics_strip").show(ui, |ui| self.metrics_strip_ui(ui));
         } else {
+            // Tall enough for three controllers with the paper's rows on a 1080 p screen.
+            let height = (0.3 * ctx.content_rect().height()).clamp(180.0, 260.0);
             egui::Panel::bottom("metrics")
                 .resizable(true)
-                .default_size(210.0)
+                .default_size(height)
                 .show(ui, |ui| self.metrics_panel_ui(ui));
         }
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui));

@@ -218,7 +218,7 @@ fn aside_ui(ui: &mut Ui, aside: &str, action: &mut Option<LessonAction>) {
         }
         ui.label(RichText::new(format!("{text}.")).small());
         if ui
-            .small_button("Bring them back")
+            .small_button("Bring back")
             .on_hover_text("Back to your own scenario and pins, as before the first lesson; closes the lesson.")
             .clicked()
         {

@@ -248,6 +248,8 @@ pub fn metrics_strip_ui(ui: &mut Ui, result: &RunResult, keys: &[&str]) {
         .filter_map(|k| COLUMNS.iter().find(|c| c.key == *k))
         .collect();
     let status = keys.contains(&STATUS);
+    // A solid bar, drawn when the strip is wider than the view.
+    ui.spacing_mut().scroll = egui::style::ScrollStyle::solid();
     egui::ScrollArea::horizontal()
         .id_salt("metrics_strip")
         .show(ui, |ui| {
