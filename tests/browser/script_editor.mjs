@@ -166,7 +166,7 @@ const generation = (page) => page.evaluate(() => window.auvlabShown?.generation 
 // Clicks at `at` and waits a few frames.
 async function click(page, at) {
   await page.mouse.click(at.x, at.y);
-  await page.waitForTimeout(400);
+  await page.waitForTimeout(800);
 }
 
 // Waits until the page shows a result newer than `after`, and a little more.
@@ -240,6 +240,8 @@ async function mfacTemplateRuns(page) {
     ok(`in wasm the script flies as the built-in MFAC: MAD_x ${mine.mad_x} m, effort ${mine.control_effort}`);
   }
   await click(page, LAYOUT.pathsTab);
+  // The Paths view draws every lane; give a busy machine time to paint it.
+  await page.waitForTimeout(SETTLE_MS);
   await page.screenshot({ path: join(outDir, "script-paths.png") });
   await click(page, LAYOUT.scriptTab);
   return { hash, cfg };
