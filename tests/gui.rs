@@ -952,7 +952,9 @@ fn issue29_the_editor_runs_the_mfac_template_beside_the_built_in() {
     h.get_by_label("▶ Run").click();
     h.run_steps(2);
     h.get_by_label_contains("Not run – ");
-    assert!(h.query_by_label_contains("controllers.scripts[0].name").is_some());
+    assert!(h
+        .query_by_label_contains("controllers.scripts[0].name")
+        .is_some());
     assert_eq!(
         h.state().state.config.controllers.scripts[0].name,
         "MFAC script"
