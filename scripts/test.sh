@@ -150,6 +150,7 @@ browser_test() {
   limit 5 node tests/browser/observer_lmi.mjs --dist dist \
     "$OUT/native-comb-lmi-config.json" "$OUT/native-comb-lmi-stability.json" \
     "$OUT/native-hexagon-lmi-config.json" "$OUT/native-hexagon-lmi-stability.json"
+  limit 10 node tests/browser/script_editor.mjs --dist dist
 }
 
 stage "setup" scripts/setup.sh

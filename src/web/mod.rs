@@ -13,7 +13,8 @@
 //! `batch_run(configJson)` is what the dashboard's batch workers ([`workers`]) call: one run's
 //! metrics as JSON of [`RunMetrics`] (`null` for a controller that is off or diverged).
 //! `observer_lmi(configJson)` is Theorem 2's certificate of the config's observer, the
-//! `observer_lmi` object of `auvlab stability --format json`.
+//! `observer_lmi` object of `auvlab stability --format json`; `observer_gains(configJson)`
+//! just its gains (the LMI design alone, with `observer.gains` `"lmi"`).
 //!
 //! After each frame that shows a new result, `window.auvlabShown` is
 //! `{generation, at}`: the count of results shown so far and `performance.now()` (ms) at the
@@ -138,6 +139,21 @@ pub fn observer_lmi(config_json: &str) -> Result<String, JsValue> {
     let cfg = ValidConfig::from_json(config_json).map_err(js_error)?;
     let certificate = stability::certificate(&cfg, &stability::build_observer(&cfg));
     serde_json::to_string(&certificate).map_err(js_error)
+}
+
+/// The observer gains G_i (one matrix per rule, as rows) that a config (JSON text) builds:
+/// with `observer.gains` `"lmi"`, Theorem 2's design alone, which the browser test times
+/// (issue 27's 50 ms). Throws a JS error with the validation message on bad input.
+#[wasm_bindgen]
+pub fn observer_gains(config_json: &str) -> Result<String, JsValue> {
+    let cfg = ValidConfig::from_json(config_json).map_err(js_error)?;
+    let observer = crate::core::stability::build_observer(&cfg);
+    let gains: Vec<Vec<Vec<f64>>> = observer
+        .rule_gains()
+        .iter()
+        .map(|g| g.row_iter().map(|r| r.iter().copied().collect()).collect())
+        .collect();
+    serde_json::to_string(&gains).map_err(js_error)
 }
 
 /// Reads a config (JSON text) and runs it to the end, metrics only.

@@ -1,8 +1,9 @@
 // Browser test of Theorem 2's observer design in wasm (issue 27): for each config given, the
 // page's `wasmBindings.observer_lmi(config)` must give the certificate that the native
 // `auvlab stability --config FILE --format json` gives as its `observer_lmi` (gains, P, decay
-// rate, every error matrix) to 1e-9, absolute or relative; it also times the design in the
-// page (median of 7, a benchmark figure printed for the README, not a pass/fail).
+// rate, every error matrix) to 1e-9, absolute or relative, and `observer_gains(config)` its
+// gains; it times the design alone in the page (median of 7, a benchmark figure printed for
+// the README, not a pass/fail).
 //
 //   node tests/browser/observer_lmi.mjs --dist DIR CONFIG.json NATIVE-STABILITY.json [...]
 //
@@ -89,25 +90,34 @@ try {
   for (let i = 0; i < pairs.length; i += 2) {
     const config = readFileSync(pairs[i], "utf8");
     const native = JSON.parse(readFileSync(pairs[i + 1], "utf8")).observer_lmi;
-    const { text, ms } = await page.evaluate((cfg) => {
+    // The certificate once (it also bisects for the fastest feasible rate), then the design
+    // alone seven times for its median.
+    const { text, gains, ms, certificateMs } = await page.evaluate((cfg) => {
+      let start = performance.now();
+      const text = window.wasmBindings.observer_lmi(cfg);
+      const certificateMs = performance.now() - start;
       const times = [];
-      let text = null;
+      let gains = null;
       for (let k = 0; k < 7; k++) {
-        const start = performance.now();
-        text = window.wasmBindings.observer_lmi(cfg);
+        start = performance.now();
+        gains = window.wasmBindings.observer_gains(cfg);
         times.push(performance.now() - start);
       }
       times.sort((x, y) => x - y);
-      return { text, ms: times[3] };
+      return { text, gains, ms: times[3], certificateMs };
     }, config);
     const wasm = JSON.parse(text);
     const mismatches = [];
     const n = compare(wasm, native, "observer_lmi", mismatches);
+    compare(JSON.parse(gains), native.gains, "observer_gains", mismatches);
     const name = pairs[i].split(sep).pop();
     if (!native.feasible || !wasm.feasible) failures.push(`${name}: not feasible (wasm ${wasm.feasible}, native ${native.feasible})`);
     if (mismatches.length) failures.push(`${name}: wasm differs from native:\n    ${mismatches.slice(0, 20).join("\n    ")}`);
     else console.log(`ok: ${name}: the wasm certificate (${wasm.method}, gains, P, ${wasm.error_matrices.length} error matrices) equals the native one (${n} numbers, to ${TOLERANCE})`);
-    console.log(`  Theorem 2's certificate in the page (${wasm.method} gains), ${name}: median ${ms.toFixed(1)} ms of 7`);
+    console.log(
+      `  Theorem 2's observer design in the page (${wasm.method} gains), ${name}: median ${ms.toFixed(1)} ms of 7; ` +
+        `the whole certificate with the fastest-rate search ${certificateMs.toFixed(0)} ms`,
+    );
   }
 } catch (e) {
   failures.push(`the page failed: ${e.message}`);
