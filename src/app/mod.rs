@@ -384,17 +384,20 @@ impl AuvLabApp {
         let aside = self.set_aside_summary();
         let pinnable = self.comparison_to_offer();
         // Presenting, the panel has its own width, a share of the (enlarged) screen, so the
-        // plots keep most of a 1024 px projector.
-        let (id, width) = if style::presenting(ui.ctx()) {
-            let share = 0.3 * ui.ctx().content_rect().width();
-            ("lesson_present", share.clamp(200.0, 340.0))
+        // plots keep most of a 1024 px projector; at most 40 % of it (a page opened with
+        // `#present` lays out its first frame before it knows the screen's size).
+        let screen = ui.ctx().content_rect().width();
+        let (id, width, widest) = if style::presenting(ui.ctx()) {
+            let share = (0.3 * screen).clamp(200.0, 340.0);
+            ("lesson_present", share, (0.4 * screen).max(240.0))
         } else {
-            ("lesson", 340.0)
+            ("lesson", 340.0, f32::INFINITY)
         };
         let action = egui::Panel::right(id)
             .resizable(true)
             .default_size(width)
             .min_size(200.0)
+            .max_size(widest)
             .show(ui, |ui| {
                 let context = panels::lessons::PanelContext {
                     view: view.as_deref(),
