@@ -20,7 +20,8 @@ use crate::core::valid::ValidConfig;
 
 /// Samples simulated per frame (for all controllers together): more than a paper scenario
 /// has (4,201), so that a slider drag shows its result in the frame that handles it; 40–65
-/// ms in headless Chromium with the time series and the true Jacobian (README, Benchmarks).
+/// ms in headless Chromium with the time series and the true Jacobian, which a drag now
+/// leaves out unless the PJM tab is open (README, Benchmarks).
 /// Longer runs are stepped over several frames.
 #[cfg(target_arch = "wasm32")]
 pub const SAMPLES_PER_FRAME: usize = 4500;
