@@ -64,17 +64,19 @@ pub fn controller_colour(kind: ControllerKind) -> String {
     format!("#{r:02x}{g:02x}{b:02x}")
 }
 
-/// Legend text of a lane: the controller's name, and when it diverged.
-fn lane_label(l: &LaneResult) -> String {
+/// Legend text of a lane of `r`: the controller's name (a script's own), and when it
+/// diverged.
+fn lane_label(r: &RunResult, l: &LaneResult) -> String {
+    let name = r.name_of(l.controller);
     match &l.diverged {
-        Some(d) => format!("{} (diverged at t = {:.1} s)", l.controller.name(), d.time),
-        None => l.controller.name().to_string(),
+        Some(d) => format!("{name} (diverged at t = {:.1} s)", d.time),
+        None => name.to_string(),
     }
 }
 
 /// One line of `lane` against time, from `f` of each sample (lengths may differ in a
 /// hand-made result: the shorter wins).
-fn time_line<T>(l: &LaneResult, values: &[T], f: impl Fn(&T) -> f64) -> Line {
+fn time_line<T>(r: &RunResult, l: &LaneResult, values: &[T], f: impl Fn(&T) -> f64) -> Line {
     let points = l
         .series
         .t
@@ -82,7 +84,7 @@ fn time_line<T>(l: &LaneResult, values: &[T], f: impl Fn(&T) -> f64) -> Line {
         .zip(values)
         .map(|(&t, v)| [t, f(v)])
         .collect();
-    lane_line(l, points)
+    lane_line(r, l, points)
 }
 
 /// Drawing layer of the reference: on top of everything (it is dashed, so lines under it
@@ -91,9 +93,9 @@ const REFERENCE_LAYER: i32 = 3;
 
 /// A lane's line: its colour and legend text, on its layer (earlier in the table order is
 /// drawn on top: FMFAPC above MFAPC above MFAC above the references).
-fn lane_line(l: &LaneResult, points: Vec<[f64; 2]>) -> Line {
+fn lane_line(r: &RunResult, l: &LaneResult, points: Vec<[f64; 2]>) -> Line {
     let layer = 2 - l.controller.index() as i32;
-    Line::new(lane_label(l), controller_colour(l.controller), points).on_layer(layer)
+    Line::new(lane_label(r, l), controller_colour(l.controller), points).on_layer(layer)
 }
 
 /// The reference of the longest recorded lane, as one line per component.
@@ -138,7 +140,7 @@ fn run_notes(r: &RunResult) -> Vec<String> {
             };
             notes.push(format!(
                 "{} diverged at t = {:.1} s: {} = {value} ({})",
-                l.controller.name(),
+                r.name_of(l.controller),
                 d.time,
                 d.quantity,
                 d.bound
@@ -180,7 +182,7 @@ fn divergence_rules(r: &RunResult) -> Vec<Rule> {
             l.diverged.as_ref().map(|d| Rule {
                 x: d.time,
                 colour: controller_colour(l.controller),
-                label: format!("{} diverged", l.controller.name()),
+                label: format!("{} diverged", r.name_of(l.controller)),
             })
         })
         .collect()
@@ -205,7 +207,7 @@ fn time_panels(
                 p.lines.extend(reference_line(r, |v| v[i] * scale));
             }
             for l in &r.lanes {
-                p.lines.push(time_line(l, values(l), |v| v[i] * scale));
+                p.lines.push(time_line(r, l, values(l), |v| v[i] * scale));
             }
             p
         })
@@ -235,7 +237,7 @@ pub fn paths_svg(r: &RunResult) -> String {
     );
     for l in &r.lanes {
         let points = l.series.eta.iter().map(|e| [e[0], e[1]]).collect();
-        p.lines.push(lane_line(l, points));
+        p.lines.push(lane_line(r, l, points));
     }
     for w in wps {
         p.markers.push(Marker {
@@ -318,7 +320,8 @@ pub fn pjm_svg(r: &RunResult) -> String {
             p.x_range = x_range;
             p.rules = divergence_rules(r);
             for l in r.lanes.iter().filter(|l| !l.series.phi.is_empty()) {
-                p.lines.push(time_line(l, &l.series.phi, |v| v[3 * i + j]));
+                p.lines
+                    .push(time_line(r, l, &l.series.phi, |v| v[3 * i + j]));
             }
             f.panels.push(p);
         }
@@ -335,7 +338,7 @@ pub fn errors_svg(r: &RunResult) -> String {
         let m = &l.metrics;
         f.notes.push(format!(
             "{}: MAD x {:.3} m, y {:.3} m, yaw {:.3}° over {} samples",
-            l.controller.name(),
+            r.name_of(l.controller),
             m.x.mad,
             m.y.mad,
             m.yaw.mad,

@@ -36,4 +36,10 @@ impl RunResult {
     pub fn lane(&self, kind: ControllerKind) -> Option<&LaneResult> {
         self.lanes.iter().find(|l| l.controller == kind)
     }
+
+    /// The name controller `kind` is shown by: a script controller's own name, else the
+    /// built-in's ("MFAC", …).
+    pub fn name_of(&self, kind: ControllerKind) -> &str {
+        self.config.controllers.name_of(kind)
+    }
 }

@@ -47,7 +47,7 @@ fn pinned_curves(
             let ts = r.config.simulation.sample_time;
             let last = ((cursor / ts).floor().max(0.0) as usize).min(s.len().saturating_sub(1));
             out.push(Curve {
-                name: format!("{PIN_PREFIX}{} {}", i + 1, l.controller.name()),
+                name: format!("{PIN_PREFIX}{} {}", i + 1, r.name_of(l.controller)),
                 colour: style::controller_colour(l.controller).gamma_multiply(0.4),
                 points: decimated(&s.t, last, |k| value(s, k)),
                 dashed: true,
@@ -96,7 +96,7 @@ pub fn outputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
         for l in lanes(view) {
             let s = &l.series;
             curves.push(Curve {
-                name: l.controller.name().into(),
+                name: view.result.name_of(l.controller).into(),
                 colour: style::controller_colour(l.controller),
                 points: decimated(&s.t, last, |i| scale(axis, s.eta[i][axis])),
                 dashed: false,
@@ -126,7 +126,7 @@ pub fn inputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     for (axis, (label, unit)) in axes.iter().enumerate() {
         let mut curves = pinned_curves(pins, &view.result, cursor, false, |s, i| s.tau[i][axis]);
         curves.extend(lanes(view).map(|l| Curve {
-            name: l.controller.name().into(),
+            name: view.result.name_of(l.controller).into(),
             colour: style::controller_colour(l.controller),
             points: decimated(&l.series.t, last, |i| l.series.tau[i][axis]),
             dashed: false,
@@ -150,7 +150,7 @@ pub fn errors_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
             scale(axis, s.error[i][axis])
         });
         curves.extend(lanes(view).map(|l| Curve {
-            name: l.controller.name().into(),
+            name: view.result.name_of(l.controller).into(),
             colour: style::controller_colour(l.controller),
             points: decimated(&l.series.t, last, |i| scale(axis, l.series.error[i][axis])),
             dashed: false,
@@ -172,13 +172,13 @@ pub fn velocities_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
             let s = &l.series;
             let c = style::controller_colour(l.controller);
             curves.push(Curve {
-                name: l.controller.name().into(),
+                name: view.result.name_of(l.controller).into(),
                 colour: c,
                 points: decimated(&s.t, last, |i| scale(axis, s.nu[i][axis])),
                 dashed: false,
             });
             curves.push(Curve {
-                name: format!("{} reference", l.controller.name()),
+                name: format!("{} reference", view.result.name_of(l.controller)),
                 colour: c.gamma_multiply(0.6),
                 points: decimated(&s.t, last, |i| scale(axis, s.nu_ref[i][axis])),
                 dashed: true,
@@ -272,7 +272,7 @@ fn pjm_legend_ui(ui: &mut Ui, view: &RunView, show_predicted: bool, pins: &Pins)
         .iter()
         .map(|l| {
             entry(
-                l.controller.name(),
+                view.result.name_of(l.controller),
                 style::controller_colour(l.controller),
                 false,
             )
@@ -308,7 +308,7 @@ fn pjm_curves(
     for l in lanes(view).filter(|l| !l.series.phi.is_empty()) {
         let colour = style::controller_colour(l.controller);
         curves.push(Curve {
-            name: l.controller.name().into(),
+            name: view.result.name_of(l.controller).into(),
             colour,
             points: decimated(&l.series.t, last, |i| l.series.phi[i][e]),
             dashed: false,
@@ -317,7 +317,7 @@ fn pjm_curves(
             // The neutral truth colour, dashed: never the estimate's colour, so that an
             // estimate far from the truth is seen at a glance.
             curves.push(Curve {
-                name: format!("{} true", l.controller.name()),
+                name: format!("{} true", view.result.name_of(l.controller)),
                 colour: truth,
                 points: decimated(
                     &l.series.t,
@@ -329,7 +329,7 @@ fn pjm_curves(
         }
         if show_predicted && l.controller != ControllerKind::Mfac {
             curves.push(Curve {
-                name: format!("{} predicted", l.controller.name()),
+                name: format!("{} predicted", view.result.name_of(l.controller)),
                 colour: colour.gamma_multiply(0.6),
                 points: decimated(&l.series.t, last, |i| l.series.phi_pred[i][e]),
                 dashed: true,
@@ -347,7 +347,7 @@ fn disturbance_estimate_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
         .flat_map(|l| {
             (0..3).map(move |a| Curve {
                 // One legend entry per controller; the axis is the line style.
-                name: l.controller.name().to_string(),
+                name: view.result.name_of(l.controller).to_string(),
                 colour: style::controller_colour(l.controller).gamma_multiply([1.0, 0.7, 0.45][a]),
                 points: decimated(&l.series.t, last, |i| l.series.f_d[i][a]),
                 dashed: a > 0,
