@@ -366,6 +366,21 @@ async function run(context, url, args) {
   } catch (e) {
     fail(`opening the hexagon for the drag timing failed: ${e.message}`);
   }
+  // The comb again with the PJM tab open: it draws the true Jacobian, so each drag's run
+  // records it (issue 30 asks for ≤ 33 ms there; elsewhere the truth follows on release).
+  try {
+    const comb = JSON.parse(await page.evaluate(() => window.wasmBindings.preset_config("comb")));
+    comb.recording.true_pjm = true;
+    await page.goto(url + "#cfg=" + Buffer.from(JSON.stringify(comb)).toString("base64url"), { waitUntil: "load", timeout: LOAD_TIMEOUT_MS });
+    await page.reload({ waitUntil: "load", timeout: LOAD_TIMEOUT_MS });
+    await page.waitForFunction(() => !document.getElementById("loading"), null, { timeout: LOAD_TIMEOUT_MS });
+    await page.waitForTimeout(SETTLE_MS);
+    await page.mouse.click(PJM_TAB.x, PJM_TAB.y);
+    await page.waitForTimeout(SETTLE_MS);
+    await dragTiming(page, "comb-pjm-tab");
+  } catch (e) {
+    fail(`opening the PJM tab for the drag timing failed: ${e.message}`);
+  }
 
   // 7. A link to a lesson opens it (screenshot for a look: tests/browser/out/lesson-1.png).
   try {
@@ -584,6 +599,8 @@ async function runSweep(page, steps, name) {
 
 // Where the λ slider's handle is drawn at λ = 0.56 (see tests/browser/out/page.png).
 const LAMBDA_HANDLE = { x: 128, y: 293 };
+// The "PJM traces" tab in the central panel's tab row (1280×800).
+const PJM_TAB = { x: 770, y: 69 };
 const DRAGS = 20;
 
 // Presses the λ handle, then moves it 4 px right and left DRAGS times, each time waiting for
