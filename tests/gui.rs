@@ -1220,6 +1220,8 @@ fn issue28_lecture_layout_with_lesson_3(size: [f32; 2], name: &str) {
         h.query_by_label("STD_x m").is_none(),
         "not in lesson 3's strip"
     );
+    // One large plot, picked from the tab's three.
+    assert!(h.query_by_label("plot").is_some(), "no one-plot picker");
     h.snapshot(name);
     h.get_by_label("Parameters").click();
     h.run_steps(3);

@@ -87,7 +87,10 @@ fn a_script_controller_has_its_name_colour_and_lane() {
     assert!(lane.metrics.x.mad.is_finite());
     // The figures' legends name it by its script's name too.
     let svg = auvlab::figures::outputs_svg(&r);
-    assert!(svg.contains(">Mine<"), "the outputs figure does not name the script");
+    assert!(
+        svg.contains(">Mine<"),
+        "the outputs figure does not name the script"
+    );
     assert!(!svg.contains("Script 1"));
 }
 

@@ -76,11 +76,11 @@ fn diverged_note(ui: &mut Ui, view: &RunView) {
 pub fn outputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     diverged_note(ui, view);
     let last = view.index_at(cursor);
-    // Each plot has its legend row (about 22 px) above it.
-    let h = (ui.available_height() / 3.0 - 30.0).max(100.0);
     let refc = style::reference_colour(ui);
     let labels = ["x (m)", "y (m)", "ψ (°)"];
-    for (axis, label) in labels.iter().enumerate() {
+    let (axes, h) = stack_ui(ui, "outputs", &labels);
+    for axis in axes {
+        let label = labels[axis];
         let mut curves = pinned_curves(pins, &view.result, cursor, false, |s, i| {
             scale(axis, s.eta[i][axis])
         });
@@ -106,6 +106,30 @@ pub fn outputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     }
 }
 
+/// The plots of a three-plot tab to draw, and their height: all three stacked, or in
+/// presentation mode the one picked above them at the whole height, so that one large plot
+/// fills the view of a lecture hall (issue 28). The pick is kept per tab.
+fn stack_ui(ui: &mut Ui, tab: &str, labels: &[&str; 3]) -> (Vec<usize>, f32) {
+    // Each plot has its legend row (about 22 px) above it.
+    if !style::presenting(ui.ctx()) {
+        return (
+            vec![0, 1, 2],
+            (ui.available_height() / 3.0 - 30.0).max(100.0),
+        );
+    }
+    let id = egui::Id::unique(("one_plot", tab));
+    let mut pick: usize = ui.data_mut(|d| *d.get_persisted_mut_or_default(id));
+    ui.horizontal(|ui| {
+        ui.label("plot");
+        for (i, label) in labels.iter().enumerate() {
+            ui.selectable_value(&mut pick, i, *label);
+        }
+    });
+    let pick = pick.min(2);
+    ui.data_mut(|d| d.insert_persisted(id, pick));
+    (vec![pick], (ui.available_height() - 40.0).max(100.0))
+}
+
 fn scale(axis: usize, v: f64) -> f64 {
     if axis == 2 {
         v.to_degrees()
@@ -119,11 +143,12 @@ fn scale(axis: usize, v: f64) -> f64 {
 pub fn inputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     diverged_note(ui, view);
     let last = view.index_at(cursor);
-    // Each plot has its legend row (about 22 px) above it.
-    let h = (ui.available_height() / 3.0 - 30.0).max(100.0);
     let tau_max = view.result.config.plant.vehicle.tau_max;
-    let axes = [("F_u (N)", "N"), ("F_v (N)", "N"), ("M_r (N·m)", "N·m")];
-    for (axis, (label, unit)) in axes.iter().enumerate() {
+    let labels = ["F_u (N)", "F_v (N)", "M_r (N·m)"];
+    let units = ["N", "N", "N·m"];
+    let (axes, h) = stack_ui(ui, "inputs", &labels);
+    for axis in axes {
+        let (label, unit) = (labels[axis], units[axis]);
         let mut curves = pinned_curves(pins, &view.result, cursor, false, |s, i| s.tau[i][axis]);
         curves.extend(lanes(view).map(|l| Curve {
             name: view.result.name_of(l.controller).into(),
@@ -131,7 +156,7 @@ pub fn inputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
             points: decimated(&l.series.t, last, |i| l.series.tau[i][axis]),
             dashed: false,
         }));
-        let limit = (tau_max[axis], *unit);
+        let limit = (tau_max[axis], unit);
         input_plot_ui(ui, &format!("in{axis}"), label, curves, cursor, h, limit);
     }
 }
@@ -140,12 +165,10 @@ pub fn inputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
 pub fn errors_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     diverged_note(ui, view);
     let last = view.index_at(cursor);
-    // Each plot has its legend row (about 22 px) above it.
-    let h = (ui.available_height() / 3.0 - 30.0).max(100.0);
-    for (axis, label) in ["x_d − x (m)", "y_d − y (m)", "ψ_d − ψ (°)"]
-        .iter()
-        .enumerate()
-    {
+    let labels = ["x_d − x (m)", "y_d − y (m)", "ψ_d − ψ (°)"];
+    let (axes, h) = stack_ui(ui, "errors", &labels);
+    for axis in axes {
+        let label = labels[axis];
         let mut curves = pinned_curves(pins, &view.result, cursor, false, |s, i| {
             scale(axis, s.error[i][axis])
         });
@@ -162,9 +185,10 @@ pub fn errors_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
 /// Velocities u, v, r against the guidance references x_d(k+1) the controllers track.
 pub fn velocities_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     let last = view.index_at(cursor);
-    // Each plot has its legend row (about 22 px) above it.
-    let h = (ui.available_height() / 3.0 - 30.0).max(100.0);
-    for (axis, label) in ["u (m/s)", "v (m/s)", "r (°/s)"].iter().enumerate() {
+    let labels = ["u (m/s)", "v (m/s)", "r (°/s)"];
+    let (axes, h) = stack_ui(ui, "velocities", &labels);
+    for axis in axes {
+        let label = labels[axis];
         let mut curves = pinned_curves(pins, &view.result, cursor, false, |s, i| {
             scale(axis, s.nu[i][axis])
         });
