@@ -223,7 +223,7 @@ pub fn ladder_step(min_step: f64) -> f64 {
 const MAX_LABELS: f64 = 12.0;
 
 /// The one tick rule of every plot: labels every L, where L is the smallest 1–2–5 step at
-/// least `label_points` apart on screen (and giving at most [`MAX_LABELS`]), and finer,
+/// least `label_points` apart on screen (and giving at most `MAX_LABELS`, 12), and finer,
 /// unlabelled grid lines at the largest 1–2–5 step that divides L and is too close for a
 /// label. The steps divide one another, so the labelled ticks are evenly spaced
 /// (egui_plot's default mixes the labels of two steps, 0.10, 0.08, 0.06, 0.05, 0.04), and
