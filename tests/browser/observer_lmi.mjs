@@ -1,7 +1,7 @@
 // Browser test of Theorem 2's observer design in wasm (issue 27): for each config given, the
 // page's `wasmBindings.observer_lmi(config)` must give the certificate that the native
 // `auvlab stability --config FILE --format json` gives as its `observer_lmi` (gains, P, decay
-// rate, every error matrix) to 1e-9, absolute or relative, and `observer_gains(config)` its
+// rate, every error matrix) to 1e-9 (relative to the larger magnitude, at least 1), and `observer_gains(config)` its
 // gains; it times the design alone in the page (median of 7, a benchmark figure printed for
 // the README, not a pass/fail).
 //
@@ -11,14 +11,12 @@
 // stage. Exit 1 on any mismatch.
 
 import { mkdtempSync, readFileSync, rmSync } from "node:fs";
-import { createServer } from "node:http";
 import { tmpdir } from "node:os";
-import { extname, join, normalize, resolve, sep } from "node:path";
+import { join, resolve, sep } from "node:path";
 
 import { chromium } from "playwright-core";
 
-const TOLERANCE = 1e-9;
-const MIME = { ".html": "text/html", ".js": "text/javascript", ".wasm": "application/wasm", ".json": "application/json", ".css": "text/css", ".png": "image/png", ".ttf": "font/ttf", ".txt": "text/plain" };
+import { CHROMIUM_ARGS, TOLERANCE, compare, findChromium, serve } from "./harness.mjs";
 
 function parseArgs(argv) {
   const pairs = [];
@@ -34,53 +32,13 @@ function parseArgs(argv) {
   return { dist, pairs };
 }
 
-function serve(root) {
-  const server = createServer((req, res) => {
-    let path = decodeURIComponent(new URL(req.url, "http://localhost").pathname);
-    if (path.endsWith("/")) path += "index.html";
-    const file = normalize(join(root, path));
-    if (!file.startsWith(root + sep)) return res.writeHead(403).end();
-    try {
-      const body = readFileSync(file);
-      res.writeHead(200, { "content-type": MIME[extname(file)] ?? "application/octet-stream" }).end(body);
-    } catch {
-      res.writeHead(404).end();
-    }
-  });
-  return new Promise((ok) => server.listen(0, "127.0.0.1", () => ok(server)));
-}
-
-// Walks two JSON values side by side; numbers must agree to TOLERANCE (absolute or relative).
-function compare(a, b, path, out) {
-  if (typeof a === "number" && typeof b === "number") {
-    const d = Math.abs(a - b);
-    if (!(d <= TOLERANCE || d <= TOLERANCE * Math.max(Math.abs(a), Math.abs(b)))) out.push(`${path}: wasm ${a}, native ${b}`);
-    return 1;
-  }
-  if (Array.isArray(a) && Array.isArray(b)) {
-    if (a.length !== b.length) return out.push(`${path}: length ${a.length} against ${b.length}`), 0;
-    return a.reduce((n, x, i) => n + compare(x, b[i], `${path}[${i}]`, out), 0);
-  }
-  if (a && b && typeof a === "object" && typeof b === "object") {
-    const keys = new Set([...Object.keys(a), ...Object.keys(b)]);
-    let n = 0;
-    for (const k of keys) {
-      if (!(k in a) || !(k in b)) out.push(`${path}.${k}: only in ${k in a ? "wasm" : "native"}`);
-      else n += compare(a[k], b[k], `${path}.${k}`, out);
-    }
-    return n;
-  }
-  if (a !== b) out.push(`${path}: wasm ${JSON.stringify(a)}, native ${JSON.stringify(b)}`);
-  return 0;
-}
-
 const { dist, pairs } = parseArgs(process.argv.slice(2));
 const server = await serve(dist);
 const userDataDir = mkdtempSync(join(tmpdir(), "auvlab-lmi-"));
 const context = await chromium.launchPersistentContext(userDataDir, {
-  executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
+  executablePath: findChromium("observer_lmi.mjs"),
   headless: true,
-  args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync"],
+  args: CHROMIUM_ARGS,
 });
 const failures = [];
 try {
@@ -108,8 +66,8 @@ try {
     }, config);
     const wasm = JSON.parse(text);
     const mismatches = [];
-    const n = compare(wasm, native, "observer_lmi", mismatches);
-    compare(JSON.parse(gains), native.gains, "observer_gains", mismatches);
+    const n = compare(native, wasm, "observer_lmi", mismatches);
+    compare(native.gains, JSON.parse(gains), "observer_gains", mismatches);
     const name = pairs[i].split(sep).pop();
     if (!native.feasible || !wasm.feasible) failures.push(`${name}: not feasible (wasm ${wasm.feasible}, native ${native.feasible})`);
     if (mismatches.length) failures.push(`${name}: wasm differs from native:\n    ${mismatches.slice(0, 20).join("\n    ")}`);

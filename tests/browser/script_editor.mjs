@@ -22,14 +22,14 @@
 //
 // Environment: CHROMIUM (the real chromium binary, not /usr/bin's wrapper), LOAD_TIMEOUT_MS.
 
-import { spawnSync } from "node:child_process";
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, statSync } from "node:fs";
-import { createServer } from "node:http";
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
-import { dirname, extname, join, normalize, resolve, sep } from "node:path";
+import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
 
 import { chromium } from "playwright-core";
+
+import { CHROMIUM_ARGS, TOLERANCE, close, findChromium, serve } from "./harness.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const repo = resolve(here, "..", "..");
@@ -37,7 +37,6 @@ const outDir = join(here, "out");
 const LOAD_TIMEOUT_MS = Number(process.env.LOAD_TIMEOUT_MS ?? 60000);
 const RUN_TIMEOUT_MS = 60000;
 const SETTLE_MS = 1500;
-const TOLERANCE = 1e-9;
 
 // Where things are at 1280×800 (CSS px), read off the screenshots (script-*.png).
 const LAYOUT = {
@@ -77,69 +76,6 @@ function parseArgs(argv) {
   return args;
 }
 
-const MIME = {
-  ".html": "text/html; charset=utf-8",
-  ".js": "text/javascript; charset=utf-8",
-  ".wasm": "application/wasm",
-  ".json": "application/json",
-  ".css": "text/css; charset=utf-8",
-  ".png": "image/png",
-  ".svg": "image/svg+xml",
-  ".ico": "image/x-icon",
-  ".txt": "text/plain; charset=utf-8",
-  ".rhai": "text/plain; charset=utf-8",
-};
-
-function serve(root) {
-  const server = createServer((req, res) => {
-    let path;
-    try {
-      path = decodeURIComponent(new URL(req.url, "http://localhost").pathname);
-    } catch {
-      res.writeHead(400).end("bad request");
-      return;
-    }
-    if (path.endsWith("/")) path += "index.html";
-    const file = normalize(join(root, path));
-    if (file !== root && !file.startsWith(root + sep)) {
-      res.writeHead(403).end("forbidden");
-      return;
-    }
-    try {
-      if (!statSync(file).isFile()) throw new Error("not a file");
-    } catch {
-      res.writeHead(404, { "content-type": "text/plain" }).end("not found");
-      return;
-    }
-    const body = readFileSync(file);
-    const type = file.endsWith("manifest.json")
-      ? "application/manifest+json"
-      : MIME[extname(file).toLowerCase()] ?? "application/octet-stream";
-    res.writeHead(200, { "content-type": type, "content-length": body.length, "cache-control": "no-store" });
-    res.end(req.method === "HEAD" ? undefined : body);
-  });
-  return new Promise((ok_, reject) => {
-    server.once("error", reject);
-    server.listen(0, "127.0.0.1", () => ok_(server));
-  });
-}
-
-function findChromium() {
-  const candidates = process.env.CHROMIUM ? [process.env.CHROMIUM] : [];
-  const listed = spawnSync("dpkg", ["-L", "chromium"], { encoding: "utf8" });
-  if (listed.status === 0) {
-    for (const line of listed.stdout.split("\n")) {
-      if (/\/lib\/chromium\/chromium$/.test(line.trim())) candidates.push(line.trim());
-    }
-  }
-  candidates.push("/usr/lib/chromium/chromium");
-  const found = candidates.find((c) => existsSync(c));
-  if (!found) {
-    console.error("script_editor.mjs: Chromium not found (install Debian's chromium or set CHROMIUM)");
-    process.exit(2);
-  }
-  return found;
-}
 
 // The config a link's fragment holds (`#cfg=<base64url JSON>…`), or null.
 function linkConfig(hash) {
@@ -209,9 +145,6 @@ async function markedRows(page, png) {
   return bands.map(([a, b]) => 1 + Math.floor(((a + b) / 2 - LAYOUT.firstRowY) / LAYOUT.rowHeight));
 }
 
-function close(a, b) {
-  return Math.abs(a - b) <= TOLERANCE * Math.max(1, Math.abs(a), Math.abs(b));
-}
 
 async function mfacTemplateRuns(page) {
   await click(page, LAYOUT.scriptTab);
@@ -306,10 +239,10 @@ async function main() {
   const url = `http://127.0.0.1:${server.address().port}/`;
   const userDataDir = mkdtempSync(join(tmpdir(), "auvlab-chromium-"));
   const context = await chromium.launchPersistentContext(userDataDir, {
-    executablePath: findChromium(),
+    executablePath: findChromium("script_editor.mjs"),
     headless: true,
     viewport: { width: 1280, height: 800 },
-    args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync"],
+    args: CHROMIUM_ARGS,
   });
   const errors = [];
   try {

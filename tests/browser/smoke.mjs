@@ -30,14 +30,14 @@
 // Environment: CHROMIUM (path of the real chromium binary, not /usr/bin's wrapper script),
 // LOAD_TIMEOUT_MS (default 60000), MIN_COLOURS (default 16).
 
-import { spawnSync } from "node:child_process";
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, statSync, writeFileSync } from "node:fs";
-import { createServer } from "node:http";
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
-import { dirname, extname, join, normalize, resolve, sep } from "node:path";
+import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
 
 import { chromium } from "playwright-core";
+
+import { CHROMIUM_ARGS, TOLERANCE, compare, findChromium, serve } from "./harness.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const repo = resolve(here, "..", "..");
@@ -47,7 +47,6 @@ const LOAD_TIMEOUT_MS = Number(process.env.LOAD_TIMEOUT_MS ?? 60000);
 const SIMULATE_TIMEOUT_MS = 60000;
 const SETTLE_MS = 3000;
 const MIN_COLOURS = Number(process.env.MIN_COLOURS ?? 16);
-const TOLERANCE = 1e-9;
 
 // ---------------------------------------------------------------------------------------------
 // Arguments
@@ -101,108 +100,11 @@ const t0 = Date.now();
 const elapsed = () => `${((Date.now() - t0) / 1000).toFixed(1)} s`;
 
 // ---------------------------------------------------------------------------------------------
-// A static file server for dist/.
-
-const MIME = {
-  ".html": "text/html; charset=utf-8",
-  ".js": "text/javascript; charset=utf-8",
-  ".mjs": "text/javascript; charset=utf-8",
-  ".wasm": "application/wasm",
-  ".json": "application/json",
-  ".css": "text/css; charset=utf-8",
-  ".png": "image/png",
-  ".svg": "image/svg+xml",
-  ".ico": "image/x-icon",
-  ".txt": "text/plain; charset=utf-8",
-};
-
-function serve(root) {
-  const server = createServer((req, res) => {
-    let path;
-    try {
-      path = decodeURIComponent(new URL(req.url, "http://localhost").pathname);
-    } catch {
-      res.writeHead(400).end("bad request");
-      return;
-    }
-    if (path.endsWith("/")) path += "index.html";
-    const file = normalize(join(root, path));
-    if (file !== root && !file.startsWith(root + sep)) {
-      res.writeHead(403).end("forbidden");
-      return;
-    }
-    let body;
-    try {
-      if (!statSync(file).isFile()) throw new Error("not a file");
-      body = readFileSync(file);
-    } catch {
-      res.writeHead(404, { "content-type": "text/plain" }).end("not found");
-      return;
-    }
-    const type = file.endsWith("manifest.json")
-      ? "application/manifest+json"
-      : MIME[extname(file).toLowerCase()] ?? "application/octet-stream";
-    res.writeHead(200, { "content-type": type, "content-length": body.length, "cache-control": "no-store" });
-    res.end(req.method === "HEAD" ? undefined : body);
-  });
-  return new Promise((resolvePromise, reject) => {
-    server.once("error", reject);
-    server.listen(0, "127.0.0.1", () => resolvePromise(server));
-  });
-}
-
-// ---------------------------------------------------------------------------------------------
 // Chromium
 
-function findChromium() {
-  const candidates = [];
-  if (process.env.CHROMIUM) candidates.push(process.env.CHROMIUM);
-  // Debian's /usr/bin/chromium is a shell wrapper; playwright needs the real binary.
-  const listed = spawnSync("dpkg", ["-L", "chromium"], { encoding: "utf8" });
-  if (listed.status === 0) {
-    for (const line of listed.stdout.split("\n")) {
-      if (/\/lib\/chromium\/chromium$/.test(line.trim())) candidates.push(line.trim());
-    }
-  }
-  candidates.push("/usr/lib/chromium/chromium");
-  for (const c of candidates) {
-    if (existsSync(c)) return c;
-  }
-  console.error("smoke.mjs: Chromium not found: install Debian's chromium package (scripts/setup.sh does) or set CHROMIUM");
-  process.exit(2);
-}
 
 // ---------------------------------------------------------------------------------------------
 // Metrics comparison
-
-function close(a, b) {
-  return Math.abs(a - b) <= TOLERANCE * Math.max(1, Math.abs(a), Math.abs(b));
-}
-
-// Compares two parsed JSON values; returns the number of numbers compared, records mismatches.
-function compare(native, wasm, path, mismatches) {
-  if (typeof native === "number" && typeof wasm === "number") {
-    if (!close(native, wasm)) mismatches.push(`${path}: native ${native}, wasm ${wasm}`);
-    return 1;
-  }
-  if (native === null || wasm === null || typeof native !== "object" || typeof wasm !== "object") {
-    if (native !== wasm) mismatches.push(`${path}: native ${JSON.stringify(native)}, wasm ${JSON.stringify(wasm)}`);
-    return 0;
-  }
-  if (Array.isArray(native) !== Array.isArray(wasm)) {
-    mismatches.push(`${path}: native and wasm differ in kind (array vs object)`);
-    return 0;
-  }
-  let n = 0;
-  const keys = new Set([...Object.keys(native), ...Object.keys(wasm)]);
-  for (const k of keys) {
-    const p = Array.isArray(native) ? `${path}[${k}]` : path ? `${path}.${k}` : k;
-    if (!(k in wasm)) mismatches.push(`${p}: missing in the wasm output`);
-    else if (!(k in native)) mismatches.push(`${p}: missing in the native output`);
-    else n += compare(native[k], wasm[k], p, mismatches);
-  }
-  return n;
-}
 
 // Resolves to the promise's value, or rejects after ms.
 function withTimeout(promise, ms, what) {
@@ -233,7 +135,7 @@ async function main() {
     console.log(`testing ${url}`);
   }
 
-  const executablePath = findChromium();
+  const executablePath = findChromium("smoke.mjs");
   const userDataDir = mkdtempSync(join(tmpdir(), "auvlab-chromium-"));
   console.log(`chromium: ${executablePath}`);
   const context = await chromium.launchPersistentContext(userDataDir, {
@@ -241,14 +143,7 @@ async function main() {
     headless: true,
     acceptDownloads: true,
     viewport: { width: 1280, height: 800 },
-    args: [
-      "--no-sandbox", // as root; harmless otherwise
-      "--disable-quic",
-      "--no-first-run",
-      "--disable-background-networking",
-      "--disable-component-update",
-      "--disable-sync",
-    ],
+    args: CHROMIUM_ARGS,
   });
 
   try {
