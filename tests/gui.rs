@@ -212,9 +212,9 @@ fn stability_and_step_views_show_their_numbers() {
     assert!(h.query_by_label_contains("sample k = 100").is_some());
 }
 
-#[test]
-fn a_small_sweep_runs_to_heat_maps() {
-    let mut h = harness();
+/// Opens the Sweep tab, sets a 2 × 2 grid of 20 s runs and runs it until its heat maps show
+/// (or 600 frames pass).
+fn run_small_sweep(h: &mut Harness<'_, AuvLabApp>) {
     h.state_mut().tab = Tab::Sweep;
     h.state_mut().state.config.simulation.duration = Some(20.0);
     h.run_steps(2);
@@ -235,6 +235,12 @@ fn a_small_sweep_runs_to_heat_maps() {
         }
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
+}
+
+#[test]
+fn a_small_sweep_runs_to_heat_maps() {
+    let mut h = harness();
+    run_small_sweep(&mut h);
     assert!(
         h.query_by_label_contains("Hover a cell").is_some(),
         "no heat map"
@@ -1413,25 +1419,7 @@ fn issue28_truth_limit_and_rule_weight_legends() {
 #[test]
 fn issue28_heat_maps_fit_1024x768_each_with_its_scale() {
     let mut h = plots28_harness([1024.0, 768.0]);
-    h.state_mut().tab = Tab::Sweep;
-    h.state_mut().state.config.simulation.duration = Some(20.0);
-    h.run_steps(2);
-    for steps in h
-        .query_all_by_value("9")
-        .chain(h.query_all_by_value("8"))
-        .collect::<Vec<_>>()
-    {
-        steps.set_value_accesskit(2.0);
-    }
-    h.run_steps(2);
-    h.get_by_label("Run sweep (4 runs)").click();
-    for _ in 0..600 {
-        h.run_steps(1);
-        if h.query_by_label_contains("Hover a cell").is_some() {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
+    run_small_sweep(&mut h);
     h.run_steps(3);
     let hint = h.get_by_label_contains("Hover a cell").rect();
     assert!(hint.right() <= 1024.0, "the hint is cut off: {hint:?}");
