@@ -3,6 +3,7 @@
 
 use serde_json::{json, Map, Value};
 
+use crate::core::ablation::ScriptRows;
 use crate::core::batch::{Interval, Neighbourhood, RunMetrics};
 use crate::core::config::{Config, ControllerKind};
 use crate::core::metrics::Metrics;
@@ -81,17 +82,34 @@ pub struct Reproduction {
     pub runs: Vec<(Preset, RunResult)>,
 }
 
-/// Runs both paper scenarios with the preset configs (Table 2 parameters, d = 1.2 s,
-/// 0.2 m/s current), metrics only.
-pub fn reproduce() -> Reproduction {
+/// The config `auvlab reproduce` runs for `preset`: the preset's (Table 2 parameters,
+/// d = 1.2 s, 0.2 m/s current) with `scripts` beside the paper's three controllers.
+pub fn reproduced_config(preset: Preset, scripts: &ScriptRows) -> Config {
+    let mut c = Config::preset(preset);
+    scripts.add_to(&mut c);
+    c
+}
+
+/// Runs both paper scenarios ([`reproduced_config`]), metrics only. A scenario whose config
+/// is refused (a script that does not parse) is left out; the command line checks scripts
+/// before it gets here.
+pub fn reproduce(scripts: &ScriptRows) -> Reproduction {
     let runs = [Preset::Comb, Preset::Hexagon]
         .into_iter()
         .filter_map(|p| {
-            let sim = Simulation::with_recording(&Config::preset(p), false).ok()?;
+            let sim = Simulation::with_recording(&reproduced_config(p, scripts), false).ok()?;
             Some((p, sim.run()))
         })
         .collect();
     Reproduction { runs }
+}
+
+/// The width of the name column of a text table: the built-ins' 8, or the longest name.
+fn name_width<'a>(names: impl IntoIterator<Item = &'a str>) -> usize {
+    names
+        .into_iter()
+        .map(|n| n.chars().count())
+        .fold(8, usize::max)
 }
 
 /// Metrics whose spread over a [`Neighbourhood`] `reproduce --runs N` reports: (key, value).
@@ -121,9 +139,9 @@ fn statistic_values(m: &Metrics) -> [f64; 9] {
     ]
 }
 
-/// One controller's row of [`Statistics`]: the [`Interval`] of each of [`STATISTIC_KEYS`]
-/// (`None` when no run finished) and how many runs diverged.
-pub type StatisticsRow = (ControllerKind, Vec<Option<Interval>>, usize);
+/// One controller's row of [`Statistics`]: its name (a script's own), the [`Interval`] of
+/// each of [`STATISTIC_KEYS`] (`None` when no run finished) and how many runs diverged.
+pub type StatisticsRow = (String, Vec<Option<Interval>>, usize);
 
 /// Per preset and controller, the [`Interval`] of each of [`STATISTIC_KEYS`] over the runs
 /// of a neighbourhood, and how many of those runs diverged.
@@ -136,13 +154,17 @@ pub struct Statistics {
 }
 
 /// The statistics of `results[preset]` = the batch metrics of each run of the neighbourhood.
-/// Only the controllers in `kinds` get a row (the others were switched off).
-pub fn statistics(results: &[(Preset, Vec<RunMetrics>)], kinds: &[ControllerKind]) -> Statistics {
+/// Only the controllers in `kinds` get a row (the others were switched off), each under its
+/// name.
+pub fn statistics(
+    results: &[(Preset, Vec<RunMetrics>)],
+    kinds: &[(ControllerKind, String)],
+) -> Statistics {
     let mut out = Statistics::default();
     for (preset, runs) in results {
         out.runs = runs.len();
         let mut rows = Vec::new();
-        for &kind in kinds {
+        for (kind, name) in kinds {
             let idx = kind.index();
             let ok: Vec<[f64; 9]> = runs
                 .iter()
@@ -152,7 +174,7 @@ pub fn statistics(results: &[(Preset, Vec<RunMetrics>)], kinds: &[ControllerKind
             let intervals = (0..STATISTIC_KEYS.len())
                 .map(|k| Interval::of(&ok.iter().map(|v| v[k]).collect::<Vec<_>>()))
                 .collect();
-            rows.push((kind, intervals, diverged));
+            rows.push((name.clone(), intervals, diverged));
         }
         out.scenarios.push((*preset, rows));
     }
@@ -164,7 +186,7 @@ pub fn statistics_value(st: &Statistics) -> Value {
     let mut top = Map::new();
     for (p, rows) in &st.scenarios {
         let mut scen = Map::new();
-        for (kind, intervals, diverged) in rows {
+        for (name, intervals, diverged) in rows {
             let mut obj = Map::new();
             for (key, iv) in STATISTIC_KEYS.iter().zip(intervals) {
                 obj.insert(
@@ -176,7 +198,7 @@ pub fn statistics_value(st: &Statistics) -> Value {
                 );
             }
             obj.insert("diverged".into(), json!(diverged));
-            scen.insert(kind.name().to_string(), Value::Object(obj));
+            scen.insert(name.clone(), Value::Object(obj));
         }
         top.insert(preset_key(*p).to_string(), Value::Object(scen));
     }
@@ -194,15 +216,20 @@ pub fn statistics_text(st: &Statistics) -> String {
         Neighbourhood::DIRECTION_BAND_DEG,
         100.0 * Neighbourhood::SPEED_BAND
     );
+    let w = name_width(
+        st.scenarios
+            .iter()
+            .flat_map(|(_, rows)| rows.iter().map(|r| r.0.as_str())),
+    );
     for (p, rows) in &st.scenarios {
         writeln!(s, "\n{}", preset_key(*p));
         writeln!(
             s,
-            "{:<8} {:>24} {:>24} {:>24} {:>28}",
+            "{:<w$} {:>24} {:>24} {:>24} {:>28}",
             "", "MAD_x (m)", "MAD_y (m)", "MAD_yaw (°)", "at limit F_u/F_v/M_r (%)"
         );
-        for (kind, iv, diverged) in rows {
-            write!(s, "{:<8}", kind.name());
+        for (name, iv, diverged) in rows {
+            write!(s, "{name:<w$}");
             for i in iv.iter().take(3) {
                 match i {
                     Some(i) => {
@@ -251,7 +278,7 @@ pub fn tables_value(r: &Reproduction) -> Value {
         let mut scen = Map::new();
         for lane in &run.lanes {
             scen.insert(
-                lane.controller.name().to_string(),
+                run.name_of(lane.controller).to_string(),
                 Value::Object(metrics_object(&lane.metrics)),
             );
         }
@@ -263,6 +290,11 @@ pub fn tables_value(r: &Reproduction) -> Value {
 /// Tables 3 and 4 as text: our values with the paper's beside them, three decimals.
 pub fn tables_text(r: &Reproduction) -> String {
     let mut s = Text::default();
+    let w = name_width(
+        r.runs
+            .iter()
+            .flat_map(|(_, run)| run.lanes.iter().map(|l| run.name_of(l.controller))),
+    );
     for (p, run) in &r.runs {
         let (title, table) = match p {
             Preset::Comb => ("Table 3 – scenario 1 (comb)", 3),
@@ -271,12 +303,12 @@ pub fn tables_text(r: &Reproduction) -> String {
         writeln!(s, "{title}: ours / paper (Table {table})");
         writeln!(
             s,
-            "{:<8} {:>17} {:>17} {:>17} {:>17} {:>17} {:>17}",
+            "{:<w$} {:>17} {:>17} {:>17} {:>17} {:>17} {:>17}",
             "", "STD_x (m)", "MAD_x (m)", "STD_y (m)", "MAD_y (m)", "STD_yaw (°)", "MAD_yaw (°)"
         );
         for lane in &run.lanes {
             let ours = table_values(&lane.metrics);
-            write!(s, "{:<8}", lane.controller.name());
+            write!(s, "{:<w$}", run.name_of(lane.controller));
             match paper_row(*p, lane.controller) {
                 Some(paper) => {
                     for (o, q) in ours.iter().zip(paper) {
@@ -350,8 +382,9 @@ pub fn metrics_value(r: &RunResult) -> Value {
 }
 
 /// A CSV cell: as it is, or in double quotes (inner ones doubled) when it holds a comma, a
-/// quote or a line break (RFC 4180).
-fn csv_cell(text: &str) -> String {
+/// quote or a line break (RFC 4180). Every CSV the lab writes passes its texts (controller
+/// names, config values) through here.
+pub fn csv_cell(text: &str) -> String {
     if text.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", text.replace('"', "\"\""))
     } else {

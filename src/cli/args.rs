@@ -130,6 +130,14 @@ impl From<PresetArg> for Preset {
     }
 }
 
+/// The help of `--scripts` (`reproduce`, `ablation`).
+const SCRIPTS_HELP: &str = "Also run the script controllers of this config file (the JSON \
+`auvlab run` takes; only its controllers.scripts and controllers.enabled.script1-script3 are \
+used), each a row of its own named by its script, on the same plant, scenarios, neighbourhood \
+and parameters as every other row. A file that cannot be read, switches on no script or holds \
+a script that does not parse exits with 2; a script that fails while running is reported with \
+its sample and line after the report is written (exit 1)";
+
 /// Subcommands.
 #[derive(Subcommand, Debug)]
 pub enum Command {
@@ -146,6 +154,9 @@ pub enum Command {
         /// Seed of the neighbourhood.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Script controllers beside the paper's three.
+        #[arg(long, value_name = "CONFIG.json", help = SCRIPTS_HELP)]
+        scripts: Option<PathBuf>,
         /// Write here instead of standard output.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -170,6 +181,9 @@ pub enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t = AblationFormat::Md)]
         format: AblationFormat,
+        /// Script controllers as rows after the built-in variants.
+        #[arg(long, value_name = "CONFIG.json", help = SCRIPTS_HELP)]
+        scripts: Option<PathBuf>,
         /// Write here instead of standard output.
         #[arg(long)]
         out: Option<PathBuf>,

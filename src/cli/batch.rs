@@ -10,6 +10,7 @@ use crate::core::batch::{
 };
 use crate::core::config::{Config, ControllerKind};
 use crate::core::error::ConfigError;
+use crate::report::csv_cell;
 
 /// Parses `PARAM=FROM:TO:STEPS`.
 pub fn parse_axis(text: &str) -> anyhow::Result<Axis> {
@@ -129,7 +130,8 @@ pub(super) fn sweep_csv(
     let mut s = crate::report::config_comment_lines(&what, base);
     s.push_str(&format!("{},{}", spec.x.param.key(), spec.y.param.key()));
     for (_, name) in kinds {
-        s.push_str(&format!(",{name}_{}", metric.key()));
+        s.push(',');
+        s.push_str(&csv_cell(&format!("{name}_{}", metric.key())));
     }
     s.push('\n');
     for (i, r) in results.iter().enumerate() {
@@ -175,7 +177,7 @@ pub(super) fn montecarlo_report(
                         "{i},{},{},{},{}",
                         c.current.speed,
                         c.current.direction_deg,
-                        name,
+                        csv_cell(name),
                         r.metrics[k].is_none()
                     ));
                     for m in SweepMetric::ALL {

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use anyhow::{bail, Context as _};
 use clap::Parser as _;
 
+use crate::core::ablation::{ScriptRows, VARIANTS};
 use crate::core::batch::{Family, MonteCarloSpec, Neighbourhood, SweepMetric, SweepSpec, MAX_RUNS};
 use crate::core::config::{Config, ControllerKind};
 use crate::core::valid::ValidConfig;
@@ -55,9 +56,53 @@ pub fn run(cmd: Command) -> ExitCode {
         Err(e) => {
             // `{:#}` prints the context chain: "cannot read x.json: No such file …".
             eprintln!("error: {e:#}");
-            ExitCode::FAILURE
+            if e.downcast_ref::<BadScripts>().is_some() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::FAILURE
+            }
         }
     }
+}
+
+/// The context of an unusable `--scripts` file: the command's input is wrong, so it exits
+/// with 2, as for a usage error, before running anything.
+#[derive(Debug)]
+struct BadScripts;
+
+impl std::fmt::Display for BadScripts {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("--scripts")
+    }
+}
+
+/// The script controllers of `--scripts PATH` (none without it): the config must be valid
+/// (its scripts parse) and switch at least one script controller on.
+fn script_rows(path: Option<&Path>) -> anyhow::Result<ScriptRows> {
+    let Some(path) = path else {
+        return Ok(ScriptRows::default());
+    };
+    let cfg = read_config(path).context(BadScripts)?;
+    ScriptRows::of(&cfg)
+        .ok_or_else(|| {
+            anyhow::anyhow!(
+                "{} switches on no script controller: set controllers.enabled.script1 (or \
+                 script2, script3) to true, with its script in controllers.scripts",
+                path.display()
+            )
+        })
+        .context(BadScripts)
+}
+
+/// `text` (a lane's divergence) as `auvlab run` reports a script controller's own failure,
+/// `script controller 'NAME' failed at sample k, line L: …`; `None` when it is not one (a
+/// vehicle that left the path is a result, not a failure).
+pub(super) fn script_failure(name: &str, text: &str) -> Option<String> {
+    let (k, line, _) = crate::core::control::script::failure_location(text)?;
+    let at = line.map_or(String::new(), |l| format!(", line {l}"));
+    Some(format!(
+        "script controller '{name}' failed at sample {k}{at}: {text}"
+    ))
 }
 
 /// `--runs` of `reproduce` and `ablation`: 1 to [`MAX_RUNS`].
@@ -74,15 +119,18 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
             format,
             runs,
             seed,
+            scripts,
             out,
             threads,
             sharding,
         } => {
             check_runs(runs)?;
+            refuse_overwriting(out.as_deref(), scripts.as_deref())?;
             let neighbourhood = Neighbourhood { runs, seed };
             let study = Study::Reproduce(ReproduceStudy {
                 neighbourhood,
                 format,
+                scripts: script_rows(scripts.as_deref())?,
             });
             study.execute(&plan(out.as_deref(), threads, &sharding))
         }
@@ -90,12 +138,16 @@ fn run_command(cmd: Command) -> anyhow::Result<()> {
             runs,
             seed,
             format,
+            scripts,
             out,
             threads,
             sharding,
         } => {
             check_runs(runs)?;
-            let study = Study::Ablation(AblationStudy::new(Neighbourhood { runs, seed }, format));
+            refuse_overwriting(out.as_deref(), scripts.as_deref())?;
+            let nb = Neighbourhood { runs, seed };
+            let study =
+                Study::Ablation(AblationStudy::new(nb, format, ablation_scripts(&scripts)?));
             study.execute(&plan(out.as_deref(), threads, &sharding))
         }
         Command::Family {
@@ -167,6 +219,23 @@ fn run_single(cmd: Command) -> anyhow::Result<()> {
         // Handled there; each function forwards only what the other matches.
         | Command::Merge { .. } => run_command(cmd),
     }
+}
+
+/// The `--scripts` of `ablation`: [`script_rows`], and no script named like a variant,
+/// whose row it would be mistaken for.
+fn ablation_scripts(path: &Option<std::path::PathBuf>) -> anyhow::Result<ScriptRows> {
+    let rows = script_rows(path.as_deref())?;
+    for &k in &rows.kinds {
+        let name = rows.name(k);
+        if VARIANTS.iter().any(|v| v.name.eq_ignore_ascii_case(&name)) {
+            return Err(anyhow::anyhow!(
+                "script controller '{name}' is named like an ablation variant; rename it in \
+                 controllers.scripts"
+            )
+            .context(BadScripts));
+        }
+    }
+    Ok(rows)
 }
 
 /// How a study runs: `out`, `threads` and the sharding flags.
@@ -241,18 +310,12 @@ fn run_file(config: &Path, format: RunFormat, out: Option<&Path>) -> anyhow::Res
 /// output) makes `auvlab run` fail after writing its output, with the error's sample and
 /// line; a vehicle that merely left the path does not (that is a result).
 fn script_failures(result: &crate::core::sim::RunResult) -> anyhow::Result<()> {
-    use crate::core::control::script::failure_location;
     let failed: Vec<String> = result
         .lanes
         .iter()
         .filter_map(|lane| {
             let text = lane.diverged.as_ref()?.to_string();
-            let (k, line, _) = failure_location(&text)?;
-            let name = result.config.controllers.name_of(lane.controller);
-            let at = line.map_or(String::new(), |l| format!(", line {l}"));
-            Some(format!(
-                "script controller '{name}' failed at sample {k}{at}: {text}"
-            ))
+            script_failure(result.name_of(lane.controller), &text)
         })
         .collect();
     if failed.is_empty() {

@@ -16,16 +16,24 @@ use super::batch::{montecarlo_report, run_jobs, running, sweep_csv, sweep_json};
 use super::files::write_out;
 use super::journal::{read_header, read_part, Header, Journal, Shard};
 use super::progress::{Meter, Mode};
-use super::{pretty_json, AblationFormat, BatchFormat, FamilyFormat, Sharding, TableFormat};
-use crate::core::ablation;
+use super::{
+    pretty_json, script_failure, AblationFormat, BatchFormat, FamilyFormat, Sharding, TableFormat,
+};
+use crate::core::ablation::{self, ScriptRows};
 use crate::core::batch::{
     Family, FamilyStudy, MonteCarloSpec, Neighbourhood, RunMetrics, SweepMetric, SweepSpec,
 };
 use crate::core::config::{Config, ControllerKind};
 use crate::core::error::ConfigError;
 use crate::core::metrics::Metrics;
+use crate::core::sim::{Recording, Simulation};
 use crate::core::trajectory::Preset;
+use crate::core::valid::ValidConfig;
 use crate::report;
+
+/// A script controller that failed in one run of a study: (its name, the failure as
+/// `auvlab run` reports it, which run).
+pub(super) type Failure = (String, String, String);
 
 /// A study: its runs, and its report from their results.
 pub(super) trait Runs: Sync {
@@ -43,6 +51,66 @@ pub(super) trait Runs: Sync {
     fn check(&self) -> anyhow::Result<()> {
         Ok(())
     }
+    /// The script controllers' failures in run `i`'s result, which the command reports
+    /// after writing its report.
+    fn failures_of(&self, _i: usize, _out: &Self::Out) -> Vec<Failure> {
+        Vec::new()
+    }
+}
+
+/// The failures of every run of `results`, (index, result) pairs.
+fn failures<'a, R: Runs>(
+    runs: &R,
+    results: impl IntoIterator<Item = (usize, &'a R::Out)>,
+) -> Vec<Failure>
+where
+    R::Out: 'a,
+{
+    results
+        .into_iter()
+        .flat_map(|(i, r)| runs.failures_of(i, r))
+        .collect()
+}
+
+/// Where run `run` of a scenario's neighbourhood is, for a failure's message.
+fn place(preset: Preset, run: usize) -> String {
+    match run {
+        0 => format!("{}, Table 2's run", preset_key(preset)),
+        r => format!("{}, run {r} of the neighbourhood", preset_key(preset)),
+    }
+}
+
+fn preset_key(p: Preset) -> &'static str {
+    match p {
+        Preset::Comb => "comb",
+        Preset::Hexagon => "hexagon",
+    }
+}
+
+/// The error of a study whose script controllers failed: per controller, its first failure
+/// and in how many runs it failed. `Ok` when none did.
+fn failures_error(failures: &[Failure]) -> anyhow::Result<()> {
+    let mut names: Vec<&str> = Vec::new();
+    for (name, _, _) in failures {
+        if !names.contains(&name.as_str()) {
+            names.push(name);
+        }
+    }
+    let parts: Vec<String> = names
+        .into_iter()
+        .filter_map(|name| {
+            let mine: Vec<&Failure> = failures.iter().filter(|f| f.0 == name).collect();
+            let (_, message, at) = mine.first()?;
+            Some(match mine.len() {
+                1 => format!("{message} ({at})"),
+                n => format!("{message} ({at}; it failed in {n} runs)"),
+            })
+        })
+        .collect();
+    if parts.is_empty() {
+        return Ok(());
+    }
+    bail!("{}", parts.join("; "))
 }
 
 /// `auvlab sweep`.
@@ -98,46 +166,88 @@ impl Runs for MonteCarloStudy {
 }
 
 /// `auvlab ablation`. The variants' names are part of the study: a part written by an auvlab
-/// with other variants is another study.
+/// with other variants is another study; so are the `--scripts` (their sources in full).
 #[derive(Serialize, Deserialize)]
 pub(super) struct AblationStudy {
     pub neighbourhood: Neighbourhood,
     pub variants: Vec<String>,
     pub format: AblationFormat,
+    /// `--scripts`: script controllers as rows after the variants (absent without).
+    #[serde(default, skip_serializing_if = "ScriptRows::is_empty")]
+    pub scripts: ScriptRows,
 }
 
 impl AblationStudy {
-    /// The study of this auvlab's variants.
-    pub fn new(neighbourhood: Neighbourhood, format: AblationFormat) -> Self {
+    /// The study of this auvlab's variants and `scripts`.
+    pub fn new(neighbourhood: Neighbourhood, format: AblationFormat, scripts: ScriptRows) -> Self {
         let variants = ablation::VARIANTS.iter().map(|v| v.name.into()).collect();
         AblationStudy {
             neighbourhood,
             variants,
             format,
+            scripts,
         }
     }
 }
 
+/// One run of `auvlab ablation`, as a part's line holds it: its metrics (`null` when it
+/// diverged, as before scripts existed) or a script controller's failure.
+#[derive(Serialize, Deserialize)]
+#[serde(untagged)]
+pub(super) enum AblationRun {
+    /// A script controller stopped by its own error: the lane's divergence text.
+    ScriptFailed {
+        /// The text, with the sample and line.
+        script_failed: String,
+    },
+    /// The row's metrics, or `None` if it diverged.
+    Finished(Option<Metrics>),
+}
+
 impl Runs for AblationStudy {
-    type Out = Option<Metrics>;
+    type Out = AblationRun;
     const NAME: &'static str = "ablation";
     fn count(&self) -> usize {
-        ablation::job_count(self.neighbourhood.runs)
+        self.scripts.job_count(self.neighbourhood.runs)
     }
-    fn run(&self, i: usize) -> Result<Option<Metrics>, ConfigError> {
-        let nb = &self.neighbourhood;
-        let (v, s, r) = ablation::job(i, nb.runs);
-        ablation::run_one(&ablation::VARIANTS[v], ablation::SCENARIOS[s], nb, r)
+    fn run(&self, i: usize) -> Result<AblationRun, ConfigError> {
+        let (metrics, stopped) = self.scripts.run_job(i, &self.neighbourhood)?;
+        Ok(match stopped {
+            Some(text) if script_failure("", &text).is_some() => AblationRun::ScriptFailed {
+                script_failed: text,
+            },
+            _ => AblationRun::Finished(metrics),
+        })
     }
-    fn render(&self, results: Vec<Option<Metrics>>) -> anyhow::Result<String> {
-        let study = ablation::collect(&results, self.neighbourhood.runs);
+    fn failures_of(&self, i: usize, out: &AblationRun) -> Vec<Failure> {
+        let AblationRun::ScriptFailed { script_failed } = out else {
+            return Vec::new();
+        };
+        let (v, s, run) = ablation::job(i, self.neighbourhood.runs);
+        let name = self.scripts.rows().get(v).map(|r| r.name.clone());
+        let name = name.unwrap_or_default();
+        script_failure(&name, script_failed)
+            .map(|message| (name, message, place(ablation::SCENARIOS[s], run)))
+            .into_iter()
+            .collect()
+    }
+    fn render(&self, results: Vec<AblationRun>) -> anyhow::Result<String> {
+        // A failed script's run is left out of the means, as a diverged run is.
+        let results: Vec<Option<Metrics>> = results
+            .into_iter()
+            .map(|r| match r {
+                AblationRun::Finished(m) => m,
+                AblationRun::ScriptFailed { .. } => None,
+            })
+            .collect();
+        let study = ablation::collect_rows(&results, self.neighbourhood.runs, self.scripts.rows());
         Ok(match self.format {
             AblationFormat::Md => ablation::to_markdown(&study),
             AblationFormat::Json => pretty_json(&ablation::to_json(&study), "the ablation study")?,
         })
     }
     fn check(&self) -> anyhow::Result<()> {
-        let ours = Self::new(self.neighbourhood, self.format).variants;
+        let ours = Self::new(self.neighbourhood, self.format, ScriptRows::default()).variants;
         if ours != self.variants {
             bail!(
                 "the parts were run with other ablation variants ({}) than this auvlab's ({})",
@@ -185,32 +295,73 @@ impl Runs for FamilyRuns {
 pub(super) struct ReproduceStudy {
     pub neighbourhood: Neighbourhood,
     pub format: TableFormat,
+    /// `--scripts`: script controllers beside the paper's three (absent without).
+    #[serde(default, skip_serializing_if = "ScriptRows::is_empty")]
+    pub scripts: ScriptRows,
 }
 
 const REPRODUCED: [Preset; 2] = [Preset::Comb, Preset::Hexagon];
 
+/// One run of `auvlab reproduce`, as a part's line holds it: every controller's metrics and,
+/// only when there are any, the script controllers' failures.
+#[derive(Serialize, Deserialize)]
+pub(super) struct ReproduceRun {
+    #[serde(flatten)]
+    metrics: RunMetrics,
+    /// (controller name, its lane's divergence text) per script controller that failed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    script_failures: Vec<(String, String)>,
+}
+
 impl Runs for ReproduceStudy {
-    type Out = RunMetrics;
+    type Out = ReproduceRun;
     const NAME: &'static str = "reproduce";
     fn count(&self) -> usize {
         REPRODUCED.len() * self.neighbourhood.runs
     }
-    fn run(&self, i: usize) -> Result<RunMetrics, ConfigError> {
+    fn run(&self, i: usize) -> Result<ReproduceRun, ConfigError> {
         let runs = self.neighbourhood.runs;
-        let base = Config::preset(REPRODUCED[i / runs]);
-        self.neighbourhood.run(&base, i % runs)
+        let base = report::reproduced_config(REPRODUCED[i / runs], &self.scripts);
+        // What `Neighbourhood::run` does, keeping the result for its failures.
+        let cfg = ValidConfig::new(self.neighbourhood.config(&base, i % runs))?;
+        let result = Simulation::start(&cfg, Recording::MetricsOnly).run();
+        let script_failures = result
+            .lanes
+            .iter()
+            .filter_map(|lane| {
+                let text = lane.diverged.as_ref()?.to_string();
+                let name = result.name_of(lane.controller);
+                script_failure(name, &text).map(|_| (name.to_string(), text))
+            })
+            .collect();
+        Ok(ReproduceRun {
+            metrics: RunMetrics::of(&result),
+            script_failures,
+        })
     }
-    fn render(&self, results: Vec<RunMetrics>) -> anyhow::Result<String> {
-        let tables = report::reproduce();
-        let mut results = results.into_iter();
+    fn failures_of(&self, i: usize, out: &ReproduceRun) -> Vec<Failure> {
+        let runs = self.neighbourhood.runs;
+        out.script_failures
+            .iter()
+            .filter_map(|(name, text)| {
+                let message = script_failure(name, text)?;
+                Some((name.clone(), message, place(REPRODUCED[i / runs], i % runs)))
+            })
+            .collect()
+    }
+    fn render(&self, results: Vec<ReproduceRun>) -> anyhow::Result<String> {
+        let tables = report::reproduce(&self.scripts);
+        let mut results = results.into_iter().map(|r| r.metrics);
         let all: Vec<(Preset, Vec<RunMetrics>)> = REPRODUCED
             .map(|p| (p, results.by_ref().take(self.neighbourhood.runs).collect()))
             .into();
-        // The presets run the paper's three controllers.
-        let kinds: Vec<ControllerKind> = Config::preset(Preset::Comb)
+        // The paper's three controllers, and the scripts, by their names.
+        let base = report::reproduced_config(Preset::Comb, &self.scripts);
+        let kinds: Vec<(ControllerKind, String)> = base
             .controllers
             .enabled
             .kinds()
+            .map(|k| (k, base.controllers.name_of(k).to_string()))
             .collect();
         let stats = report::statistics(&all, &kinds);
         Ok(match self.format {
@@ -292,7 +443,9 @@ impl Study {
                 let meter = Meter::new(R::NAME, runs.count(), 0, mode);
                 let all: Vec<usize> = (0..runs.count()).collect();
                 let results = run_jobs(&all, plan.threads, &meter, |i| Ok(runs.run(i)?))?;
-                write_out(None, &runs.render(results)?)
+                let failures = failures(runs, results.iter().enumerate());
+                write_out(None, &runs.render(results)?)?;
+                failures_error(&failures)
             }
         }
     }
@@ -333,6 +486,12 @@ impl Study {
             Ok(r)
         })?;
         if shard.is_some() {
+            // The merge reports them with its report, failing; a failing shard would keep a
+            // scheduler from starting the merge.
+            let failures = failures(runs, todo.iter().copied().zip(&new));
+            if let Err(e) = failures_error(&failures) {
+                eprintln!("warning: {e:#}");
+            }
             return Ok(());
         }
         for (i, r) in todo.into_iter().zip(new) {
@@ -340,6 +499,7 @@ impl Study {
         }
         let results: Option<Vec<R::Out>> = kept.into_iter().collect();
         let results = results.ok_or_else(|| anyhow!("a run of {} is missing", path.display()))?;
+        let failures = failures(runs, results.iter().enumerate());
         write_out(Some(out), &runs.render(results)?)?;
         drop(journal);
         if let Err(e) = std::fs::remove_file(&path) {
@@ -347,7 +507,7 @@ impl Study {
             // --resume or its removal.
             eprintln!("warning: cannot remove {}: {e}", path.display());
         }
-        Ok(())
+        failures_error(&failures)
     }
 }
 
@@ -504,6 +664,8 @@ fn merge_runs<R: Runs>(
             &missing, n, parts, headers, &torn
         ));
     }
-    let results = slots.into_iter().flatten().map(|(r, _)| r).collect();
-    write_out(out, &runs.render(results)?)
+    let results: Vec<R::Out> = slots.into_iter().flatten().map(|(r, _)| r).collect();
+    let failures = failures(runs, results.iter().enumerate());
+    write_out(out, &runs.render(results)?)?;
+    failures_error(&failures)
 }

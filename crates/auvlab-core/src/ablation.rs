@@ -2,12 +2,16 @@
 //! baselines and the two classical references, each alone on the same plant, guidance and
 //! parameters, over the same seeded neighbourhood of a paper scenario
 //! ([`Neighbourhood`]). `auvlab ablation` prints the result; the README has its table.
+//! Script controllers ([`ScriptRows`], `auvlab ablation --scripts`) join as rows of their
+//! own after the built-in variants, on the same scenarios, neighbourhood and parameters.
 
+use serde::{Deserialize, Serialize};
 use serde_json::{json, Map, Value};
 
 use super::batch::{Interval, Neighbourhood};
 use super::config::{Config, ControllerKind};
-use super::control::{DisturbancePrediction, Enabled, LawDisturbance};
+use super::control::script::ScriptSpec;
+use super::control::{ControllersConfig, DisturbancePrediction, Enabled, LawDisturbance};
 use super::error::ConfigError;
 use super::metrics::Metrics;
 use super::observer::{ObserverGains, ObserverModel};
@@ -158,6 +162,133 @@ pub const VARIANTS: [Variant; 19] = [
 /// The scenarios of the study.
 pub const SCENARIOS: [Preset; 2] = [Preset::Comb, Preset::Hexagon];
 
+/// Script controllers that a study runs beside its built-in rows (`--scripts CONFIG` of
+/// `auvlab ablation` and `auvlab reproduce`): the scripts of a config and the script slots
+/// it switches on. Each keeps the scenario's plant, parameters and neighbourhood; only
+/// `controllers.scripts` and the script controllers' switches come from that config.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ScriptRows {
+    /// `controllers.scripts` of the config they come from (entry i is slot `script{i+1}`).
+    pub scripts: Vec<ScriptSpec>,
+    /// The script controllers that config switches on, in table order.
+    pub kinds: Vec<ControllerKind>,
+}
+
+impl ScriptRows {
+    /// The script controllers `cfg` switches on, with its scripts; `None` when it switches
+    /// none on.
+    pub fn of(cfg: &Config) -> Option<Self> {
+        let kinds: Vec<ControllerKind> = cfg
+            .controllers
+            .enabled
+            .kinds()
+            .filter(|k| k.is_script())
+            .collect();
+        (!kinds.is_empty()).then(|| ScriptRows {
+            scripts: cfg.controllers.scripts.clone(),
+            kinds,
+        })
+    }
+
+    /// No script controllers (a study without `--scripts`).
+    pub fn is_empty(&self) -> bool {
+        self.kinds.is_empty()
+    }
+
+    /// Adds these script controllers to `c`: its scripts replaced by these, their
+    /// controllers switched on; its other controllers and every parameter stay.
+    pub fn add_to(&self, c: &mut Config) {
+        if self.is_empty() {
+            return;
+        }
+        c.controllers.scripts = self.scripts.clone();
+        for &k in &self.kinds {
+            c.controllers.enabled.set(k, true);
+        }
+    }
+
+    /// The name script controller `kind` goes by: its script's name, or "Script 1" etc.
+    pub fn name(&self, kind: ControllerKind) -> String {
+        let controllers = ControllersConfig {
+            scripts: self.scripts.clone(),
+            ..ControllersConfig::default()
+        };
+        controllers.name_of(kind).to_string()
+    }
+
+    /// The config of script controller `kind` alone on `base`, as a variant's
+    /// ([`Variant::config`]).
+    pub fn config(&self, kind: ControllerKind, base: &Config) -> Config {
+        let mut c = base.clone();
+        c.controllers.scripts = self.scripts.clone();
+        c.controllers.enabled = Enabled::only(&[kind]);
+        c
+    }
+
+    /// The study's row labels: every built-in variant's, then each script's (its name, and
+    /// its slot and what it reads as the description).
+    pub fn rows(&self) -> Vec<Row> {
+        let built_in = VARIANTS.iter().map(|v| Row {
+            name: v.name.to_string(),
+            description: v.description.to_string(),
+        });
+        let scripts = self.kinds.iter().map(|&k| {
+            let slot = k.script_slot().unwrap_or(0);
+            let reads = if self.scripts.get(slot).is_some_and(|s| s.uses_observer) {
+                "the fuzzy observer's estimate"
+            } else {
+                "the delayed measurement"
+            };
+            Row {
+                name: self.name(k),
+                description: format!("script controller controllers.scripts[{slot}], on {reads}"),
+            }
+        });
+        built_in.chain(scripts).collect()
+    }
+
+    /// How many runs a study of `runs` per scenario makes with these rows.
+    pub fn job_count(&self, runs: usize) -> usize {
+        (VARIANTS.len() + self.kinds.len()) * SCENARIOS.len() * runs
+    }
+
+    /// Job `i` of [`Self::job_count`]: a built-in variant's run ([`run_one`]; no failure
+    /// text) or a script controller's, with its lane's divergence text when it stopped (a
+    /// script's own error names its sample and line).
+    pub fn run_job(
+        &self,
+        i: usize,
+        nb: &Neighbourhood,
+    ) -> Result<(Option<Metrics>, Option<String>), ConfigError> {
+        let (v, s, r) = job(i, nb.runs);
+        let Some(&kind) = v
+            .checked_sub(VARIANTS.len())
+            .and_then(|j| self.kinds.get(j))
+        else {
+            return Ok((run_one(&VARIANTS[v], SCENARIOS[s], nb, r)?, None));
+        };
+        let cfg = self.config(kind, &nb.config(&Config::preset(SCENARIOS[s]), r));
+        let result = Simulation::with_recording(&cfg, false)?.run();
+        Ok(match result.lane(kind) {
+            Some(l) => match &l.diverged {
+                None => (Some(l.metrics), None),
+                Some(d) => (None, Some(d.to_string())),
+            },
+            None => (None, None),
+        })
+    }
+}
+
+/// A row of the study's table: what ran.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Row {
+    /// Its name (a variant's, or a script's).
+    pub name: String,
+    /// One line: what is changed, or which script.
+    pub description: String,
+}
+
 /// The metrics reported, as JSON keys.
 pub const KEYS: [&str; 4] = ["mad_x", "mad_y", "mad_yaw_deg", "control_effort"];
 
@@ -200,18 +331,26 @@ pub struct Cell {
     pub diverged: usize,
 }
 
-/// The study: per variant, per scenario.
+/// The study: per row (variant or script), per scenario.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Study {
     /// Runs per scenario.
     pub runs: usize,
-    /// `cells[variant][scenario]`.
+    /// The rows, in job order.
+    pub rows: Vec<Row>,
+    /// `cells[row][scenario]`.
     pub cells: Vec<[Cell; 2]>,
 }
 
-/// Collects the results of every job (in job order, see [`job`]) into a [`Study`].
+/// Collects the results of every job (in job order, see [`job`]) of the built-in variants
+/// into a [`Study`].
 pub fn collect(results: &[Option<Metrics>], runs: usize) -> Study {
-    let cells = (0..VARIANTS.len())
+    collect_rows(results, runs, ScriptRows::default().rows())
+}
+
+/// Collects the results of every job of `rows` (in job order) into a [`Study`].
+pub fn collect_rows(results: &[Option<Metrics>], runs: usize, rows: Vec<Row>) -> Study {
+    let cells = (0..rows.len())
         .map(|v| {
             [0, 1].map(|s| {
                 let start = (v * SCENARIOS.len() + s) * runs;
@@ -228,7 +367,7 @@ pub fn collect(results: &[Option<Metrics>], runs: usize) -> Study {
             })
         })
         .collect();
-    Study { runs, cells }
+    Study { runs, rows, cells }
 }
 
 fn scenario_key(p: Preset) -> &'static str {
@@ -242,7 +381,8 @@ fn scenario_key(p: Preset) -> &'static str {
 /// "ci95", "n"}, …, "diverged": k}, "hexagon": {…}}, …]}`; a metric no run finished is `null`,
 /// an undefined interval (one run) has `"ci95": null`.
 pub fn to_json(st: &Study) -> Value {
-    let variants: Vec<Value> = VARIANTS
+    let variants: Vec<Value> = st
+        .rows
         .iter()
         .zip(&st.cells)
         .map(|(v, cells)| {
@@ -289,9 +429,10 @@ pub fn to_markdown(st: &Study) -> String {
     );
     s.push_str("| variant | comb MAD_x | comb MAD_y | comb MAD_yaw | comb effort | hexagon MAD_x | hexagon MAD_y | hexagon MAD_yaw | hexagon effort |\n");
     s.push_str("|---|---|---|---|---|---|---|---|---|\n");
-    for (v, cells) in VARIANTS.iter().zip(&st.cells) {
+    for (v, cells) in st.rows.iter().zip(&st.cells) {
         s.push_str("| ");
-        s.push_str(v.name);
+        // A script's name may hold a bar, which would end the cell.
+        s.push_str(&v.name.replace('|', "\\|"));
         for cell in cells {
             for (k, iv) in cell.intervals.iter().enumerate() {
                 let digits = if k == 2 { 1 } else { 2 };
@@ -301,7 +442,8 @@ pub fn to_markdown(st: &Study) -> String {
         }
         s.push_str(" |\n");
     }
-    let diverged: Vec<String> = VARIANTS
+    let diverged: Vec<String> = st
+        .rows
         .iter()
         .zip(&st.cells)
         .flat_map(|(v, cells)| {
