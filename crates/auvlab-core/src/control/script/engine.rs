@@ -108,15 +108,64 @@ fn register_math(e: &mut Engine) {
     });
 }
 
+/// Numbers read from a script array: up to [`Floats::STACK`] (a 3-vector, a 3×3 matrix) on the
+/// stack, longer arrays on the heap. The helpers below run once or more per statement of a
+/// law, so they read their arguments without allocating (issue 29's speed target).
+struct Floats {
+    len: usize,
+    stack: [f64; Floats::STACK],
+    heap: Vec<f64>,
+}
+
+impl Floats {
+    const STACK: usize = 9;
+
+    fn new() -> Self {
+        Self {
+            len: 0,
+            stack: [0.0; Self::STACK],
+            heap: Vec::new(),
+        }
+    }
+
+    fn push(&mut self, x: f64) {
+        if self.len < Self::STACK {
+            self.stack[self.len] = x;
+        } else {
+            if self.heap.is_empty() {
+                self.heap.extend_from_slice(&self.stack);
+            }
+            self.heap.push(x);
+        }
+        self.len += 1;
+    }
+}
+
+impl std::ops::Deref for Floats {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        if self.len <= Self::STACK {
+            &self.stack[..self.len]
+        } else {
+            &self.heap
+        }
+    }
+}
+
+/// A script value as f64 (integers converted), or a runtime error naming `what`.
+fn number_of(d: &Dynamic, what: &str) -> Result<f64, Box<EvalAltResult>> {
+    d.as_float()
+        .or_else(|_| d.as_int().map(|i| i as f64))
+        .map_err(|t| format!("{what}: an array of numbers holds a {t}").into())
+}
+
 /// An array of numbers as f64s, or a runtime error naming `what`.
-fn floats(a: &rhai::Array, what: &str) -> Result<Vec<f64>, Box<EvalAltResult>> {
-    a.iter()
-        .map(|d| {
-            d.as_float()
-                .or_else(|_| d.as_int().map(|i| i as f64))
-                .map_err(|t| format!("{what}: an array of numbers holds a {t}").into())
-        })
-        .collect()
+fn floats(a: &rhai::Array, what: &str) -> Result<Floats, Box<EvalAltResult>> {
+    let mut out = Floats::new();
+    for d in a {
+        out.push(number_of(d, what)?);
+    }
+    Ok(out)
 }
 
 /// Σ a_i b_i from i = 0 up, as the core's (nalgebra's) products sum.
@@ -130,19 +179,54 @@ fn dot_of(a: &[f64], b: &[f64]) -> Result<f64, Box<EvalAltResult>> {
         .fold(a[0] * b[0], |s, (x, y)| s + x * y))
 }
 
-/// The rows of a matrix (an array of equally long arrays of numbers).
-fn rows(m: &rhai::Array, what: &str) -> Result<Vec<Vec<f64>>, Box<EvalAltResult>> {
-    let rows: Vec<Vec<f64>> = m
-        .iter()
-        .map(|r| match r.as_array_ref() {
-            Ok(r) => floats(&r, what),
-            Err(t) => Err(format!("{what}: a matrix row is a {t}").into()),
-        })
-        .collect::<Result<_, _>>()?;
-    if rows.is_empty() || rows.iter().any(|r| r.len() != rows[0].len()) {
-        return Err(format!("{what}: not a matrix (rows of one length)").into());
+/// A matrix read from an array of equally long arrays of numbers, row-major.
+struct Rows {
+    count: usize,
+    width: usize,
+    data: Floats,
+}
+
+impl Rows {
+    fn row(&self, i: usize) -> &[f64] {
+        &self.data[i * self.width..(i + 1) * self.width]
     }
-    Ok(rows)
+
+    fn iter(&self) -> impl Iterator<Item = &[f64]> {
+        (0..self.count).map(|i| self.row(i))
+    }
+
+    /// Column j, top to bottom.
+    fn col(&self, j: usize) -> Floats {
+        let mut c = Floats::new();
+        for r in self.iter() {
+            c.push(r[j]);
+        }
+        c
+    }
+}
+
+/// The rows of a matrix (an array of equally long arrays of numbers).
+fn rows(m: &rhai::Array, what: &str) -> Result<Rows, Box<EvalAltResult>> {
+    let mut data = Floats::new();
+    let mut width = None;
+    let mut ragged = false;
+    for r in m {
+        let r = r
+            .as_array_ref()
+            .map_err(|t| format!("{what}: a matrix row is a {t}"))?;
+        for d in r.iter() {
+            data.push(number_of(d, what)?);
+        }
+        ragged |= *width.get_or_insert(r.len()) != r.len();
+    }
+    match width {
+        Some(width) if !ragged => Ok(Rows {
+            count: m.len(),
+            width,
+            data,
+        }),
+        _ => Err(format!("{what}: not a matrix (rows of one length)").into()),
+    }
 }
 
 fn float_array(v: impl IntoIterator<Item = f64>) -> rhai::Array {
@@ -160,32 +244,31 @@ fn register_linear_algebra(e: &mut Engine) {
         "mat_vec",
         |m: rhai::Array, v: rhai::Array| -> R<rhai::Array> {
             let v = floats(&v, "mat_vec")?;
-            let out: Vec<f64> = rows(&m, "mat_vec")?
-                .iter()
-                .map(|r| dot_of(r, &v))
-                .collect::<R<_>>()?;
-            Ok(float_array(out))
+            let m = rows(&m, "mat_vec")?;
+            m.iter()
+                .map(|r| dot_of(r, &v).map(Dynamic::from_float))
+                .collect()
         },
     );
     e.register_fn(
         "mat_t_vec",
         |m: rhai::Array, v: rhai::Array| -> R<rhai::Array> {
             let (m, v) = (rows(&m, "mat_t_vec")?, floats(&v, "mat_t_vec")?);
-            if m.len() != v.len() {
-                return Err(format!("mat_t_vec: {} rows, vector of {}", m.len(), v.len()).into());
+            if m.count != v.len() {
+                return Err(format!("mat_t_vec: {} rows, vector of {}", m.count, v.len()).into());
             }
-            let col = |j: usize| m.iter().map(move |r| r[j]).collect::<Vec<f64>>();
-            let out: Vec<f64> = (0..m[0].len())
-                .map(|j| dot_of(&col(j), &v))
-                .collect::<R<_>>()?;
-            Ok(float_array(out))
+            (0..m.width)
+                .map(|j| dot_of(&m.col(j), &v).map(Dynamic::from_float))
+                .collect()
         },
     );
     e.register_fn("frobenius_sq", |m: rhai::Array| -> R<f64> {
         // Column by column, each column's squares summed downwards (nalgebra's norm_squared).
         let m = rows(&m, "frobenius_sq")?;
-        let col = |j: usize| m.iter().map(|r| r[j]).collect::<Vec<f64>>();
-        (0..m[0].len()).try_fold(0.0, |s, j| Ok(s + dot_of(&col(j), &col(j))?))
+        (0..m.width).try_fold(0.0, |s, j| {
+            let c = m.col(j);
+            Ok(s + dot_of(&c, &c)?)
+        })
     });
     let zip = |name: &'static str, f: fn(f64, f64) -> f64| {
         move |a: rhai::Array, b: rhai::Array| -> R<rhai::Array> {
@@ -193,7 +276,7 @@ fn register_linear_algebra(e: &mut Engine) {
             if a.len() != b.len() {
                 return Err(format!("{name}: lengths {} and {}", a.len(), b.len()).into());
             }
-            Ok(float_array(a.iter().zip(&b).map(|(x, y)| f(*x, *y))))
+            Ok(float_array(a.iter().zip(b.iter()).map(|(x, y)| f(*x, *y))))
         }
     };
     register_matrix_helpers(e);
@@ -201,29 +284,27 @@ fn register_linear_algebra(e: &mut Engine) {
     e.register_fn("vec_sub", zip("vec_sub", |x, y| x - y));
     e.register_fn("vec_mul", zip("vec_mul", |x, y| x * y));
     e.register_fn("vec_scale", |a: rhai::Array, s: f64| -> R<rhai::Array> {
-        Ok(float_array(
-            floats(&a, "vec_scale")?.into_iter().map(|x| x * s),
-        ))
+        Ok(float_array(floats(&a, "vec_scale")?.iter().map(|x| x * s)))
     });
 }
 
 /// A 3×3 matrix (array of rows) from a script value, or a runtime error naming `what`.
 fn mat3(m: &rhai::Array, what: &str) -> Result<crate::Mat3, Box<EvalAltResult>> {
     let r = rows(m, what)?;
-    if r.len() != 3 || r[0].len() != 3 {
+    if r.count != 3 || r.width != 3 {
         return Err(format!(
             "{what}: a 3×3 matrix is needed, got {}×{}",
-            r.len(),
-            r[0].len()
+            r.count, r.width
         )
         .into());
     }
-    Ok(crate::Mat3::from_fn(|i, j| r[i][j]))
+    Ok(crate::Mat3::from_fn(|i, j| r.row(i)[j]))
 }
 
-fn matrix_array(rows: impl IntoIterator<Item = Vec<f64>>) -> rhai::Array {
-    rows.into_iter()
-        .map(|r| Dynamic::from_array(float_array(r)))
+/// A script matrix (array of rows) of `count` rows of `width` numbers, element (i, j) = f(i, j).
+fn matrix_array(count: usize, width: usize, f: impl Fn(usize, usize) -> f64) -> rhai::Array {
+    (0..count)
+        .map(|i| Dynamic::from_array(float_array((0..width).map(|j| f(i, j)))))
         .collect()
 }
 
@@ -236,29 +317,24 @@ fn register_matrix_helpers(e: &mut Engine) {
         "outer",
         |a: rhai::Array, b: rhai::Array| -> R<rhai::Array> {
             let (a, b) = (floats(&a, "outer")?, floats(&b, "outer")?);
-            Ok(matrix_array(
-                a.iter().map(|x| b.iter().map(|y| x * y).collect()),
-            ))
+            Ok(matrix_array(a.len(), b.len(), |i, j| a[i] * b[j]))
         },
     );
     e.register_fn(
         "mat_add",
         |a: rhai::Array, b: rhai::Array| -> R<rhai::Array> {
             let (a, b) = (rows(&a, "mat_add")?, rows(&b, "mat_add")?);
-            if a.len() != b.len() || a[0].len() != b[0].len() {
+            if a.count != b.count || a.width != b.width {
                 return Err("mat_add: matrices of different sizes".into());
             }
-            Ok(matrix_array(a.iter().zip(&b).map(|(x, y)| {
-                x.iter().zip(y).map(|(x, y)| x + y).collect()
-            })))
+            Ok(matrix_array(a.count, a.width, |i, j| {
+                a.row(i)[j] + b.row(i)[j]
+            }))
         },
     );
     e.register_fn("mat_scale", |a: rhai::Array, s: f64| -> R<rhai::Array> {
         let a = rows(&a, "mat_scale")?;
-        Ok(matrix_array(
-            a.into_iter()
-                .map(|r| r.into_iter().map(|x| x * s).collect()),
-        ))
+        Ok(matrix_array(a.count, a.width, |i, j| a.row(i)[j] * s))
     });
     // §3.2's reset rule, the built-in's own code (ResetConfig::apply); returns #{phi, resets}.
     #[allow(clippy::too_many_arguments)]
@@ -281,8 +357,10 @@ fn register_matrix_helpers(e: &mut Engine) {
         let (mut phi, phi1) = (mat3(&phi, "pjm_reset")?, mat3(&phi_init, "pjm_reset")?);
         let resets = rule.apply(&mut phi, &phi1);
         let mut out = rhai::Map::new();
-        let rows = (0..3).map(|i| (0..3).map(|j| phi[(i, j)]).collect());
-        out.insert("phi".into(), Dynamic::from_array(matrix_array(rows)));
+        out.insert(
+            "phi".into(),
+            Dynamic::from_array(matrix_array(3, 3, |i, j| phi[(i, j)])),
+        );
         out.insert("resets".into(), Dynamic::from_int(resets.into()));
         Ok(out)
     }

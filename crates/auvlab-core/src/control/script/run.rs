@@ -88,24 +88,31 @@ fn number(d: &Dynamic) -> Option<f64> {
 
 /// Three finite numbers, or why not (`what` names the value in the message).
 fn three(d: &Dynamic, what: &str) -> Result<Vec3, String> {
+    three_labelled(d, &|| what.to_string())
+}
+
+/// [`three`] with the value's name made only for a message.
+fn three_labelled(d: &Dynamic, label: &dyn Fn() -> String) -> Result<Vec3, String> {
     let arr = d.as_array_ref().map_err(|_| {
         format!(
-            "{what} must be an array of three numbers, got a {}",
+            "{} must be an array of three numbers, got a {}",
+            label(),
             d.type_name()
         )
     })?;
     if arr.len() != 3 {
         return Err(format!(
-            "{what} must be an array of three numbers, got {} elements",
+            "{} must be an array of three numbers, got {} elements",
+            label(),
             arr.len()
         ));
     }
     let mut v = Vec3::zeros();
     for (i, e) in arr.iter().enumerate() {
         let x = number(e)
-            .ok_or_else(|| format!("{what}[{i}] must be a number, got a {}", e.type_name()))?;
+            .ok_or_else(|| format!("{}[{i}] must be a number, got a {}", label(), e.type_name()))?;
         if !x.is_finite() {
-            return Err(format!("{what}[{i}] = {x} is not finite"));
+            return Err(format!("{}[{i}] = {x} is not finite", label()));
         }
         v[i] = x;
     }
@@ -125,7 +132,8 @@ fn three_by_three(d: &Dynamic, what: &str) -> Result<Mat3, String> {
     }
     let mut m = Mat3::zeros();
     for (r, row) in arr.iter().enumerate() {
-        let v = three(row, &format!("{what}[{r}]"))?;
+        // The row's label is made only on failure: this runs every sample.
+        let v = three_labelled(row, &|| format!("{what}[{r}]"))?;
         for c in 0..3 {
             m[(r, c)] = v[c];
         }
