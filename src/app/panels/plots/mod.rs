@@ -8,6 +8,7 @@ use crate::app::style;
 use crate::core::config::ControllerKind;
 use crate::core::sim::{LaneResult, RunResult, Series};
 
+pub mod decimate;
 mod plot;
 
 pub use plot::{
