@@ -17,7 +17,7 @@
 //! θ starts at [1, 0, …, 0] (tomorrow's PJM is today's), and the history before the first
 //! estimate is Φ̂(1). The reset rules are applied to every predicted matrix.
 
-use super::{ResetConfig, ResetMask, MAX_AR_ORDER};
+use super::{ResetMask, ResetRule, MAX_AR_ORDER};
 use crate::Mat3;
 
 /// Calls `$self.$method::<N>($args)` with the order `N` = `$order` (1..=7) as a constant,
@@ -86,16 +86,10 @@ impl ArPredictor {
         by_order!(self.order, update_n, self, phi_k)
     }
 
-    /// Fills `out` with Φ̂(k+1) … Φ̂(k+out.len()), each reset by `reset` towards `phi1`,
-    /// and `masks` (same length) with their reset masks.
-    pub fn predict(
-        &self,
-        reset: &ResetConfig,
-        phi1: &Mat3,
-        out: &mut [Mat3],
-        masks: &mut [ResetMask],
-    ) {
-        by_order!(self.order, predict_n, self, reset, phi1, out, masks)
+    /// Fills `out` with Φ̂(k+1) … Φ̂(k+out.len()), each reset by `reset` (towards its
+    /// Φ̂(1)), and `masks` (same length) with their reset masks.
+    pub fn predict(&self, reset: &ResetRule, out: &mut [Mat3], masks: &mut [ResetMask]) {
+        by_order!(self.order, predict_n, self, reset, out, masks)
     }
 
     /// [`ArPredictor::update`] for order `N` = n_p.
@@ -126,8 +120,7 @@ impl ArPredictor {
     /// [`ArPredictor::predict`] for order `N` = n_p.
     fn predict_n<const N: usize>(
         &self,
-        reset: &ResetConfig,
-        phi1: &Mat3,
+        reset: &ResetRule,
         out: &mut [Mat3],
         masks: &mut [ResetMask],
     ) {
@@ -141,7 +134,7 @@ impl ArPredictor {
                 }
             }
             *m = Mat3::from_column_slice(&v);
-            *mask = reset.apply(m, phi1);
+            *mask = reset.apply(m);
             window.copy_within(0..N - 1, 1);
             window[0] = flat(m);
         }
@@ -151,7 +144,7 @@ impl ArPredictor {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::MAX_NU;
+    use crate::control::{ResetConfig, MAX_NU};
 
     fn no_reset() -> ResetConfig {
         ResetConfig {
@@ -179,7 +172,8 @@ mod tests {
                 ar.update(&phi_at(k as f64));
             }
             let mut out = [Mat3::zeros(); MAX_NU];
-            ar.predict(&no_reset(), &phi1, &mut out[..4], &mut [0; 4]);
+            let rule = ResetRule::new(&no_reset(), &phi1);
+            ar.predict(&rule, &mut out[..4], &mut [0; 4]);
             for (j, m) in out.iter().take(4).enumerate() {
                 let ahead = (j + 1) as f64;
                 let expect = phi_at(steps as f64 + ahead);
@@ -204,17 +198,18 @@ mod tests {
             enabled: true,
             learn_couplings: true,
         };
+        let bounds = ResetRule::new(&bounds, &phi1);
         let ar = ArPredictor::new(3, 1.0, &phi1);
         let mut out = [Mat3::zeros(); MAX_NU];
         let mut masks = [1; 3];
-        ar.predict(&bounds, &phi1, &mut out[..3], &mut masks);
+        ar.predict(&bounds, &mut out[..3], &mut masks);
         assert_eq!(out[2], phi1);
         assert_eq!(masks, [0; 3]);
         // A wild coefficient makes the prediction leave the bounds: it is reset.
         let mut wild = ArPredictor::new(1, 1.0, &phi1);
         wild.theta = [[10.0; 9]; MAX_AR_ORDER];
         let mut masks = [0; 1];
-        wild.predict(&bounds, &phi1, &mut out[..1], &mut masks);
+        wild.predict(&bounds, &mut out[..1], &mut masks);
         assert_eq!(out[0], phi1);
         assert_eq!(masks[0] & 0b1_0001_0001, 0b1_0001_0001);
     }

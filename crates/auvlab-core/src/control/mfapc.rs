@@ -201,8 +201,7 @@ impl Mfapc {
         tr.phis[0] = phi_k;
         if self.ar_prediction {
             self.ar.predict(
-                self.estimator.reset_params(),
-                self.estimator.phi_init(),
+                self.estimator.reset_rule(),
                 &mut tr.phis[1..n_u],
                 &mut tr.predicted_resets[1..n_u],
             );

@@ -54,10 +54,12 @@ pub mod mfapc;
 pub mod pi;
 pub mod pjm;
 pub mod registry;
+mod reset;
 pub mod script;
 pub mod smith;
 
 pub use registry::{ControllerKind, Enabled, CONTROLLER_COUNT};
+pub use reset::ResetRule;
 
 use serde::{Deserialize, Serialize};
 
@@ -214,7 +216,7 @@ impl ResetConfig {
 
 /// Bit of [`ResetMask`] for column-major slice index `idx` = 3c + r: 3r + c.
 #[inline(always)]
-fn element_bit(idx: usize) -> usize {
+const fn element_bit(idx: usize) -> usize {
     3 * (idx % 3) + idx / 3
 }
 

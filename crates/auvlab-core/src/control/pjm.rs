@@ -30,7 +30,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{ResetConfig, ResetMask};
+use super::{ResetConfig, ResetMask, ResetRule};
 use crate::{Mat3, Vec3};
 
 /// Which disturbance estimate eq 16/17 subtracts (config key
@@ -53,6 +53,8 @@ pub struct PjmEstimator {
     mu: f64,
     zeta: f64,
     reset: ResetConfig,
+    /// `reset` towards `phi1`, prepared once (it is applied every update).
+    rule: ResetRule,
     disturbance: EstimatorDisturbance,
     phi1: Mat3,
     phi: Mat3,
@@ -87,6 +89,7 @@ impl PjmEstimator {
             mu,
             zeta,
             reset,
+            rule: ResetRule::new(&reset, &phi1),
             disturbance,
             phi1,
             phi: phi1,
@@ -124,6 +127,12 @@ impl PjmEstimator {
         &self.reset
     }
 
+    /// The reset bounds towards Φ̂(1), prepared for repeated use (as the AR predictor's
+    /// predictions need them).
+    pub fn reset_rule(&self) -> &ResetRule {
+        &self.rule
+    }
+
     /// One update with Δx(k) = x(k) − x(k−1) and Δu(k−1) = u(k−1) − u(k−2).
     pub fn update(&mut self, dx: &Vec3, du_prev: &Vec3) -> PjmUpdate {
         let phi_before = self.phi;
@@ -138,7 +147,7 @@ impl PjmEstimator {
         let gain = self.zeta / (self.mu + du_prev.norm_squared());
         self.phi += innovation * du_prev.transpose() * gain; // eq 17
         let phi_raw = self.phi;
-        let reset = self.reset.apply(&mut self.phi, &self.phi1);
+        let reset = self.rule.apply(&mut self.phi);
         self.f_d = f_d_new;
         PjmUpdate {
             phi_before,
