@@ -19,7 +19,50 @@ pub const MAX_TRACKING_ERROR: f64 = 1000.0;
 /// Checks the true state `s` at time `t` (s) against `reference` (the reference at `t`),
 /// and the commanded input `tau` (N, N, N·m) and PJM estimate `phi` (normalised) for
 /// finiteness; returns the first bound broken, or `None`.
+#[inline]
 pub fn check_divergence(
+    s: &PlantState,
+    tau: &Vec3,
+    phi: &Mat3,
+    t: f64,
+    reference: &Reference,
+) -> Option<Divergence> {
+    // Every lane passes this every sample: first the bounds all at once, without branches
+    // or the names of the quantities; only a run that breaks one looks for which.
+    if within_bounds(s, tau, phi, reference) {
+        None
+    } else {
+        first_broken_bound(s, tau, phi, t, reference)
+    }
+}
+
+/// Whether [`first_broken_bound`] finds nothing: the same tests, joined with `&`. (A NaN
+/// fails `≤`, as it fails the `is_finite` tests there.)
+#[inline]
+fn within_bounds(s: &PlantState, tau: &Vec3, phi: &Mat3, reference: &Reference) -> bool {
+    let within = |value: f64, bound: f64| value.is_finite() & (value.abs() <= bound);
+    let (dx, dy) = (
+        s.eta.x - reference.position.x,
+        s.eta.y - reference.position.y,
+    );
+    let finite = tau
+        .iter()
+        .chain(phi.iter())
+        .fold(true, |ok, v| ok & v.is_finite());
+    within(s.eta.x, MAX_TRACKING_ERROR + reference.position.x.abs())
+        & within(s.eta.y, MAX_TRACKING_ERROR + reference.position.y.abs())
+        & within(s.nu.x, MAX_SPEED)
+        & within(s.nu.y, MAX_SPEED)
+        & within(s.nu.z, MAX_YAW_RATE)
+        & within(s.eta.z, 1e6)
+        & !(math::sqrt(dx * dx + dy * dy) > MAX_TRACKING_ERROR)
+        & finite
+}
+
+/// [`check_divergence`]'s verdict, the first bound broken in a fixed order.
+#[cold]
+#[inline(never)]
+fn first_broken_bound(
     s: &PlantState,
     tau: &Vec3,
     phi: &Mat3,
@@ -98,6 +141,48 @@ mod tests {
             eta: Vec3::new(x, 0.0, 0.0),
             nu: Vec3::new(u, 0.0, 0.0),
         }
+    }
+
+    /// The fast test and the search for the broken bound agree on every state: values in
+    /// range, at the bounds, past them and non-finite, in each quantity.
+    #[test]
+    fn the_quick_test_passes_exactly_the_states_the_full_check_passes() {
+        let r = Reference {
+            position: crate::Vec2::new(30.0, -20.0),
+            ..Default::default()
+        };
+        let values = [
+            0.0,
+            2.9,
+            3.0,
+            3.1,
+            5.0,
+            5.1,
+            1030.0,
+            1031.0,
+            f64::NAN,
+            f64::INFINITY,
+        ];
+        let mut broken = 0;
+        for slot in 0..15 {
+            for &v in &values {
+                for sign in [1.0, -1.0] {
+                    let mut s = state(30.0, 1.0);
+                    let (mut tau, mut phi) = (Vec3::zeros(), Mat3::identity());
+                    match slot {
+                        0..=2 => s.eta[slot] += sign * v,
+                        3..=5 => s.nu[slot - 3] = sign * v,
+                        6 => s.eta.y = -20.0 + sign * v,
+                        7..=9 => tau[slot - 7] = sign * v,
+                        _ => phi[slot - 10] = sign * v,
+                    }
+                    let full = first_broken_bound(&s, &tau, &phi, 1.0, &r);
+                    assert_eq!(within_bounds(&s, &tau, &phi, &r), full.is_none(), "{s:?}");
+                    broken += full.is_some() as usize;
+                }
+            }
+        }
+        assert!(broken > 50, "only {broken} states broke a bound");
     }
 
     #[test]

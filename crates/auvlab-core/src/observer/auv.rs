@@ -175,8 +175,12 @@ pub struct AuvEstimate {
 }
 
 /// The four 3×3 blocks of an [`AuvRule::packed`]-style array.
+#[inline]
 fn unpack(a: &[f64; 36]) -> [Mat3; 4] {
-    [0, 1, 2, 3].map(|i| Mat3::from_column_slice(&a[9 * i..9 * i + 9]))
+    // Written out rather than `[0, 1, 2, 3].map(…)`, which the compiler left as a call with
+    // a copy of the result, once per sample.
+    let block = |i: usize| Mat3::from_column_slice(&a[9 * i..9 * i + 9]);
+    [block(0), block(1), block(2), block(3)]
 }
 
 /// The fuzzy state observer that feeds FMFAPC (see the module docs).
