@@ -1442,3 +1442,48 @@ fn issue28_heat_maps_fit_1024x768_each_with_its_scale() {
     }
     h.snapshot("sweep_1024x768");
 }
+
+/// Issue 29: the sweep's heat maps and the Monte Carlo table and box plots name a script
+/// controller by its script's name, never "Script 1".
+#[test]
+fn issue29_batch_views_name_a_script_controller_by_its_script() {
+    let name = "Zero law, \"idle\"";
+    let mut cfg = Config::preset(Preset::Comb);
+    cfg.controllers.scripts = vec![auvlab::core::control::script::ScriptSpec {
+        name: name.into(),
+        source: "[0.0, 0.0, 0.0]".into(),
+        uses_observer: false,
+    }];
+    cfg.controllers.enabled.set(ControllerKind::Script1, true);
+    let state = Persisted {
+        scenario: Scenario::Custom,
+        config: cfg.clone(),
+        custom: Some(cfg),
+        ..Persisted::default()
+    };
+    let mut h = harness_with(AuvLabApp::from_state(state, Vec::new(), Box::new(Desktop)));
+    run_small_sweep(&mut h);
+    let hint = h.get_by_label_contains("Hover a cell").rect();
+    assert!(
+        h.query_all_by_label(name)
+            .any(|n| n.rect().top() > hint.bottom() && n.rect().left() >= hint.left()),
+        "no heat map named {name}"
+    );
+    assert!(h.query_by_label("Script 1").is_none());
+    h.state_mut().tab = Tab::MonteCarlo;
+    h.run_steps(2);
+    h.get_by_value("60").set_value_accesskit(2.0);
+    h.run_steps(2);
+    h.get_by_label("Run 2 runs").click();
+    for _ in 0..600 {
+        h.run_steps(1);
+        if !h.state().batch_running() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    h.run_steps(3);
+    // Its row in the spread table and its place on the box plot's axis.
+    assert!(h.query_all_by_label(name).count() >= 1, "no row for {name}");
+    assert!(h.query_by_label("Script 1").is_none());
+}

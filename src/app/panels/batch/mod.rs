@@ -13,6 +13,7 @@ use egui::Ui;
 
 use crate::app::platform::{BatchReport, Platform};
 use crate::app::runner::SAMPLES_PER_FRAME;
+use crate::app::style;
 use crate::core::batch::{Axis, MonteCarloSpec, RunMetrics, SweepMetric, SweepParam, SweepSpec};
 use crate::core::config::{Config, ControllerKind};
 use crate::core::control::CONTROLLER_COUNT;
@@ -114,6 +115,8 @@ struct Finished<S> {
     /// Which controllers ran (in table order): the others have no metrics because they were
     /// switched off, not because they diverged.
     enabled: [bool; CONTROLLER_COUNT],
+    /// Each controller's name in the config the batch ran (a script's own name).
+    names: [String; CONTROLLER_COUNT],
     runs: Vec<Option<RunMetrics>>,
 }
 
@@ -122,9 +125,18 @@ impl<S> Finished<S> {
         Self {
             spec,
             enabled: ControllerKind::ALL.map(|k| base.controllers.enabled.includes(k)),
+            names: ControllerKind::ALL.map(|k| base.controllers.name_of(k).to_string()),
             runs,
         }
     }
+}
+
+/// A coloured swatch and the controller's `name` (a script controller's is its script's).
+fn controller_label(ui: &mut Ui, kind: ControllerKind, name: &str) {
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(12.0, 12.0), egui::Sense::hover());
+    ui.painter()
+        .rect_filled(rect, 2.0, style::controller_colour(kind));
+    ui.label(name);
 }
 
 impl Default for BatchPanel {

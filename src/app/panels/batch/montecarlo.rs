@@ -4,7 +4,7 @@
 use egui::Ui;
 use egui_plot::{BoxElem, BoxPlot, BoxSpread, Legend, Plot};
 
-use super::{BatchPanel, Finished, Kind, MAX_GUI_RUNS};
+use super::{controller_label, BatchPanel, Finished, Kind, MAX_GUI_RUNS};
 use crate::app::platform::Platform;
 use crate::app::style;
 use crate::core::batch::{Interval, MonteCarloSpec, RunMetrics, Spread, SweepMetric};
@@ -23,15 +23,21 @@ impl BatchPanel {
             self.run_study_ui(ui, base, platform);
         });
         self.progress_ui(ui);
-        let Some(Finished { enabled, runs, .. }) = &self.mc_result else {
+        let Some(Finished {
+            enabled,
+            names,
+            runs,
+            ..
+        }) = &self.mc_result
+        else {
             return;
         };
         let metric = self.metric;
         let boxes = egui::Grid::new("mc_table")
             .striped(true)
-            .show(ui, |ui| spread_table_ui(ui, metric, enabled, runs))
+            .show(ui, |ui| spread_table_ui(ui, metric, enabled, names, runs))
             .inner;
-        box_plot_ui(ui, metric, boxes);
+        box_plot_ui(ui, metric, boxes, names.clone());
     }
 
     /// The button that starts the study (a refusal goes to the progress line).
@@ -61,17 +67,21 @@ impl BatchPanel {
 fn study_settings_ui(ui: &mut Ui, mc: &mut MonteCarloSpec) {
     let max_speed = MonteCarloSpec::MAX_CURRENT_SPEED_MPS;
     let (jitter_lo, jitter_hi) = params::spec("delay.jitter_seconds").valid.entry_range();
+    // Each entry labelled for screen readers by the text before it.
+    let labelled = |ui: &mut Ui, label: &str, entry: egui::DragValue<'_>| {
+        let title = ui.label(label);
+        ui.add(entry).labelled_by(title.id);
+    };
     ui.horizontal(|ui| {
-        ui.label("runs");
-        ui.add(egui::DragValue::new(&mut mc.runs).range(1..=MAX_GUI_RUNS));
-        ui.label("current speed from");
-        ui.add(amount(&mut mc.current_speed.0, 0.0, max_speed, " m/s"));
-        ui.label("to");
-        ui.add(amount(&mut mc.current_speed.1, 0.0, max_speed, " m/s"));
-        ui.label("delay jitter ±");
-        ui.add(amount(&mut mc.delay_jitter, jitter_lo, jitter_hi, " s"));
-        ui.label("seed");
-        ui.add(egui::DragValue::new(&mut mc.seed));
+        let runs = egui::DragValue::new(&mut mc.runs).range(1..=MAX_GUI_RUNS);
+        labelled(ui, "runs", runs);
+        let from = amount(&mut mc.current_speed.0, 0.0, max_speed, " m/s");
+        labelled(ui, "current speed from", from);
+        let to = amount(&mut mc.current_speed.1, 0.0, max_speed, " m/s");
+        labelled(ui, "to", to);
+        let jitter = amount(&mut mc.delay_jitter, jitter_lo, jitter_hi, " s");
+        labelled(ui, "delay jitter ±", jitter);
+        labelled(ui, "seed", egui::DragValue::new(&mut mc.seed));
     });
 }
 
@@ -110,12 +120,13 @@ const HEADS: [&str; 9] = [
     "min – max",
 ];
 
-/// The spread table, a row per controller (in a grid); returns the box of each controller
-/// that has values.
+/// The spread table, a row per controller (in a grid, under its name in `names`); returns
+/// the box of each controller that has values.
 fn spread_table_ui(
     ui: &mut Ui,
     metric: SweepMetric,
     enabled: &[bool; CONTROLLER_COUNT],
+    names: &[String; CONTROLLER_COUNT],
     runs: &[Option<RunMetrics>],
 ) -> Vec<BoxPlot> {
     for h in HEADS {
@@ -127,7 +138,7 @@ fn spread_table_ui(
         if !enabled[k] {
             // The classical references are off unless asked for: no row for them.
             if kind.spec().from_paper {
-                ui.horizontal(|ui| style::controller_label(ui, kind));
+                ui.horizontal(|ui| controller_label(ui, kind, &names[k]));
                 ui.label("–");
                 ui.label("not run (switched off)");
                 dashes(ui, 6);
@@ -145,13 +156,13 @@ fn spread_table_ui(
             .flatten()
             .filter(|r| r.metrics[k].is_none())
             .count();
-        ui.horizontal(|ui| style::controller_label(ui, kind));
+        ui.horizontal(|ui| controller_label(ui, kind, &names[k]));
         ui.label(vals.len().to_string());
         ui.label(diverged.to_string());
         match Spread::of(&vals) {
             Some(s) => {
                 spread_cells_ui(ui, &s, &vals);
-                boxes.push(controller_box(k, kind, &s));
+                boxes.push(controller_box(k, kind, &names[k], &s));
             }
             None => dashes(ui, 6),
         }
@@ -181,11 +192,11 @@ fn spread_cells_ui(ui: &mut Ui, s: &Spread, vals: &[f64]) {
     ui.monospace(format!("{:.3} – {:.3}", s.min, s.max));
 }
 
-/// Controller `kind`'s (number `k`) box of spread `s`, in its colour.
-fn controller_box(k: usize, kind: ControllerKind, s: &Spread) -> BoxPlot {
+/// Controller `kind`'s (number `k`, called `name`) box of spread `s`, in its colour.
+fn controller_box(k: usize, kind: ControllerKind, name: &str, s: &Spread) -> BoxPlot {
     let c = style::controller_colour(kind);
     BoxPlot::new(
-        kind.name(),
+        name,
         vec![
             BoxElem::new(k as f64, BoxSpread::new(s.min, s.q1, s.median, s.q3, s.max))
                 .fill(c.gamma_multiply(0.4))
@@ -196,8 +207,13 @@ fn controller_box(k: usize, kind: ControllerKind, s: &Spread) -> BoxPlot {
     .color(c)
 }
 
-/// The box plots, one per controller.
-fn box_plot_ui(ui: &mut Ui, metric: SweepMetric, boxes: Vec<BoxPlot>) {
+/// The box plots, one per controller, each placed under its name in `names`.
+fn box_plot_ui(
+    ui: &mut Ui,
+    metric: SweepMetric,
+    boxes: Vec<BoxPlot>,
+    names: [String; CONTROLLER_COUNT],
+) {
     use crate::app::panels::plots::{nice_grid_spacer, y_axis, Y_LABEL_SPACING};
     Plot::new("mc_box")
         .legend(Legend::default().follow_insertion_order(true))
@@ -209,10 +225,11 @@ fn box_plot_ui(ui: &mut Ui, metric: SweepMetric, boxes: Vec<BoxPlot>) {
             metric.unit()
         ))])
         .y_grid_spacer(nice_grid_spacer(Y_LABEL_SPACING))
-        .x_axis_formatter(|m, _| {
-            ControllerKind::ALL
-                .get(m.value.round() as usize)
-                .map_or(String::new(), |k| k.name().to_string())
+        .x_axis_formatter(move |m, _| {
+            let place = m.value.round();
+            // Between or beyond the places: no label.
+            let at = (place >= 0.0).then(|| names.get(place as usize)).flatten();
+            at.cloned().unwrap_or_default()
         })
         .show(ui, move |p| {
             for b in boxes {

@@ -4,7 +4,7 @@ use egui::{Color32, Ui};
 use egui_plot::{Plot, Polygon};
 
 use super::montecarlo::metric_choice_ui;
-use super::{BatchPanel, Finished, Kind, MAX_GUI_RUNS};
+use super::{controller_label, BatchPanel, Finished, Kind, MAX_GUI_RUNS};
 use crate::app::platform::Platform;
 use crate::app::style;
 use crate::core::batch::{Axis, SweepMetric, SweepParam, SweepSpec};
@@ -25,6 +25,7 @@ impl BatchPanel {
         let Some(Finished {
             spec,
             enabled,
+            names,
             runs,
         }) = &self.sweep_result
         else {
@@ -66,6 +67,7 @@ impl BatchPanel {
             metric,
             values: &values,
             ranges,
+            names,
         };
         heat_maps_ui(ui, &heat, enabled);
     }
@@ -121,6 +123,8 @@ struct Heat<'a> {
     values: &'a [[Option<f64>; CONTROLLER_COUNT]],
     /// Each controller's colour scale (low, high end); None where it has no finite value.
     ranges: [Option<(f64, f64)>; CONTROLLER_COUNT],
+    /// Each controller's name (a script's own).
+    names: &'a [String; CONTROLLER_COUNT],
 }
 
 /// One heat map per controller, side by side.
@@ -135,7 +139,7 @@ fn heat_maps_ui(ui: &mut Ui, heat: &Heat<'_>, enabled: &[bool; CONTROLLER_COUNT]
         .collect();
     ui.columns(shown.len(), |cols| {
         for (col, &kind) in cols.iter_mut().zip(&shown) {
-            col.horizontal(|ui| style::controller_label(ui, kind));
+            col.horizontal(|ui| controller_label(ui, kind, &heat.names[kind.index()]));
             if !enabled[kind.index()] {
                 col.label("switched off: not run");
             } else if let Some((lo, hi)) = heat.ranges[kind.index()] {
@@ -189,7 +193,7 @@ fn heat_cells(heat: &Heat<'_>, kind: ControllerKind, (lo, hi): (f64, f64)) -> Ve
 fn heat_map_ui(ui: &mut Ui, heat: &Heat<'_>, kind: ControllerKind, range: (f64, f64), h: f32) {
     use crate::app::panels::plots::{with_ticks, x_axis, y_axis};
     let cells = heat_cells(heat, kind, range);
-    let spec = heat.spec;
+    let (spec, name) = (heat.spec, heat.names[kind.index()].clone());
     let resp = with_ticks(Plot::new(format!("heat{}", kind.index())))
         .height(h)
         .custom_x_axes(vec![x_axis(&spec.x.param.label())])
@@ -203,15 +207,15 @@ fn heat_map_ui(ui: &mut Ui, heat: &Heat<'_>, kind: ControllerKind, range: (f64, 
                 .then(|| p.pointer_coordinate())
                 .flatten();
             let mut hovered = None;
-            for (name, c, rect) in cells {
+            for (readout, c, rect) in cells {
                 if let Some(at) = at {
                     let (x0, y0, x1, y1) = (rect[0][0], rect[0][1], rect[2][0], rect[2][1]);
                     if (x0..=x1).contains(&at.x) && (y0..=y1).contains(&at.y) {
-                        hovered = Some(format!("{} {name}", kind.name()));
+                        hovered = Some(format!("{name} {readout}"));
                     }
                 }
                 p.polygon(
-                    Polygon::new(name, rect)
+                    Polygon::new(readout, rect)
                         .fill_color(c)
                         .stroke(egui::Stroke::new(0.5, c)),
                 );
