@@ -246,21 +246,26 @@ impl Lane {
         let first = guidance.velocity_reference(&belief, 1, &now, &s.preview[offset + 1]);
         self.refs[0] = first.nu_d.component_mul(&sh.inv_nu_scale);
         let mut wanted = first.surge_wanted;
-        for i in 2..=horizon {
-            let ahead = &s.preview[offset + i];
-            let prev = &s.preview[offset + i - 1];
+        // Sliced to their lengths up front, so that the loop (N − 1 times per lane and
+        // sample) needs no bounds checks.
+        let preview = &s.preview[offset..=offset + horizon];
+        let refs = &mut self.refs[..horizon];
+        let mut last = refs[0];
+        for i in 2..preview.len() {
+            let (prev, ahead) = (&preview[i - 1], &preview[i]);
             // The preview's feed-forward velocity is piecewise constant (one value per leg),
             // so consecutive horizon steps mostly ask for the same: reuse that and only
             // widen the surge limit, which grows with the steps ahead.
-            self.refs[i - 1] = if ahead.velocity == prev.velocity && ahead.heading == prev.heading {
-                let mut r = self.refs[i - 2];
-                r.x = belief.authority.limit_surge(wanted, belief.surge_ref, i) * sh.inv_nu_scale.x;
-                r
+            last = if ahead.velocity == prev.velocity && ahead.heading == prev.heading {
+                last.x =
+                    belief.authority.limit_surge(wanted, belief.surge_ref, i) * sh.inv_nu_scale.x;
+                last
             } else {
                 let out = guidance.velocity_reference(&belief, i, &now, ahead);
                 wanted = out.surge_wanted;
                 out.nu_d.component_mul(&sh.inv_nu_scale)
             };
+            refs[i - 1] = last;
         }
         self.surge_ref = first.nu_d.x;
         first.nu_d
