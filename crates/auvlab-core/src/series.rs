@@ -109,7 +109,9 @@ impl Series {
 
     /// Appends one sample. The optional parts go only to their vectors, which therefore stay
     /// empty for a lane that never has them (within the capacity reserved when the
-    /// simulation was built, so no allocation).
+    /// simulation was built, so no allocation). Inlined, so that a lane's record goes
+    /// straight into the vectors instead of being assembled first.
+    #[inline]
     pub fn push(&mut self, r: &StepRecord) {
         let st = &r.state;
         self.t.push(r.t);

@@ -272,7 +272,8 @@ impl TrajectorySampler {
         &self.points
     }
 
-    /// The reference at time `t` (s).
+    /// The reference at time `t` (s). Inlined: the runner asks for a dozen a sample.
+    #[inline]
     pub fn at(&self, t: f64) -> Reference {
         let p = &self.points;
         let n = p.len();
@@ -304,6 +305,7 @@ impl TrajectorySampler {
     }
 
     /// Index of the leg containing `t` (p[i].t ≤ t < p[i+1].t), for t inside the trajectory.
+    #[inline]
     fn leg_at(&self, t: f64) -> usize {
         let p = &self.points;
         let mut i = self.hint.get().min(p.len() - 2);

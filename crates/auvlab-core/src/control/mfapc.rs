@@ -240,26 +240,40 @@ fn law_rhs(
     x_d: &[Vec3],
     phis: &[Mat3],
 ) -> VecU {
-    let mut suffix = [Vec3::zeros(); MAX_NU];
-    let mut acc = Vec3::zeros();
-    for i in (1..=n).rev() {
-        let shift = match disturbance {
-            DisturbancePrediction::Held => *f_d,
-            DisturbancePrediction::Accumulated => f_d * i as f64,
-            DisturbancePrediction::Off => Vec3::zeros(),
-        };
-        let r = x_d[i - 1] - x - shift;
-        acc += r;
-        if i <= n_u {
-            suffix[i - 1] = acc;
-        }
-    }
+    // One loop per reading of the disturbance, so that the choice is made once, not N times.
+    let suffix = match disturbance {
+        DisturbancePrediction::Held => suffix_sums(n, n_u, x, x_d, |_| *f_d),
+        DisturbancePrediction::Accumulated => suffix_sums(n, n_u, x, x_d, |i| f_d * i as f64),
+        DisturbancePrediction::Off => suffix_sums(n, n_u, x, x_d, |_| Vec3::zeros()),
+    };
     let mut rhs = VecU::zeros();
     for j in 0..n_u {
         let g = phis[j].transpose() * suffix[j];
         rhs.fixed_rows_mut::<3>(3 * j).copy_from(&g);
     }
     rhs
+}
+
+/// The suffix sums Σ_{i=j..N} (x_d(k+i) − x(k) − shift(i)) for j = 1..=N_u (entry j − 1),
+/// accumulated from i = N down, with `shift(i)` the disturbance predicted i steps ahead.
+#[inline(always)]
+fn suffix_sums(
+    n: usize,
+    n_u: usize,
+    x: &Vec3,
+    x_d: &[Vec3],
+    shift: impl Fn(usize) -> Vec3,
+) -> [Vec3; MAX_NU] {
+    let mut suffix = [Vec3::zeros(); MAX_NU];
+    let mut acc = Vec3::zeros();
+    for i in (1..=n).rev() {
+        let r = x_d[i - 1] - x - shift(i);
+        acc += r;
+        if i <= n_u {
+            suffix[i - 1] = acc;
+        }
+    }
+    suffix
 }
 
 /// The input increments ΔU(k) of the law: eq 22 (solve (Ξ̂ᵀΞ̂ + λI) ΔU = rhs) or eq 23 (rhs

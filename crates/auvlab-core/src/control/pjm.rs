@@ -133,7 +133,9 @@ impl PjmEstimator {
         &self.rule
     }
 
-    /// One update with Δx(k) = x(k) − x(k−1) and Δu(k−1) = u(k−1) − u(k−2).
+    /// One update with Δx(k) = x(k) − x(k−1) and Δu(k−1) = u(k−1) − u(k−2). Inlined into
+    /// the controllers' steps, which keep its result in their traces.
+    #[inline]
     pub fn update(&mut self, dx: &Vec3, du_prev: &Vec3) -> PjmUpdate {
         let phi_before = self.phi;
         let predicted = self.phi * du_prev;
