@@ -42,6 +42,9 @@ pub struct RunView {
     /// The paper preset the run's config is, if any (its Table 3/4 values go beside ours);
     /// worked out once per run rather than every frame.
     pub paper: Option<Preset>,
+    /// Which completed run this is ([`Runner::generation`] once it came): the plots reuse
+    /// what they drew from a result while this stays the same.
+    pub generation: u64,
 }
 
 impl RunView {
@@ -182,6 +185,7 @@ impl Runner {
             duration,
             sample_time,
             paper,
+            generation: self.generation + 1,
         }));
         // Unless a panel still holds it, the replaced result lends its buffers to the next run.
         self.spare = previous
@@ -375,6 +379,7 @@ mod tests {
             duration: 10.0,
             sample_time: 0.1,
             paper: None,
+            generation: 1,
         };
         assert_eq!(v.index_at(5.0), 50);
         assert_eq!(v.index_at(99.0), 100);

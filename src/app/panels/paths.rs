@@ -5,6 +5,7 @@
 use egui::{Color32, Ui};
 use egui_plot::{Legend, Line, LineStyle, MarkerShape, Plot, PlotPoint, Points, Polygon};
 
+use crate::app::panels::plots::{self, decimate::reduce_path, decimate::Window};
 use crate::app::runner::RunView;
 use crate::app::style;
 use crate::core::error::FieldError;
@@ -55,16 +56,22 @@ impl PathEditor {
             refc: style::reference_colour(ui),
             lines: pinned_lines(pins, view.map(|v| &v.result)),
             poses: Vec::new(),
+            from: plots::Provenance::new(view, pins),
+            cache_id: ui.make_persistent_id("paths reduced"),
         };
         if let Some(v) = view {
             let (lines, poses) = (&mut drawing.lines, &mut drawing.poses);
             live_lines(v, cursor, *show_vehicles, lines, poses);
         }
+        let ppp = ui.ctx().pixels_per_point();
         let resp = paths_plot(self.editing).show(ui, move |plot_ui| {
-            drawing.draw(plot_ui);
-            (plot_ui.pointer_coordinate(), *plot_ui.transform())
+            let used = drawing.draw(plot_ui, ppp);
+            (plot_ui.pointer_coordinate(), *plot_ui.transform(), used)
         });
-        let (pointer, transform) = resp.inner;
+        let (pointer, transform, used) = resp.inner;
+        if plots::needs_another_frame(&used, &plots::window_of(&resp.transform, ppp)) {
+            ui.ctx().request_repaint();
+        }
         if self.editing {
             changed |= self.handle_edit(&resp.response, pointer, &transform, traj);
         }
@@ -312,11 +319,11 @@ pub fn waypoint_table_ui(ui: &mut Ui, traj: &mut Trajectory, selected: &mut Opti
     changed
 }
 
-/// A path line: legend name (empty: none), colour, points.
-type PathLine = (String, Color32, Vec<[f64; 2]>);
+/// A path line: legend name (empty: none), colour, and the poses [x, y, ψ] it goes through.
+type PathLine<'a> = (String, Color32, &'a [[f64; 3]]);
 
 /// What the x–y view draws.
-struct Drawing {
+struct Drawing<'a> {
     /// The waypoints.
     wp: Vec<[f64; 2]>,
     /// The selected waypoint.
@@ -324,14 +331,23 @@ struct Drawing {
     /// The reference's colour.
     refc: Color32,
     /// The pinned and live paths.
-    lines: Vec<PathLine>,
+    lines: Vec<PathLine<'a>>,
     /// The vehicles' outlines at the playback time, with their colours.
     poses: Vec<(Color32, Vec<[f64; 2]>)>,
+    /// Which runs the paths come from (a key of their reduced points).
+    from: plots::Provenance,
+    /// Where the reduced points are cached.
+    cache_id: egui::Id,
 }
 
-impl Drawing {
-    /// Draws it all into the plot.
-    fn draw(self, plot_ui: &mut egui_plot::PlotUi<'_>) {
+/// What the paths' reduced points were computed for: the runs, each line's name and
+/// length, the window bit for bit.
+type PathKey = (plots::Provenance, Vec<(String, usize)>, [u64; 6]);
+
+impl Drawing<'_> {
+    /// Draws it all into the plot (`pixels_per_point` physical pixels a point); returns the
+    /// window the paths were reduced for.
+    fn draw(self, plot_ui: &mut egui_plot::PlotUi<'_>, pixels_per_point: f32) -> Window {
         plot_ui.line(
             Line::new("reference", self.wp.clone())
                 .color(self.refc)
@@ -352,9 +368,25 @@ impl Drawing {
                     .filled(false),
             );
         }
-        for (name, colour, pts) in self.lines {
+        let window = plots::window_of(plot_ui.transform(), pixels_per_point);
+        let key: PathKey = (
+            self.from,
+            self.lines
+                .iter()
+                .map(|l| (l.0.clone(), l.2.len()))
+                .collect(),
+            plots::window_bits(&window),
+        );
+        let reduced = plots::cached_points(plot_ui.ctx(), self.cache_id, key, || {
+            let xy = |poses: &[[f64; 3]], i: usize| [poses[i][0], poses[i][1]];
+            let lines = self.lines.iter();
+            lines
+                .map(|l| reduce_path(l.2.len(), |i| xy(l.2, i), &window))
+                .collect()
+        });
+        for ((name, colour, _), pts) in self.lines.into_iter().zip(reduced.iter()) {
             plot_ui.line(
-                Line::new(name, pts)
+                Line::new(name, pts.clone())
                     .color(colour)
                     .width(1.5)
                     .allow_band(false),
@@ -367,6 +399,7 @@ impl Drawing {
                     .stroke(egui::Stroke::new(1.0, colour)),
             );
         }
+        window
     }
 }
 
@@ -376,23 +409,20 @@ const PINNED_LEGEND: &str = "pinned runs (faded)";
 
 /// The pinned runs' paths, faded, of the controllers on in the `live` run (all while there
 /// is none). They come first, so that the live ones are drawn over them.
-fn pinned_lines(
-    pins: &[(usize, std::sync::Arc<crate::core::sim::RunResult>)],
+fn pinned_lines<'a>(
+    pins: &'a [(usize, std::sync::Arc<crate::core::sim::RunResult>)],
     live: Option<&crate::core::sim::RunResult>,
-) -> Vec<PathLine> {
+) -> Vec<PathLine<'a>> {
     let mut lines = Vec::new();
     for (_, r) in pins {
         let on = |l: &&crate::core::sim::LaneResult| {
             live.is_none_or(|v| crate::app::panels::plots::live_has(v, l.controller))
         };
         for l in r.lanes.iter().filter(on) {
-            let s = &l.series;
-            let stride = (s.len() / 4000).max(1);
-            let pts: Vec<[f64; 2]> = s.eta.iter().step_by(stride).map(|e| [e[0], e[1]]).collect();
             lines.push((
                 PINNED_LEGEND.to_string(),
                 style::controller_colour(l.controller).gamma_multiply(0.35),
-                pts,
+                &l.series.eta[..],
             ));
         }
     }
@@ -401,11 +431,11 @@ fn pinned_lines(
 
 /// The run's paths up to the playback time `cursor` (into `lines`) and, if `show_vehicles`,
 /// each vehicle's pose there (into `poses`).
-fn live_lines(
-    v: &RunView,
+fn live_lines<'a>(
+    v: &'a RunView,
     cursor: f64,
     show_vehicles: bool,
-    lines: &mut Vec<PathLine>,
+    lines: &mut Vec<PathLine<'a>>,
     poses: &mut Vec<(Color32, Vec<[f64; 2]>)>,
 ) {
     let last = v.index_at(cursor);
@@ -413,15 +443,9 @@ fn live_lines(
     // first controller is drawn on top.
     for l in v.result.lanes.iter().rev() {
         let s = &l.series;
-        let n = (last + 1).min(s.len());
-        let stride = (n / 4000).max(1);
-        let mut pts: Vec<[f64; 2]> = s.eta[..n]
-            .iter()
-            .step_by(stride)
-            .map(|e| [e[0], e[1]])
-            .collect();
-        if let Some(e) = s.eta[..n].last() {
-            pts.push([e[0], e[1]]);
+        let n = (last + 1).min(s.eta.len());
+        let pts = &s.eta[..n];
+        if let Some(e) = pts.last() {
             if show_vehicles {
                 poses.push((
                     style::controller_colour(l.controller),

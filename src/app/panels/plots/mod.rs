@@ -12,9 +12,9 @@ pub mod decimate;
 mod plot;
 
 pub use plot::{
-    decimated, input_plot_ui, ladder_step, legend_row_ui, nice_grid_spacer, readout, tick_label,
-    time_plot_ui, truth_colour, with_ticks, x_axis, y_axis, Curve, MAX_POINTS, X_LABEL_SPACING,
-    Y_LABEL_SPACING,
+    cached_points, input_plot_ui, ladder_step, legend_row_ui, needs_another_frame,
+    nice_grid_spacer, readout, tick_label, time_plot_ui, truth_colour, window_bits, window_of,
+    with_ticks, x_axis, y_axis, Curve, Provenance, Samples, X_LABEL_SPACING, Y_LABEL_SPACING,
 };
 use plot::{plot_ui, PIN_PREFIX};
 
@@ -30,13 +30,13 @@ pub fn live_has(live: &RunResult, kind: ControllerKind) -> bool {
 /// One faded, dashed curve per controller of each pinned run that is on in the `live` run:
 /// `value(series, i)` for the samples up to time `cursor` (s); with `pjm`, only for
 /// controllers that estimate a PJM.
-fn pinned_curves(
-    pins: &Pins,
+fn pinned_curves<'a>(
+    pins: &'a Pins,
     live: &RunResult,
     cursor: f64,
     pjm: bool,
-    value: impl Fn(&crate::core::sim::Series, usize) -> f64,
-) -> Vec<Curve> {
+    value: impl Fn(&Series, usize) -> f64 + Copy + 'a,
+) -> Vec<Curve<'a>> {
     let mut out = Vec::new();
     for (i, r) in pins {
         let shown = r
@@ -50,7 +50,7 @@ fn pinned_curves(
             out.push(Curve {
                 name: format!("{PIN_PREFIX}{} {}", i + 1, r.name_of(l.controller)),
                 colour: style::controller_colour(l.controller).gamma_multiply(0.4),
-                points: decimated(&s.t, last, |k| value(s, k)),
+                samples: Samples::upto(&s.t, last, move |k| value(s, k)),
                 dashed: true,
             });
         }
@@ -76,6 +76,7 @@ fn diverged_note(ui: &mut Ui, view: &RunView) {
 /// Control outputs x, y, ψ against their references (paper Figures 1b–d, 3b–d).
 pub fn outputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     diverged_note(ui, view);
+    let from = Provenance::new(Some(view), pins);
     let last = view.index_at(cursor);
     let refc = style::reference_colour(ui);
     let labels = ["x (m)", "y (m)", "ψ (°)"];
@@ -90,7 +91,7 @@ pub fn outputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
             curves.push(Curve {
                 name: "reference".into(),
                 colour: refc,
-                points: decimated(&s.t, last, |i| scale(axis, s.reference[i][axis])),
+                samples: Samples::upto(&s.t, last, |i| scale(axis, s.reference[i][axis])),
                 dashed: true,
             });
         }
@@ -99,11 +100,11 @@ pub fn outputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
             curves.push(Curve {
                 name: view.result.name_of(l.controller).into(),
                 colour: style::controller_colour(l.controller),
-                points: decimated(&s.t, last, |i| scale(axis, s.eta[i][axis])),
+                samples: Samples::upto(&s.t, last, |i| scale(axis, s.eta[i][axis])),
                 dashed: false,
             });
         }
-        time_plot_ui(ui, &format!("out{axis}"), label, curves, cursor, h);
+        time_plot_ui(ui, (&format!("out{axis}"), &from), label, curves, cursor, h);
     }
 }
 
@@ -143,6 +144,7 @@ fn scale(axis: usize, v: f64) -> f64 {
 /// actuator limit (`plant.vehicle.tau_max`) whatever the run uses of it.
 pub fn inputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     diverged_note(ui, view);
+    let from = Provenance::new(Some(view), pins);
     let last = view.index_at(cursor);
     let tau_max = view.result.config.plant.vehicle.tau_max;
     let labels = ["F_u (N)", "F_v (N)", "M_r (N·m)"];
@@ -154,17 +156,26 @@ pub fn inputs_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
         curves.extend(lanes(view).map(|l| Curve {
             name: view.result.name_of(l.controller).into(),
             colour: style::controller_colour(l.controller),
-            points: decimated(&l.series.t, last, |i| l.series.tau[i][axis]),
+            samples: Samples::upto(&l.series.t, last, |i| l.series.tau[i][axis]),
             dashed: false,
         }));
         let limit = (tau_max[axis], unit);
-        input_plot_ui(ui, &format!("in{axis}"), label, curves, cursor, h, limit);
+        input_plot_ui(
+            ui,
+            (&format!("in{axis}"), &from),
+            label,
+            curves,
+            cursor,
+            h,
+            limit,
+        );
     }
 }
 
 /// Tracking errors x_d − x, y_d − y, ψ_d − ψ (paper Figures 2b–d, 4b–d).
 pub fn errors_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
     diverged_note(ui, view);
+    let from = Provenance::new(Some(view), pins);
     let last = view.index_at(cursor);
     let labels = ["x_d − x (m)", "y_d − y (m)", "ψ_d − ψ (°)"];
     let (axes, h) = stack_ui(ui, "errors", &labels);
@@ -176,15 +187,16 @@ pub fn errors_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
         curves.extend(lanes(view).map(|l| Curve {
             name: view.result.name_of(l.controller).into(),
             colour: style::controller_colour(l.controller),
-            points: decimated(&l.series.t, last, |i| scale(axis, l.series.error[i][axis])),
+            samples: Samples::upto(&l.series.t, last, |i| scale(axis, l.series.error[i][axis])),
             dashed: false,
         }));
-        time_plot_ui(ui, &format!("err{axis}"), label, curves, cursor, h);
+        time_plot_ui(ui, (&format!("err{axis}"), &from), label, curves, cursor, h);
     }
 }
 
 /// Velocities u, v, r against the guidance references x_d(k+1) the controllers track.
 pub fn velocities_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
+    let from = Provenance::new(Some(view), pins);
     let last = view.index_at(cursor);
     let labels = ["u (m/s)", "v (m/s)", "r (°/s)"];
     let (axes, h) = stack_ui(ui, "velocities", &labels);
@@ -199,17 +211,17 @@ pub fn velocities_ui(ui: &mut Ui, view: &RunView, cursor: f64, pins: &Pins) {
             curves.push(Curve {
                 name: view.result.name_of(l.controller).into(),
                 colour: c,
-                points: decimated(&s.t, last, |i| scale(axis, s.nu[i][axis])),
+                samples: Samples::upto(&s.t, last, |i| scale(axis, s.nu[i][axis])),
                 dashed: false,
             });
             curves.push(Curve {
                 name: format!("{} reference", view.result.name_of(l.controller)),
                 colour: c.gamma_multiply(0.6),
-                points: decimated(&s.t, last, |i| scale(axis, s.nu_ref[i][axis])),
+                samples: Samples::upto(&s.t, last, |i| scale(axis, s.nu_ref[i][axis])),
                 dashed: true,
             });
         }
-        time_plot_ui(ui, &format!("vel{axis}"), label, curves, cursor, h);
+        time_plot_ui(ui, (&format!("vel{axis}"), &from), label, curves, cursor, h);
     }
 }
 
@@ -224,6 +236,7 @@ pub fn pjm_ui(
     pins: &Pins,
 ) -> bool {
     let mut rerun = false;
+    let from = Provenance::new(Some(view), pins);
     // Sized to the view, scrolled when the window is too short for all ten plots.
     let avail = ui.available_height();
     egui::ScrollArea::vertical()
@@ -240,7 +253,15 @@ pub fn pjm_ui(
                         let shown = (*show_predicted, truth_colour(col));
                         let curves = pjm_curves(view, cursor, e, shown, pins);
                         let title = format!("φ{}{}", r + 1, c + 1);
-                        plot_ui(col, &format!("phi{e}"), &title, curves, cursor, h, None);
+                        plot_ui(
+                            col,
+                            (&format!("phi{e}"), &from),
+                            &title,
+                            curves,
+                            cursor,
+                            h,
+                            None,
+                        );
                     }
                 }
             });
@@ -289,7 +310,7 @@ fn pjm_legend_ui(ui: &mut Ui, view: &RunView, show_predicted: bool, pins: &Pins)
     let entry = |name: &str, colour: Color32, dashed: bool| Curve {
         name: name.into(),
         colour,
-        points: Vec::new(),
+        samples: Samples::none(),
         dashed,
     };
     let estimating: Vec<&LaneResult> = lanes(view).filter(|l| !l.series.phi.is_empty()).collect();
@@ -320,22 +341,22 @@ fn pjm_legend_ui(ui: &mut Ui, view: &RunView, show_predicted: bool, pins: &Pins)
 
 /// The curves of Φ̂ element `e` (row-major): the pins', then each estimating controller's
 /// estimate, the truth where recorded and, if `show_predicted`, its AR prediction.
-fn pjm_curves(
-    view: &RunView,
+fn pjm_curves<'a>(
+    view: &'a RunView,
     cursor: f64,
     e: usize,
     (show_predicted, truth): (bool, Color32),
-    pins: &Pins,
-) -> Vec<Curve> {
+    pins: &'a Pins,
+) -> Vec<Curve<'a>> {
     let last = view.index_at(cursor);
-    let mut curves = pinned_curves(pins, &view.result, cursor, true, |s, i| s.phi[i][e]);
+    let mut curves = pinned_curves(pins, &view.result, cursor, true, move |s, i| s.phi[i][e]);
     // Controllers without a PJM estimate (the PI references) have nothing here.
     for l in lanes(view).filter(|l| !l.series.phi.is_empty()) {
         let colour = style::controller_colour(l.controller);
         curves.push(Curve {
             name: view.result.name_of(l.controller).into(),
             colour,
-            points: decimated(&l.series.t, last, |i| l.series.phi[i][e]),
+            samples: Samples::upto(&l.series.t, last, move |i| l.series.phi[i][e]),
             dashed: false,
         });
         if !l.series.phi_true.is_empty() {
@@ -344,10 +365,10 @@ fn pjm_curves(
             curves.push(Curve {
                 name: format!("{} true", view.result.name_of(l.controller)),
                 colour: truth,
-                points: decimated(
+                samples: Samples::upto(
                     &l.series.t,
                     last.min(l.series.phi_true.len().saturating_sub(1)),
-                    |i| l.series.phi_true[i][e],
+                    move |i| l.series.phi_true[i][e],
                 ),
                 dashed: true,
             });
@@ -356,7 +377,7 @@ fn pjm_curves(
             curves.push(Curve {
                 name: format!("{} predicted", view.result.name_of(l.controller)),
                 colour: colour.gamma_multiply(0.6),
-                points: decimated(&l.series.t, last, |i| l.series.phi_pred[i][e]),
+                samples: Samples::upto(&l.series.t, last, move |i| l.series.phi_pred[i][e]),
                 dashed: true,
             });
         }
@@ -374,13 +395,20 @@ fn disturbance_estimate_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
                 // One legend entry per controller; the axis is the line style.
                 name: view.result.name_of(l.controller).to_string(),
                 colour: style::controller_colour(l.controller).gamma_multiply([1.0, 0.7, 0.45][a]),
-                points: decimated(&l.series.t, last, |i| l.series.f_d[i][a]),
+                samples: Samples::upto(&l.series.t, last, move |i| l.series.f_d[i][a]),
                 dashed: a > 0,
             })
         })
         .collect();
     ui.small("f̂_d (eq 12), normalised: u solid, v and r dashed and paler.");
-    time_plot_ui(ui, "fd", "f̂_d (–)", curves, cursor, 140.0);
+    time_plot_ui(
+        ui,
+        ("fd", &Provenance::new(Some(view), &[])),
+        "f̂_d (–)",
+        curves,
+        cursor,
+        140.0,
+    );
 }
 
 /// What FMFAPC's fuzzy state observer believes, against the delayed measurement MFAC and
@@ -402,6 +430,7 @@ pub fn observer_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
     // where the rule weights' longer legend does not fit.
     let avail = ui.available_height();
     let plots = ObserverPlots {
+        from: Provenance::new(Some(view), &[]),
         s,
         last,
         cursor,
@@ -430,6 +459,8 @@ pub fn observer_ui(ui: &mut Ui, view: &RunView, cursor: f64) {
 
 /// The observer view's run, cursor, plot height and colours.
 struct ObserverPlots<'a> {
+    /// The run's provenance (no pins: the observer view shows none).
+    from: Provenance,
     s: &'a Series,
     /// The last sample shown.
     last: usize,
@@ -451,25 +482,25 @@ impl ObserverPlots<'_> {
             Curve {
                 name: "true".into(),
                 colour: self.truth,
-                points: decimated(&s.t, last, |i| sc(s.nu[i][axis - 3])),
+                samples: Samples::upto(&s.t, last, |i| sc(s.nu[i][axis - 3])),
                 dashed: false,
             },
             Curve {
                 name: "delayed measurement".into(),
                 colour: self.measurement,
-                points: decimated(&s.t, last, |i| sc(s.measured[i][axis])),
+                samples: Samples::upto(&s.t, last, |i| sc(s.measured[i][axis])),
                 dashed: true,
             },
             Curve {
                 name: "observer estimate".into(),
                 colour: self.estimate,
-                points: decimated(&s.t, last, |i| sc(s.believed[i][axis])),
+                samples: Samples::upto(&s.t, last, |i| sc(s.believed[i][axis])),
                 dashed: false,
             },
         ];
         time_plot_ui(
             ui,
-            &format!("obs{axis}"),
+            (&format!("obs{axis}"), &self.from),
             label,
             curves,
             self.cursor,
@@ -479,18 +510,18 @@ impl ObserverPlots<'_> {
             Curve {
                 name: "estimate − true".into(),
                 colour: self.estimate,
-                points: decimated(&s.t, last, |i| sc(s.believed[i][axis] - s.nu[i][axis - 3])),
+                samples: Samples::upto(&s.t, last, |i| sc(s.believed[i][axis] - s.nu[i][axis - 3])),
                 dashed: false,
             },
             Curve {
                 name: "measurement − true".into(),
                 colour: self.measurement,
-                points: decimated(&s.t, last, |i| sc(s.measured[i][axis] - s.nu[i][axis - 3])),
+                samples: Samples::upto(&s.t, last, |i| sc(s.measured[i][axis] - s.nu[i][axis - 3])),
                 dashed: true,
             },
         ];
         let (id, title) = (format!("obserr{axis}"), format!("error {label}"));
-        time_plot_ui(ui, &id, &title, err, self.cursor, self.h);
+        time_plot_ui(ui, (&id, &self.from), &title, err, self.cursor, self.h);
     }
 
     /// The estimate's and the measurement's horizontal distance from the true position.
@@ -503,17 +534,24 @@ impl ObserverPlots<'_> {
             Curve {
                 name: "estimate − true".into(),
                 colour: self.estimate,
-                points: decimated(&s.t, last, |i| position_error(&s.believed[i], i)),
+                samples: Samples::upto(&s.t, last, |i| position_error(&s.believed[i], i)),
                 dashed: false,
             },
             Curve {
                 name: "measurement − true".into(),
                 colour: self.measurement,
-                points: decimated(&s.t, last, |i| position_error(&s.measured[i], i)),
+                samples: Samples::upto(&s.t, last, |i| position_error(&s.measured[i], i)),
                 dashed: true,
             },
         ];
-        time_plot_ui(ui, "obspos", "position error (m)", pos, self.cursor, self.h);
+        time_plot_ui(
+            ui,
+            ("obspos", &self.from),
+            "position error (m)",
+            pos,
+            self.cursor,
+            self.h,
+        );
     }
 
     /// The fuzzy rules' weights h_i(z) (eq 7), where recorded.
@@ -534,11 +572,20 @@ impl ObserverPlots<'_> {
                     ["low", "high"][(r >> 2) & 1]
                 ),
                 colour: rule_colour(r, rules),
-                points: decimated(&s.t, last.min(s.weights.len() - 1), |i| s.weights[i][r]),
+                samples: Samples::upto(&s.t, last.min(s.weights.len() - 1), move |i| {
+                    s.weights[i][r]
+                }),
                 dashed: false,
             })
             .collect();
-        time_plot_ui(ui, "weights", "h_i(z) (eq 7)", curves, self.cursor, self.h);
+        time_plot_ui(
+            ui,
+            ("weights", &self.from),
+            "h_i(z) (eq 7)",
+            curves,
+            self.cursor,
+            self.h,
+        );
     }
 }
 

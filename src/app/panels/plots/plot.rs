@@ -1,47 +1,183 @@
-//! One time plot: curves decimated for drawing, the legend row, the hover readout, tick
-//! labels on a 1–2–5 grid, the playback cursor.
+//! One time plot: curves reduced to what its pixels show (cached between frames), the
+//! legend row, the hover readout, tick labels on a 1–2–5 grid, the playback cursor.
+
+use std::sync::{Arc, Weak};
 
 use egui::{Color32, Ui};
-use egui_plot::{AxisHints, Line, LineStyle, Plot, VLine};
+use egui_plot::{AxisHints, Line, LineStyle, Plot, PlotTransform, VLine};
 
+use super::decimate::{plottable, reduce_series, Window};
+use crate::app::runner::RunView;
 use crate::app::style;
-use crate::figures::{decimate_by, Keep};
+use crate::core::sim::RunResult;
 
-/// Most points drawn per curve; longer series are reduced to the min and max of each bucket
-/// (the decimator of the SVG figures, [`Keep::YRange`]), so peaks and resets stay visible.
-pub const MAX_POINTS: usize = 2000;
+/// The samples of a curve, (t\[i\], value(i)) for i < n, read only when the plot reduces
+/// them for its pixels or reads one out under the pointer.
+pub struct Samples<'a> {
+    /// Sample times, s (never decreasing).
+    t: &'a [f64],
+    /// How many samples the curve has (at most `t.len()`).
+    n: usize,
+    /// The value of sample i.
+    value: Box<dyn Fn(usize) -> f64 + 'a>,
+}
 
-/// Points (t, f(i)) for samples 0..=last, reduced to at most [`MAX_POINTS`]. A sample with
-/// a non-finite or huge (≥ 1e150) coordinate breaks the curve ([`crate::figures::BREAK`]).
-pub fn decimated(t: &[f64], last: usize, f: impl Fn(usize) -> f64) -> Vec<[f64; 2]> {
-    let n = (last + 1).min(t.len());
-    decimate_by(n, |i| [t[i], f(i)], MAX_POINTS, Keep::YRange)
+impl<'a> Samples<'a> {
+    /// `value(i)` at the times `t` (s) for samples 0..=`last` (as far as `t` goes). A
+    /// non-finite or huge (≥ 1e150) value breaks the curve.
+    pub fn upto(t: &'a [f64], last: usize, value: impl Fn(usize) -> f64 + 'a) -> Self {
+        Samples {
+            t,
+            n: (last + 1).min(t.len()),
+            value: Box::new(value),
+        }
+    }
+
+    /// No samples: a legend entry.
+    pub fn none() -> Self {
+        Samples {
+            t: &[],
+            n: 0,
+            value: Box::new(|_| f64::NAN),
+        }
+    }
+
+    /// Sample `i` (< n) as (t, value).
+    fn point(&self, i: usize) -> [f64; 2] {
+        [self.t[i], (self.value)(i)]
+    }
+
+    /// The value of the sample nearest in time to `t` (s), if `t` lies within the samples'
+    /// span and that value can be drawn: the full series, not the points drawn.
+    fn value_at(&self, t: f64) -> Option<f64> {
+        let times = &self.t[..self.n];
+        let (first, last) = (*times.first()?, *times.last()?);
+        if !(first..=last).contains(&t) {
+            return None;
+        }
+        let i = times.partition_point(|&s| s < t);
+        let nearest = match i {
+            0 => 0,
+            i if i == times.len() => i - 1,
+            i if t - times[i - 1] <= times[i] - t => i - 1,
+            i => i,
+        };
+        let p = self.point(nearest);
+        plottable(&p).then_some(p[1])
+    }
+}
+
+/// Where a plot's curves come from: the live run (its generation, if any) and the pinned
+/// runs. A plot redraws its cached points while this, its curves' names and lengths and
+/// what it shows stay the same.
+#[derive(Clone, Debug, Default)]
+pub struct Provenance {
+    generation: Option<u64>,
+    /// Weak, so that a pin's allocation outlives the cache entry and no later pin can
+    /// take its address.
+    pins: Vec<Weak<RunResult>>,
+}
+
+impl Provenance {
+    /// The provenance of curves drawn from `view` and the `pins` (pin number, run).
+    pub fn new(view: Option<&RunView>, pins: &[(usize, Arc<RunResult>)]) -> Self {
+        Provenance {
+            generation: view.map(|v| v.generation),
+            pins: pins.iter().map(|(_, r)| Arc::downgrade(r)).collect(),
+        }
+    }
+}
+
+impl PartialEq for Provenance {
+    fn eq(&self, other: &Self) -> bool {
+        self.generation == other.generation
+            && self.pins.len() == other.pins.len()
+            && self.pins.iter().zip(&other.pins).all(|(a, b)| a.ptr_eq(b))
+    }
+}
+
+/// Reduced points of a plot's curves, with the key they were reduced for.
+#[derive(Clone)]
+struct Reduced<K> {
+    key: K,
+    points: Arc<Vec<Vec<[f64; 2]>>>,
+}
+
+/// The points of each curve of the plot `id` for `key`: those cached if the cache holds
+/// them for the same key, else what `reduce` gives (then cached). Zooming, panning,
+/// resizing and a new result change the key.
+pub fn cached_points<K>(
+    ctx: &egui::Context,
+    id: egui::Id,
+    key: K,
+    reduce: impl FnOnce() -> Vec<Vec<[f64; 2]>>,
+) -> Arc<Vec<Vec<[f64; 2]>>>
+where
+    K: Clone + PartialEq + Send + Sync + 'static,
+{
+    let id = id.with("reduced points");
+    if let Some(hit) = ctx.data(|d| d.get_temp::<Reduced<K>>(id)) {
+        if hit.key == key {
+            return hit.points;
+        }
+    }
+    let points = Arc::new(reduce());
+    let entry = Reduced {
+        key,
+        points: points.clone(),
+    };
+    ctx.data_mut(|d| d.insert_temp(id, entry));
+    points
+}
+
+/// What the plot of `transform` shows, in physical pixels (`pixels_per_point` of them per
+/// point).
+pub fn window_of(transform: &PlotTransform, pixels_per_point: f32) -> Window {
+    let (bounds, frame) = (transform.bounds(), transform.frame());
+    let ppp = pixels_per_point as f64;
+    Window {
+        x: [bounds.min()[0], bounds.max()[0]],
+        y: [bounds.min()[1], bounds.max()[1]],
+        pixels: [frame.width() as f64 * ppp, frame.height() as f64 * ppp],
+    }
+}
+
+/// Whether points reduced for `used` need redoing for `shown` (what the plot ended up
+/// showing this frame: new data, a zoom, a resize): then one more frame is wanted.
+pub fn needs_another_frame(used: &Window, shown: &Window) -> bool {
+    shown.usable() && window_bits(used) != window_bits(shown)
+}
+
+/// A window's numbers bit for bit: a cache key that a NaN cannot make unequal to itself.
+pub fn window_bits(w: &Window) -> [u64; 6] {
+    let v = [w.x[0], w.x[1], w.y[0], w.y[1], w.pixels[0], w.pixels[1]];
+    v.map(f64::to_bits)
 }
 
 /// One curve of a time plot.
-pub struct Curve {
+pub struct Curve<'a> {
     /// Legend name.
     pub name: String,
     /// Colour.
     pub colour: Color32,
-    /// (t, value) points.
-    pub points: Vec<[f64; 2]>,
+    /// Its samples (none for a legend entry).
+    pub samples: Samples<'a>,
     /// Dashed (references).
     pub dashed: bool,
 }
 
 /// A time plot of `curves` with the playback cursor as a vertical line and its legend above
-/// it (outside the data).
+/// it (outside the data); `from` says which runs the curves come from.
 pub fn time_plot_ui(
     ui: &mut Ui,
-    id: &str,
+    (id, from): (&str, &Provenance),
     y_label: &str,
     curves: Vec<Curve>,
     cursor: f64,
     height: f32,
 ) {
     legend_row_ui(ui, &curves);
-    plot_ui(ui, id, y_label, curves, cursor, height, None);
+    plot_ui(ui, (id, from), y_label, curves, cursor, height, None);
 }
 
 /// [`time_plot_ui`] for an input whose actuator gives at most ±`limit`: the y axis always
@@ -51,7 +187,7 @@ pub fn time_plot_ui(
 #[allow(clippy::too_many_arguments)]
 pub fn input_plot_ui(
     ui: &mut Ui,
-    id: &str,
+    (id, from): (&str, &Provenance),
     y_label: &str,
     curves: Vec<Curve>,
     cursor: f64,
@@ -63,18 +199,18 @@ pub fn input_plot_ui(
         .map(|c| Curve {
             name: c.name.clone(),
             colour: c.colour,
-            points: Vec::new(),
+            samples: Samples::none(),
             dashed: c.dashed,
         })
         .collect();
     legend.push(Curve {
         name: format!("actuator limit ±{} {unit}", readout_short(limit)),
         colour: limit_colour(ui),
-        points: Vec::new(),
+        samples: Samples::none(),
         dashed: true,
     });
     legend_row_ui(ui, &legend);
-    plot_ui(ui, id, y_label, curves, cursor, height, Some(limit));
+    plot_ui(ui, (id, from), y_label, curves, cursor, height, Some(limit));
 }
 
 /// A limit for a legend: as few digits as it needs (3.9, 20, 14).
@@ -141,30 +277,6 @@ fn swatch_ui(ui: &mut Ui, colour: Color32, dashed: bool) {
             stroke,
         );
     }
-}
-
-/// The value of a curve at time `t`: its point nearest in t, if `t` lies within the span of
-/// one of its unbroken runs (a decimated curve is sorted in t between its breaks).
-fn value_at(points: &[[f64; 2]], t: f64) -> Option<f64> {
-    points
-        .split(|p| p[0].is_nan())
-        .find_map(|run| value_in_run(run, t))
-}
-
-/// [`value_at`] for one unbroken run, sorted in t.
-fn value_in_run(points: &[[f64; 2]], t: f64) -> Option<f64> {
-    let (first, last) = (points.first()?, points.last()?);
-    if t < first[0] || t > last[0] {
-        return None;
-    }
-    let i = points.partition_point(|p| p[0] < t);
-    let nearest = match (points.get(i.wrapping_sub(1)), points.get(i)) {
-        (Some(a), Some(b)) if (t - a[0]).abs() <= (b[0] - t).abs() => a,
-        (_, Some(b)) => b,
-        (Some(a), None) => a,
-        (None, None) => return None,
-    };
-    nearest[1].is_finite().then_some(nearest[1])
 }
 
 /// A number for a readout: four significant digits or so, never "NaN".
@@ -283,10 +395,11 @@ pub fn truth_colour(ui: &Ui) -> Color32 {
     }
 }
 
-/// One time plot of `curves` with the playback cursor at `cursor` (s) and a hover readout.
+/// One time plot of `curves` (from the runs `from`) with the playback cursor at `cursor`
+/// (s) and a hover readout.
 pub(super) fn plot_ui(
     ui: &mut Ui,
-    id: &str,
+    (id, from): (&str, &Provenance),
     y_label: &str,
     curves: Vec<Curve>,
     cursor: f64,
@@ -294,17 +407,25 @@ pub(super) fn plot_ui(
     limit: Option<f64>,
 ) {
     let limit_colour = limit_colour(ui);
-    // Labels 34 and 20 points apart (egui_plot's default wants 60–80, which leaves the
-    // narrow PJM plots with a lone "0"): a 90-point plot reads off at least three values.
-    let (w, w_dashed) = (
+    let widths = [
         style::line_width(ui.ctx(), 1.2),
         style::line_width(ui.ctx(), 1.0),
-    );
+    ];
     let mut plot = with_ticks(Plot::new(id)).height(height);
     if let Some(m) = limit {
         // 8 % beyond the limits, so that an input at its limit is not drawn on the frame.
         plot = plot.include_y(1.08 * m).include_y(-1.08 * m);
     }
+    let key = TimeKey {
+        from: from.clone(),
+        curves: curves
+            .iter()
+            .map(|c| (c.name.clone(), c.samples.n))
+            .collect(),
+        window: [0; 6],
+    };
+    let cache_id = ui.make_persistent_id(("reduced", id));
+    let ppp = ui.ctx().pixels_per_point();
     let response = plot
         .custom_x_axes(vec![x_axis("t (s)")])
         .custom_y_axes(vec![y_axis(y_label)])
@@ -313,24 +434,19 @@ pub(super) fn plot_ui(
         // Our readout below replaces the coordinates egui_plot would print.
         .label_formatter(|_| None)
         .show(ui, move |plot_ui| {
-            let t = plot_ui
-                .response()
-                .hovered()
-                .then(|| plot_ui.pointer_coordinate().map(|p| p.x))
-                .flatten();
-            let mut text = t.map(|t| format!("t = {t:.2} s"));
-            for c in curves {
-                if let (Some(t), Some(text)) = (t, text.as_mut()) {
-                    if let Some(v) = value_at(&c.points, t) {
-                        text.push_str(&format!("\n{}: {}", c.name, readout(v)));
-                    }
-                }
-                let mut line = Line::new(c.name, c.points).color(c.colour).width(w);
-                if c.dashed {
-                    line = line.style(LineStyle::dashed_dense()).width(w_dashed);
-                }
-                plot_ui.line(line);
-            }
+            // Reduced for what the plot showed last frame; checked against this frame's below.
+            let window = window_of(plot_ui.transform(), ppp);
+            let key = TimeKey {
+                window: window_bits(&window),
+                ..key
+            };
+            let points = cached_points(plot_ui.ctx(), cache_id, key, || {
+                curves
+                    .iter()
+                    .map(|c| reduce_series(c.samples.n, |i| c.samples.point(i), &window))
+                    .collect()
+            });
+            let text = draw_curves(plot_ui, curves, &points, widths);
             for m in limit.into_iter().flat_map(|m| [m, -m]) {
                 plot_ui.hline(
                     egui_plot::HLine::new("actuator limit", m)
@@ -344,11 +460,60 @@ pub(super) fn plot_ui(
                     .color(Color32::from_gray(140))
                     .width(0.8),
             );
-            text
+            (text, window)
         });
-    if let Some(text) = response.inner {
+    let (text, used) = response.inner;
+    if needs_another_frame(&used, &window_of(&response.transform, ppp)) {
+        ui.ctx().request_repaint();
+    }
+    if let Some(text) = text {
         response.response.on_hover_text_at_pointer(text);
     }
+}
+
+/// What a time plot's reduced points were computed for.
+#[derive(Clone, PartialEq)]
+struct TimeKey {
+    from: Provenance,
+    /// Each curve's name and number of samples.
+    curves: Vec<(String, usize)>,
+    /// The window, bit for bit (see [`window_bits`]).
+    window: [u64; 6],
+}
+
+/// Draws `curves` as lines through their reduced `points`, solid `widths[0]` or dashed
+/// `widths[1]` wide; returns the hover readout (time and each curve's value there, read
+/// from its samples) while the pointer is over the plot.
+fn draw_curves(
+    plot_ui: &mut egui_plot::PlotUi<'_>,
+    curves: Vec<Curve>,
+    points: &[Vec<[f64; 2]>],
+    [w, w_dashed]: [f32; 2],
+) -> Option<String> {
+    let t = plot_ui
+        .response()
+        .hovered()
+        .then(|| plot_ui.pointer_coordinate().map(|p| p.x))
+        .flatten();
+    let mut text = t.map(|t| format!("t = {t:.2} s"));
+    for (c, pts) in curves.into_iter().zip(points) {
+        if let (Some(t), Some(text)) = (t, text.as_mut()) {
+            if let Some(v) = c.samples.value_at(t) {
+                text.push_str(&format!("\n{}: {}", c.name, readout(v)));
+            }
+        }
+        // No band: egui_plot's band joins the y ranges of neighbouring points, which with
+        // points thinned apart would fill a wedge up to a reset.
+        let mut line = Line::new(c.name, pts.clone())
+            .color(c.colour)
+            .width(w)
+            .allow_band(false);
+        if c.dashed {
+            line = line.style(LineStyle::dashed_dense()).width(w_dashed);
+        }
+        plot_ui.line(line);
+    }
+    text
 }
 
 /// Names of pinned curves start with this; the legend row shows them as one entry.
@@ -359,22 +524,37 @@ mod tests {
     use super::*;
 
     #[test]
-    fn decimation_keeps_peaks_and_bounds_the_size() {
-        let t: Vec<f64> = (0..100_000).map(|i| i as f64).collect();
-        let pts = decimated(&t, t.len() - 1, |i| {
-            if i == 54_321 {
-                9.0
-            } else if i == 7 {
-                -4.0
-            } else {
-                0.0
-            }
-        });
-        assert!(pts.len() <= MAX_POINTS);
-        assert!(pts.iter().any(|p| p[1] == 9.0) && pts.iter().any(|p| p[1] == -4.0));
-        assert!(pts.windows(2).all(|w| w[0][0] <= w[1][0]));
-        let short = decimated(&t, 9, |i| i as f64);
-        assert_eq!(short.len(), 10);
+    fn the_readout_is_the_nearest_sample_of_the_full_series() {
+        let t: Vec<f64> = (0..1000).map(|i| i as f64 * 0.1).collect();
+        let s = Samples::upto(&t, 499, |i| if i == 300 { f64::NAN } else { i as f64 });
+        assert_eq!(s.value_at(12.34), Some(123.0));
+        assert_eq!(s.value_at(12.36), Some(124.0));
+        assert_eq!(s.value_at(0.0), Some(0.0));
+        // Past the last sample shown (the cursor), before the first, and on a gap: none.
+        assert_eq!(s.value_at(49.95), None);
+        assert_eq!(s.value_at(-0.01), None);
+        assert_eq!(s.value_at(30.0), None);
+        assert_eq!(Samples::none().value_at(1.0), None);
+    }
+
+    #[test]
+    fn another_frame_only_when_the_window_changed() {
+        let w = Window {
+            x: [0.0, 10.0],
+            y: [-1.0, 1.0],
+            pixels: [300.0, 90.0],
+        };
+        assert!(!needs_another_frame(&w, &w));
+        let wider = Window {
+            pixels: [301.0, 90.0],
+            ..w
+        };
+        assert!(needs_another_frame(&w, &wider));
+        let nan = Window {
+            y: [f64::NAN, 1.0],
+            ..w
+        };
+        assert!(!needs_another_frame(&nan, &nan) && !needs_another_frame(&w, &nan));
     }
 
     #[test]
