@@ -56,6 +56,17 @@ fn flat(m: &Mat3) -> [f64; 9] {
     a
 }
 
+/// Moves every matrix of `lags` one lag older (dropping the oldest) and puts `newest` first.
+/// Element by element rather than `copy_within`: for the few lags here a call to memmove
+/// costs more than the moves.
+#[inline(always)]
+fn shift_in(lags: &mut [[f64; 9]], newest: [f64; 9]) {
+    for i in (1..lags.len()).rev() {
+        lags[i] = lags[i - 1];
+    }
+    lags[0] = newest;
+}
+
 impl ArPredictor {
     /// A predictor of order `order` (1..=7) with penalty `delta` ∈ (0, 1], whose history
     /// starts filled with `phi1`.
@@ -113,8 +124,7 @@ impl ArPredictor {
             }
         }
         // Only the newest N are ever read.
-        self.hist.copy_within(0..N - 1, 1);
-        self.hist[0] = target;
+        shift_in(&mut self.hist[..N], target);
     }
 
     /// [`ArPredictor::predict`] for order `N` = n_p.
@@ -135,8 +145,7 @@ impl ArPredictor {
             }
             *m = Mat3::from_column_slice(&v);
             *mask = reset.apply(m);
-            window.copy_within(0..N - 1, 1);
-            window[0] = flat(m);
+            shift_in(&mut window, flat(m));
         }
     }
 }

@@ -36,6 +36,9 @@ pub struct Lane {
     /// The last surge reference u_d (m/s), the guidance's rate-limiter state.
     pub(super) surge_ref: f64,
     pub(super) refs: [Vec3; MAX_N],
+    /// The controller's PJM view of this sample, when something records it (kept here
+    /// rather than handed along by value: it is 184 bytes).
+    pub(super) view: Option<PjmView>,
     pub(super) series: Series,
     pub(super) metrics: MetricsAccumulator,
     pub(super) diverged: Option<Divergence>,
@@ -145,7 +148,7 @@ impl Lane {
         let horizon = self.controller.horizon().clamp(1, sh.horizon.max(1));
         let nu_ref = self.plan_references(&cfg.guidance, sh, s, &believed, offset, horizon);
         let x = believed.nu.component_mul(&sh.inv_nu_scale);
-        let (tau_cmd, pjm, phi) = self.command(sh, &x, horizon);
+        let (tau_cmd, phi) = self.command(sh, &x, horizon);
         if let Some(reason) = self.controller.failure() {
             self.diverged = Some(crate::divergence::script_error(s.t, reason));
             return;
@@ -166,7 +169,7 @@ impl Lane {
             &tau_cmd.component_mul(&sh.inv_tau_max),
             s.path,
         );
-        let (next, phi_true) = self.next_state(sh, s, &tau_applied, pjm.as_ref());
+        let (next, phi_true) = self.next_state(sh, s, &tau_applied);
         if sh.record {
             self.series.push(&StepRecord {
                 t: s.t,
@@ -174,7 +177,7 @@ impl Lane {
                 reference,
                 nu_ref,
                 tau: tau_cmd,
-                pjm,
+                pjm: self.view,
                 believed,
                 measured: meas,
                 error,
@@ -271,19 +274,20 @@ impl Lane {
         first.nu_d
     }
 
-    /// Step 4, the controller: τ(k) in N, N, N·m (clamped to the actuator limits), the PJM
-    /// view when something records it, and Φ̂(k) (zeros without one) for the divergence check.
-    fn command(&mut self, sh: &Shared, x: &Vec3, horizon: usize) -> (Vec3, Option<PjmView>, Mat3) {
+    /// Step 4, the controller: τ(k) in N, N, N·m (clamped to the actuator limits) and Φ̂(k)
+    /// (zeros without one) for the divergence check; the PJM view, when something records
+    /// it, goes to `self.view`.
+    fn command(&mut self, sh: &Shared, x: &Vec3, horizon: usize) -> (Vec3, Mat3) {
         let u_n = self.controller.step(x, &self.refs[..horizon]);
         // The full view only when something records it; the divergence check needs Φ̂ alone.
         let full_view = sh.record || sh.true_pjm;
-        let pjm = if full_view {
+        self.view = if full_view {
             self.controller.pjm()
         } else {
             None
         };
         let phi = if full_view {
-            pjm.map(|v| v.phi)
+            self.view.as_ref().map(|v| v.phi)
         } else {
             self.controller.pjm_phi()
         }
@@ -297,19 +301,18 @@ impl Lane {
         if let Some(obs) = self.observer.as_mut() {
             obs.record_command(&tau_cmd);
         }
-        (tau_cmd, pjm, phi)
+        (tau_cmd, phi)
     }
 
     /// The plant over [t, t + T_s] under `tau_applied` (not past the last sample unless the
     /// true Jacobian needs it), and the true Jacobian about that step when it is recorded
-    /// (pushed into the PJM metrics beside the estimate `pjm`). Reusing the step as the base
+    /// (pushed into the PJM metrics beside the estimate in `self.view`). Reusing the step as the base
     /// point of the Jacobian's differences saves one of four plant steps a sample.
     fn next_state(
         &mut self,
         sh: &Shared,
         s: &Sample,
         tau_applied: &Vec3,
-        pjm: Option<&PjmView>,
     ) -> (Option<PlantState>, Option<Mat3>) {
         let next = (!s.last_step || sh.true_pjm)
             .then(|| self.plant.step(&self.state, tau_applied, &s.current, sh.ts));
@@ -324,7 +327,7 @@ impl Lane {
                 &sh.tau_scale,
                 &sh.inv_nu_scale,
             );
-            if let Some(v) = pjm {
+            if let Some(v) = &self.view {
                 self.metrics.push_pjm(s.t, &v.phi, &j);
             }
             j

@@ -374,6 +374,7 @@ fn new_lane(
         last_tau: Vec3::zeros(),
         surge_ref: 0.0,
         refs: [Vec3::zeros(); MAX_N],
+        view: None,
         series: match series {
             Some(mut s) => {
                 s.prepare(steps + 1, uses_observer, with_pjm, cfg.recording.true_pjm);
