@@ -9,8 +9,9 @@ use std::time::Instant;
 use auvlab::core::batch::{Axis, SweepParam, SweepSpec};
 use auvlab::core::config::{Config, ControllerKind};
 use auvlab::core::control::Enabled;
-use auvlab::core::sim::Simulation;
+use auvlab::core::sim::{Recording, RunResult, Simulation};
 use auvlab::core::trajectory::Preset;
+use auvlab::core::valid::ValidConfig;
 
 fn time_runs(name: &str, reps: usize, mut f: impl FnMut()) {
     // Warm up caches and the branch predictor.
@@ -53,6 +54,41 @@ fn lmi_design(reps: usize) {
     time_runs("AuvObserver::new with the LMI design", reps, || {
         black_box(build_observer(black_box(&cfg)));
     });
+}
+
+/// The run a λ slider drag in the dashboard starts on every frame (`app::runner::Runner`):
+/// the comb preset checked once more ([`ValidConfig`]), without the true Jacobian (no panel
+/// showing it is open), recording the time series into the buffers of the previous frame's
+/// result. λ moves a little from run to run, as under a dragging hand.
+/// `cargo bench --bench simulation -- drag` runs this entry alone; under callgrind, collect
+/// only inside [`drag_run`] (`--toggle-collect='*drag_run*'`) and divide by its calls.
+fn drag_runs(reps: usize) {
+    let base = Config::preset(Preset::Comb);
+    let mut previous = None;
+    let mut frame = 0usize;
+    time_runs(
+        "Comb: the dashboard's drag run (series, recycled)",
+        reps,
+        || {
+            frame += 1;
+            let mut cfg = base.clone();
+            cfg.controllers.lambda = base.controllers.lambda * (1.0 + 0.01 * (frame % 10) as f64);
+            previous = Some(drag_run(black_box(&cfg), previous.take()));
+        },
+    );
+}
+
+/// One drag frame's run of `cfg`, into the buffers of `previous` when there is one.
+#[inline(never)]
+fn drag_run(cfg: &Config, previous: Option<RunResult>) -> RunResult {
+    let valid = ValidConfig::new(cfg.clone())
+        .expect("the comb preset is valid")
+        .with_true_pjm(false);
+    let recording = match previous {
+        Some(old) => Recording::Into(Box::new(old)),
+        None => Recording::Series,
+    };
+    black_box(Simulation::start(&valid, recording).run())
 }
 
 /// Whole runs of both presets, then (not in the quick mode) a sweep and an ablation study on
@@ -158,11 +194,19 @@ fn main() {
     let reps = if quick { 3 } else { 50 };
     // `cargo bench --bench simulation -- script`: the script controller's entries only.
     let script_only = std::env::args().any(|a| a == "script");
-    if !script_only {
+    // `cargo bench --bench simulation -- drag`: the dashboard's drag run only.
+    let drag_only = std::env::args().any(|a| a == "drag");
+    if !script_only && !drag_only {
         lmi_design(reps);
     }
     // `cargo bench --bench simulation -- lmi`: the LMI design only.
     if std::env::args().any(|a| a == "lmi") {
+        return;
+    }
+    if !script_only {
+        drag_runs(reps);
+    }
+    if drag_only {
         return;
     }
     if !script_only {

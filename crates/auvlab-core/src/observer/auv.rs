@@ -471,7 +471,8 @@ impl AuvObserver {
     }
 
     /// The rule weights h_i(z) (eq 7) at premise z = (u, |v|, |r|) and the blended local
-    /// model and gains Σ h_i (Φ_i, Γ_i, L_ν,i, L_b,i).
+    /// model and gains Σ h_i (Φ_i, Γ_i, L_ν,i, L_b,i). Inlined into [`AuvObserver::step`].
+    #[inline]
     pub fn blend(&self, z: &[f64; 3]) -> BlendedModel {
         // The rules form the full grid of the premise sets, so Σ_i Π_j F_j = Π_j (F_j,low +
         // F_j,high) and eq 7's h_i factorises into per-variable normalised weights: 3
@@ -527,7 +528,9 @@ impl AuvObserver {
 
     /// Processes the measurement of sample k (the state seen d seconds late; call once per
     /// sample, k = 0, 1, 2, …) and returns the estimate of the state at sample k + n_in, when
-    /// the command computed now will act.
+    /// the command computed now will act. Inlined into its one caller per sample, the lane,
+    /// which then takes the parts it needs without a copy of the whole estimate.
+    #[inline]
     pub fn step(&mut self, measured: &PlantState) -> AuvEstimate {
         let y = measured.nu;
         // Weights from the delayed measurement (premise z = (u, |v|, |r|)).
