@@ -557,6 +557,66 @@ mod tests {
         assert!(!needs_another_frame(&nan, &nan) && !needs_another_frame(&w, &nan));
     }
 
+    /// Draws one time plot of a 4,200-sample curve, `width` points wide, for the run
+    /// `generation` in `ctx`; `reads` counts the samples read.
+    fn plot_frame(
+        ctx: &egui::Context,
+        reads: &std::cell::Cell<usize>,
+        generation: u64,
+        width: f32,
+    ) {
+        let t: Vec<f64> = (0..4200).map(|i| i as f64 * 0.1).collect();
+        let from = Provenance {
+            generation: Some(generation),
+            pins: Vec::new(),
+        };
+        let input = egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(width, 400.0),
+            )),
+            ..Default::default()
+        };
+        let output = ctx.run_ui(input, |ui| {
+            let value = |i: usize| {
+                reads.set(reads.get() + 1);
+                (i as f64 * 0.01).sin()
+            };
+            let curves = vec![Curve {
+                name: "x".into(),
+                colour: Color32::RED,
+                samples: Samples::upto(&t, 4199, value),
+                dashed: false,
+            }];
+            plot_ui(ui, ("test", &from), "x", curves, 0.0, 200.0, None);
+        });
+        output.drop_without_applying_deltas();
+    }
+
+    #[test]
+    fn an_idle_frame_reads_no_sample_and_a_change_does() {
+        let ctx = egui::Context::default();
+        let reads = std::cell::Cell::new(0);
+        // The first frame has no bounds yet and the second reduces for the real ones.
+        for _ in 0..3 {
+            plot_frame(&ctx, &reads, 1, 600.0);
+        }
+        let settled = reads.get();
+        assert!(settled >= 4200, "{settled}");
+        plot_frame(&ctx, &reads, 1, 600.0);
+        assert_eq!(reads.get(), settled, "an idle frame read samples");
+        plot_frame(&ctx, &reads, 2, 600.0);
+        assert!(
+            reads.get() >= settled + 4200,
+            "a new result was not reduced"
+        );
+        let before = reads.get();
+        plot_frame(&ctx, &reads, 2, 600.0);
+        plot_frame(&ctx, &reads, 2, 900.0);
+        plot_frame(&ctx, &reads, 2, 900.0);
+        assert!(reads.get() > before, "a wider plot was not reduced again");
+    }
+
     #[test]
     fn the_ladder_is_one_two_five() {
         assert_eq!(ladder_step(0.013), 0.02);
