@@ -45,6 +45,7 @@ fn within_bounds(s: &PlantState, tau: &Vec3, phi: &Mat3, reference: &Reference) 
         s.eta.x - reference.position.x,
         s.eta.y - reference.position.y,
     );
+    let dist = math::sqrt(dx * dx + dy * dy);
     let finite = tau
         .iter()
         .chain(phi.iter())
@@ -55,7 +56,8 @@ fn within_bounds(s: &PlantState, tau: &Vec3, phi: &Mat3, reference: &Reference) 
         & within(s.nu.y, MAX_SPEED)
         & within(s.nu.z, MAX_YAW_RATE)
         & within(s.eta.z, 1e6)
-        & !(math::sqrt(dx * dx + dy * dy) > MAX_TRACKING_ERROR)
+        // The full check breaks on `dist > bound` only, so a NaN distance passes here too.
+        & ((dist <= MAX_TRACKING_ERROR) | dist.is_nan())
         & finite
 }
 
