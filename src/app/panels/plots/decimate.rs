@@ -69,14 +69,22 @@ impl Window {
     }
 
     /// The pixel column of `x`: −1 left of the window, [`Window::columns`] right of it.
+    #[cfg(test)]
     fn column_of(&self, x: f64) -> i64 {
-        let columns = self.columns();
-        if x < self.x[0] {
-            -1
-        } else if x > self.x[1] {
-            columns
-        } else {
-            (((x - self.x[0]) * self.scale()[0]).floor() as i64).min(columns - 1)
+        self.column_finder()(x)
+    }
+
+    /// [`Window::column_of`] with its divisions done once, for a pass over many samples.
+    fn column_finder(&self) -> impl Fn(f64) -> i64 {
+        let (columns, [x0, x1], per_unit) = (self.columns(), self.x, self.scale()[0]);
+        move |x| {
+            if x < x0 {
+                -1
+            } else if x > x1 {
+                columns
+            } else {
+                (((x - x0) * per_unit).floor() as i64).min(columns - 1)
+            }
         }
     }
 }
@@ -172,6 +180,7 @@ impl Column {
 /// first, smallest, largest and last sample; a [`BREAK`] for each gap.
 fn by_columns(n: usize, sample: impl Fn(usize) -> [f64; 2], window: &Window) -> Vec<[f64; 2]> {
     let mut out = Vec::with_capacity((4 * window.columns() as usize + 8).min(n));
+    let column_of = window.column_finder();
     let mut column: Option<Column> = None;
     let mut gap = false;
     for i in 0..n {
@@ -183,7 +192,7 @@ fn by_columns(n: usize, sample: impl Fn(usize) -> [f64; 2], window: &Window) -> 
             gap = !out.is_empty();
             continue;
         }
-        let k = window.column_of(p[0]);
+        let k = column_of(p[0]);
         match column.as_mut() {
             Some(c) if c.index == k => c.add(i, p),
             _ => {
