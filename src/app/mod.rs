@@ -471,6 +471,9 @@ impl AuvLabApp {
         let ctx = ui.ctx().clone();
         self.handle_io(&ctx);
         self.keyboard(&ctx);
+        // Before the widgets: a slider drag's runs leave the true Jacobian for the release.
+        self.runner
+            .set_dragging(ctx.input(|i| i.pointer.any_down()));
         self.runner.show_truth(self.tab == Tab::Pjm);
         self.advance_run(&ctx);
         // Batch jobs progress whichever tab is open; pinned runs are re-simulated one a frame.

@@ -83,18 +83,23 @@ pub struct Runner {
     /// The run still owed when the one in progress leaves out the true Jacobian that its
     /// config asks for: the config as asked.
     owed: Option<ValidConfig>,
-    /// Whether a panel showing the true Jacobian is open (runs then include it at once).
+    /// Whether a panel showing the true Jacobian is open (runs then include it at once,
+    /// unless a drag is going on).
     truth_shown: bool,
+    /// Whether a pointer button is held (a slider drag, say): runs then leave the true
+    /// Jacobian out even where it is shown, and the run with it follows on release.
+    dragging: bool,
 }
 
 impl Runner {
     /// Starts simulating `cfg` (dropping any run in progress, but not its buffers).
-    /// Without a panel that shows the true Jacobian, a config asking for it runs first
-    /// without it and the run with it is owed (see [`Runner::advance`]).
+    /// Without a panel that shows the true Jacobian, or during a drag, a config asking for it
+    /// runs first without it and the run with it is owed (see [`Runner::advance`]): the
+    /// truth costs three extra plant steps a sample, half again a drag frame's run.
     pub fn request(&mut self, cfg: &Config) -> Result<(), ConfigError> {
         // An invalid config must leave the run in progress (of the last valid one) alone.
         let cfg = ValidConfig::new(cfg.clone())?;
-        if cfg.recording.true_pjm && !self.truth_shown {
+        if cfg.recording.true_pjm && (!self.truth_shown || self.dragging) {
             self.start(&cfg.with_true_pjm(false));
             self.owed = Some(cfg);
         } else {
@@ -123,9 +128,16 @@ impl Runner {
         }
     }
 
-    /// Starts the owed run (with the true Jacobian), if any, unless a run is in progress.
+    /// Says whether a pointer button is held this frame (call it before the widgets, which
+    /// may request runs).
+    pub fn set_dragging(&mut self, dragging: bool) {
+        self.dragging = dragging;
+    }
+
+    /// Starts the owed run (with the true Jacobian), if any, unless a run is in progress or
+    /// a drag is going on.
     fn pay_owed(&mut self) {
-        if self.job.is_none() {
+        if self.job.is_none() && !self.dragging {
             if let Some(cfg) = self.owed.take() {
                 self.start(&cfg);
             }
@@ -324,6 +336,7 @@ mod tests {
         cfg.simulation.duration = Some(30.0);
         cfg.recording.true_pjm = true;
         let full = Simulation::new(&cfg).unwrap().run();
+        let first = cfg.clone();
         let mut r = Runner::default();
         r.request(&cfg).unwrap();
         // A drag: the pointer is held, so the run without the truth is all there is.
@@ -363,6 +376,19 @@ mod tests {
         while !r.advance(false) {}
         r.show_truth(true);
         assert!(r.busy() && !r.truth_owed());
+        while !r.advance(true) {}
+        // A drag with the truth shown: runs without it, the full one on release.
+        r.set_dragging(true);
+        r.request(&first).unwrap();
+        while !r.advance(false) {}
+        assert!(r.truth_owed());
+        assert!(!r.view.as_ref().unwrap().result.config.recording.true_pjm);
+        r.show_truth(true);
+        assert!(!r.busy(), "the truth's run started during the drag");
+        r.set_dragging(false);
+        while !r.advance(true) {}
+        assert!(!r.truth_owed());
+        assert_eq!(r.view.as_ref().unwrap().result, full);
     }
 
     #[test]

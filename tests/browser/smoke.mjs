@@ -261,8 +261,8 @@ async function run(context, url, args) {
   } catch (e) {
     fail(`opening the hexagon for the drag timing failed: ${e.message}`);
   }
-  // The comb again with the PJM tab open: it draws the true Jacobian, so each drag's run
-  // records it (issue 30 asks for ≤ 33 ms there; elsewhere the truth follows on release).
+  // The comb again with the PJM tab open, which draws the true Jacobian: a drag's runs leave
+  // it out there too and the run with it follows on release (issue 30 asks for ≤ 33 ms).
   try {
     const comb = JSON.parse(await page.evaluate(() => window.wasmBindings.preset_config("comb")));
     comb.recording.true_pjm = true;

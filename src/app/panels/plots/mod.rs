@@ -289,6 +289,9 @@ fn pjm_header_ui(
             .changed();
     });
     ui.small("Normalised units (see the reset panel): the nominal one-sample Jacobian is Φ̂(1). Jumps back to Φ̂(1) are resets (§3.2).");
+    if *true_pjm && !view.result.config.recording.true_pjm {
+        ui.small("The true Jacobian follows when the pointer is released: a drag's runs leave it out to keep up with the slider.");
+    }
     for l in lanes(view) {
         if let (Some(e), Some(w)) = (l.metrics.pjm_rel_error, l.metrics.pjm_within_factor2) {
             ui.small(format!(
