@@ -1,6 +1,6 @@
-//! Thinning long polylines for drawing, shared by the SVG figures and the dashboard's time
-//! plots (one algorithm, two budgets: [`MAX_POINTS`](super::MAX_POINTS) per SVG line,
-//! `app::panels::plots::MAX_POINTS` per dashboard curve).
+//! Thinning long polylines for the SVG figures ([`MAX_POINTS`](super::MAX_POINTS) per line).
+//! The dashboard reduces its plots differently, per pixel column of the plot on screen
+//! (`app::panels::plots::decimate`, issue 30), since its budget is the window's width.
 //!
 //! The points are split into buckets of consecutive indices, and each unbroken run of a
 //! bucket keeps only the points that fix its look ([`Keep`]), among them where y is smallest

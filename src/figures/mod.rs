@@ -14,8 +14,9 @@
 //!   (2a/4a) and [`errors_svg`] (2b–d/4b–d); [`figure_set`] returns all five with file names.
 //!
 //! Long lines are thinned by [`decimate`] (`decimation.rs`), which keeps every bucket's
-//! minimum and maximum so peaks survive; the dashboard's time plots use the same decimator
-//! ([`decimate_by`] with [`Keep::YRange`]).
+//! minimum and maximum so peaks survive ([`decimate_by`] with another [`Keep`] rule for
+//! other budgets); the dashboard reduces its plots per pixel column instead
+//! (`app::panels::plots::decimate`).
 //!
 //! Colours are fixed per controller ([`controller_colour`], from its
 //! [`crate::core::control::controller::ControllerSpec`], the palette the dashboard uses too):
