@@ -891,6 +891,24 @@ fn an_imported_lesson_file_opens_as_a_lesson() {
 
 // ---- Issue 29: the script editor (Script editor tab, src/app/panels/editor.rs) ----
 
+/// The app on scenario 1 with one script controller (slot 1, switched on) beside the paper's.
+fn app_with_one_script(name: &str, source: &str) -> Harness<'static, AuvLabApp> {
+    let mut cfg = Config::preset(Preset::Comb);
+    cfg.controllers.scripts = vec![auvlab::core::control::script::ScriptSpec {
+        name: name.into(),
+        source: source.into(),
+        uses_observer: false,
+    }];
+    cfg.controllers.enabled.set(ControllerKind::Script1, true);
+    let state = Persisted {
+        scenario: Scenario::Custom,
+        config: cfg.clone(),
+        custom: Some(cfg),
+        ..Persisted::default()
+    };
+    harness_with(AuvLabApp::from_state(state, Vec::new(), Box::new(Desktop)))
+}
+
 /// Steps until the run in progress has finished.
 fn issue29_finish_run(h: &mut Harness<'static, AuvLabApp>) {
     for _ in 0..600 {
@@ -993,20 +1011,7 @@ fn issue29_a_broken_script_shows_its_error_at_its_line() {
 
     // A runtime error: index out of range at sample 5, line 2.
     let source = "let a = [1.0];\nif k == 5 { a[7] }\n[0.0, 0.0, 0.0]\n";
-    let mut cfg = Config::preset(Preset::Comb);
-    cfg.controllers.scripts = vec![auvlab::core::control::script::ScriptSpec {
-        name: "Broken".into(),
-        source: source.into(),
-        uses_observer: false,
-    }];
-    cfg.controllers.enabled.set(ControllerKind::Script1, true);
-    let state = Persisted {
-        scenario: Scenario::Custom,
-        config: cfg.clone(),
-        custom: Some(cfg),
-        ..Persisted::default()
-    };
-    let mut h = harness_with(AuvLabApp::from_state(state, Vec::new(), Box::new(Desktop)));
+    let mut h = app_with_one_script("Broken", source);
     issue29_finish_run(&mut h);
     h.get_by_label("Script").click();
     h.run_steps(3);
@@ -1448,20 +1453,7 @@ fn issue28_heat_maps_fit_1024x768_each_with_its_scale() {
 #[test]
 fn issue29_batch_views_name_a_script_controller_by_its_script() {
     let name = "Zero law, \"idle\"";
-    let mut cfg = Config::preset(Preset::Comb);
-    cfg.controllers.scripts = vec![auvlab::core::control::script::ScriptSpec {
-        name: name.into(),
-        source: "[0.0, 0.0, 0.0]".into(),
-        uses_observer: false,
-    }];
-    cfg.controllers.enabled.set(ControllerKind::Script1, true);
-    let state = Persisted {
-        scenario: Scenario::Custom,
-        config: cfg.clone(),
-        custom: Some(cfg),
-        ..Persisted::default()
-    };
-    let mut h = harness_with(AuvLabApp::from_state(state, Vec::new(), Box::new(Desktop)));
+    let mut h = app_with_one_script(name, "[0.0, 0.0, 0.0]");
     run_small_sweep(&mut h);
     let hint = h.get_by_label_contains("Hover a cell").rect();
     assert!(
