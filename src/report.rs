@@ -392,6 +392,26 @@ pub fn csv_cell(text: &str) -> String {
     }
 }
 
+/// The cells of one CSV line as [`csv_cell`] writes them (RFC 4180 quoting; a quoted cell
+/// holds no line break here): for tools and tests that read the lab's CSVs back.
+pub fn csv_cells(line: &str) -> Vec<String> {
+    let (mut out, mut cell, mut quoted, mut chars) =
+        (Vec::new(), String::new(), false, line.chars().peekable());
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                cell.push('"');
+                chars.next();
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => out.push(std::mem::take(&mut cell)),
+            _ => cell.push(c),
+        }
+    }
+    out.push(cell);
+    out
+}
+
 /// Every leaf of `v` as (dotted path, value): object keys and array indices joined by dots
 /// (`trajectory.waypoints.0.x`); an empty object or array is a leaf.
 pub fn flatten_json(v: &Value) -> Vec<(String, Value)> {
@@ -582,25 +602,6 @@ mod tests {
         assert_eq!(rows.len(), 3 * 101);
     }
 
-    /// The cells of one CSV line (RFC 4180 quoting; a quoted cell holds no line break here).
-    fn cells(line: &str) -> Vec<String> {
-        let (mut out, mut cell, mut quoted, mut chars) =
-            (Vec::new(), String::new(), false, line.chars().peekable());
-        while let Some(c) = chars.next() {
-            match (c, quoted) {
-                ('"', true) if chars.peek() == Some(&'"') => {
-                    cell.push('"');
-                    chars.next();
-                }
-                ('"', _) => quoted = !quoted,
-                (',', false) => out.push(std::mem::take(&mut cell)),
-                _ => cell.push(c),
-            }
-        }
-        out.push(cell);
-        out
-    }
-
     /// Sets the dotted `path` of `root` (numeric segments index arrays) to `v`.
     fn set_path(root: &mut Value, path: &str, v: Value) {
         let mut at = root;
@@ -641,7 +642,7 @@ mod tests {
         let mut rebuilt = Value::Null;
         let mut metric_keys = Vec::new();
         for line in csv.lines().take_while(|l| l.starts_with('#')) {
-            let c = cells(line);
+            let c = csv_cells(line);
             match (c[0].as_str(), c.get(1).map(String::as_str)) {
                 ("# config", Some("path")) => {}
                 ("# config", Some(path)) => {

@@ -3,17 +3,8 @@
 
 use std::process::Command;
 
-fn auvlab(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_auvlab"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::auvlab;
 
 #[test]
 fn config_then_run_gives_metrics_for_every_controller() {

@@ -13,18 +13,8 @@ use auvlab::core::control::script::{ScriptSpec, MFAC_TEMPLATE};
 use auvlab::core::trajectory::Preset;
 use serde_json::Value;
 
-/// Exit code, standard output and standard error of `auvlab ARGS`.
-fn auvlab(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_auvlab"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::auvlab;
 
 /// A fresh scratch directory for one test.
 fn scratch(name: &str) -> PathBuf {
@@ -229,30 +219,11 @@ fn shards_with_other_scripts_refuse_to_merge() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// The cells of one CSV line (RFC 4180 quoting, no line break inside a cell).
-fn cells(line: &str) -> Vec<String> {
-    let (mut out, mut cell, mut quoted) = (Vec::new(), String::new(), false);
-    let mut chars = line.chars().peekable();
-    while let Some(c) = chars.next() {
-        match (c, quoted) {
-            ('"', true) if chars.peek() == Some(&'"') => {
-                cell.push('"');
-                chars.next();
-            }
-            ('"', _) => quoted = !quoted,
-            (',', false) => out.push(std::mem::take(&mut cell)),
-            _ => cell.push(c),
-        }
-    }
-    out.push(cell);
-    out
-}
-
 /// The table under a CSV's `#` lines, as cells.
 fn table(csv: &str) -> Vec<Vec<String>> {
     csv.lines()
         .filter(|l| !l.starts_with('#'))
-        .map(cells)
+        .map(auvlab::report::csv_cells)
         .collect()
 }
 
