@@ -67,51 +67,55 @@ pub(super) fn engine() -> Engine {
     e
 }
 
+/// A one-argument math function.
+pub(super) type Unary = fn(f64) -> f64;
+/// A two-argument one.
+pub(super) type Binary = fn(f64, f64) -> f64;
+
+/// The one-argument math functions a script calls, libm's, under Rhai's names.
+pub(super) const UNARY: [(&str, Unary); 16] = [
+    ("sin", libm::sin),
+    ("cos", libm::cos),
+    ("tan", libm::tan),
+    ("asin", libm::asin),
+    ("acos", libm::acos),
+    ("atan", libm::atan),
+    ("sinh", libm::sinh),
+    ("cosh", libm::cosh),
+    ("tanh", libm::tanh),
+    ("asinh", libm::asinh),
+    ("acosh", libm::acosh),
+    ("atanh", libm::atanh),
+    ("exp", libm::exp),
+    ("ln", libm::log),
+    ("sqrt", libm::sqrt),
+    ("log", libm::log10),
+];
+
+/// The two-argument ones.
+pub(super) const BINARY: [(&str, Binary); 4] = [
+    ("log", la::log_base),
+    ("atan", libm::atan2),
+    ("hypot", libm::hypot),
+    ("pow", libm::pow),
+];
+
 /// libm's functions under Rhai's names (the engine's own namespace is searched before its
 /// packages, whose versions call the platform's libm and may differ in the last bit).
 fn register_math(e: &mut Engine) {
-    type Unary = fn(f64) -> f64;
-    let unary: [(&str, Unary); 15] = [
-        ("sin", libm::sin),
-        ("cos", libm::cos),
-        ("tan", libm::tan),
-        ("asin", libm::asin),
-        ("acos", libm::acos),
-        ("atan", libm::atan),
-        ("sinh", libm::sinh),
-        ("cosh", libm::cosh),
-        ("tanh", libm::tanh),
-        ("asinh", libm::asinh),
-        ("acosh", libm::acosh),
-        ("atanh", libm::atanh),
-        ("exp", libm::exp),
-        ("ln", libm::log),
-        ("sqrt", libm::sqrt),
-    ];
-    for (name, f) in unary {
+    for (name, f) in UNARY {
         e.register_fn(name, f);
     }
-    e.register_fn("log", libm::log10);
-    e.register_fn("log", |x: f64, base: f64| libm::log(x) / libm::log(base));
-    e.register_fn("atan", libm::atan2);
-    e.register_fn("hypot", libm::hypot);
-    e.register_fn("pow", libm::pow);
-    // f64::clamp panics on lo > hi; this returns lo then, and NaN stays NaN.
-    e.register_fn("clamp", |x: f64, lo: f64, hi: f64| {
-        if x < lo {
-            lo
-        } else if x > hi {
-            hi
-        } else {
-            x
-        }
-    });
+    for (name, f) in BINARY {
+        e.register_fn(name, f);
+    }
+    e.register_fn("clamp", la::clamp);
 }
 
 /// Numbers read from a script array: up to [`Floats::STACK`] (a 3-vector, a 3×3 matrix) on the
 /// stack, longer arrays on the heap. The helpers below run once or more per statement of a
 /// law, so they read their arguments without allocating (issue 29's speed target).
-struct Floats {
+pub(super) struct Floats {
     len: usize,
     stack: [f64; Floats::STACK],
     heap: Vec<f64>,
@@ -120,7 +124,7 @@ struct Floats {
 impl Floats {
     const STACK: usize = 9;
 
-    fn new() -> Self {
+    pub(super) fn new() -> Self {
         Self {
             len: 0,
             stack: [0.0; Self::STACK],
@@ -128,7 +132,7 @@ impl Floats {
         }
     }
 
-    fn push(&mut self, x: f64) {
+    pub(super) fn push(&mut self, x: f64) {
         if self.len < Self::STACK {
             self.stack[self.len] = x;
         } else {
@@ -138,6 +142,16 @@ impl Floats {
             self.heap.push(x);
         }
         self.len += 1;
+    }
+}
+
+impl FromIterator<f64> for Floats {
+    fn from_iter<I: IntoIterator<Item = f64>>(iter: I) -> Self {
+        let mut out = Floats::new();
+        for x in iter {
+            out.push(x);
+        }
+        out
     }
 }
 
@@ -152,15 +166,17 @@ impl std::ops::Deref for Floats {
     }
 }
 
+type R<T> = Result<T, Box<EvalAltResult>>;
+
 /// A script value as f64 (integers converted), or a runtime error naming `what`.
-fn number_of(d: &Dynamic, what: &str) -> Result<f64, Box<EvalAltResult>> {
+fn number_of(d: &Dynamic, what: &str) -> R<f64> {
     d.as_float()
         .or_else(|_| d.as_int().map(|i| i as f64))
         .map_err(|t| format!("{what}: an array of numbers holds a {t}").into())
 }
 
 /// An array of numbers as f64s, or a runtime error naming `what`.
-fn floats(a: &rhai::Array, what: &str) -> Result<Floats, Box<EvalAltResult>> {
+fn floats(a: &rhai::Array, what: &str) -> R<Floats> {
     let mut out = Floats::new();
     for d in a {
         out.push(number_of(d, what)?);
@@ -169,7 +185,7 @@ fn floats(a: &rhai::Array, what: &str) -> Result<Floats, Box<EvalAltResult>> {
 }
 
 /// Σ a_i b_i from i = 0 up, as the core's (nalgebra's) products sum.
-fn dot_of(a: &[f64], b: &[f64]) -> Result<f64, Box<EvalAltResult>> {
+pub(super) fn dot_of(a: &[f64], b: &[f64]) -> R<f64> {
     if a.len() != b.len() || a.is_empty() {
         return Err(format!("dot: lengths {} and {}", a.len(), b.len()).into());
     }
@@ -179,15 +195,25 @@ fn dot_of(a: &[f64], b: &[f64]) -> Result<f64, Box<EvalAltResult>> {
         .fold(a[0] * b[0], |s, (x, y)| s + x * y))
 }
 
-/// A matrix read from an array of equally long arrays of numbers, row-major.
-struct Rows {
-    count: usize,
-    width: usize,
-    data: Floats,
+/// A matrix, row-major: read from an array of equally long arrays of numbers, or made by a
+/// helper.
+pub(super) struct Rows {
+    pub(super) count: usize,
+    pub(super) width: usize,
+    pub(super) data: Floats,
 }
 
 impl Rows {
-    fn row(&self, i: usize) -> &[f64] {
+    /// The matrix of `count` rows of `width` numbers with element (i, j) = f(i, j).
+    fn from_fn(count: usize, width: usize, f: impl Fn(usize, usize) -> f64) -> Self {
+        let data = (0..count)
+            .flat_map(|i| (0..width).map(move |j| (i, j)))
+            .map(|(i, j)| f(i, j))
+            .collect();
+        Self { count, width, data }
+    }
+
+    pub(super) fn row(&self, i: usize) -> &[f64] {
         &self.data[i * self.width..(i + 1) * self.width]
     }
 
@@ -197,16 +223,12 @@ impl Rows {
 
     /// Column j, top to bottom.
     fn col(&self, j: usize) -> Floats {
-        let mut c = Floats::new();
-        for r in self.iter() {
-            c.push(r[j]);
-        }
-        c
+        self.iter().map(|r| r[j]).collect()
     }
 }
 
 /// The rows of a matrix (an array of equally long arrays of numbers).
-fn rows(m: &rhai::Array, what: &str) -> Result<Rows, Box<EvalAltResult>> {
+fn rows(m: &rhai::Array, what: &str) -> R<Rows> {
     let mut data = Floats::new();
     let mut width = None;
     let mut ragged = false;
@@ -229,14 +251,123 @@ fn rows(m: &rhai::Array, what: &str) -> Result<Rows, Box<EvalAltResult>> {
     }
 }
 
-fn float_array(v: impl IntoIterator<Item = f64>) -> rhai::Array {
-    v.into_iter().map(Dynamic::from_float).collect()
+fn float_array(v: &[f64]) -> rhai::Array {
+    v.iter().map(|&x| Dynamic::from_float(x)).collect()
 }
 
-/// Vector and matrix helpers whose sums run in the order of the core's own products, so a
-/// script can reproduce a built-in controller bit for bit (module docs, *Language*).
+/// A script matrix (array of rows).
+fn matrix_array(m: &Rows) -> rhai::Array {
+    m.iter()
+        .map(|r| Dynamic::from_array(float_array(r)))
+        .collect()
+}
+
+/// The vector and matrix helpers' arithmetic, shared by the interpreter's functions below
+/// and the fast path ([`super::fast`]) so that both give the same numbers: sums run in the
+/// order of the core's own (nalgebra) products, element by element, so a script can
+/// reproduce a built-in controller bit for bit (module docs, *Language*).
+pub(super) mod la {
+    use super::{dot_of, Floats, Rows, R};
+
+    /// A v, each row a [`dot_of`].
+    pub fn mat_vec(m: &Rows, v: &[f64]) -> R<Floats> {
+        m.iter().map(|r| dot_of(r, v)).collect()
+    }
+
+    /// Aᵀ v, column j's [`dot_of`] with v.
+    pub fn mat_t_vec(m: &Rows, v: &[f64]) -> R<Floats> {
+        if m.count != v.len() {
+            return Err(format!("mat_t_vec: {} rows, vector of {}", m.count, v.len()).into());
+        }
+        (0..m.width).map(|j| dot_of(&m.col(j), v)).collect()
+    }
+
+    /// ‖A‖²_F column by column, each column's squares summed downwards (nalgebra's
+    /// norm_squared).
+    pub fn frobenius_sq(m: &Rows) -> R<f64> {
+        (0..m.width).try_fold(0.0, |s, j| {
+            let c = m.col(j);
+            Ok(s + dot_of(&c, &c)?)
+        })
+    }
+
+    /// Element-wise f(a_i, b_i).
+    pub fn zip(name: &str, a: &[f64], b: &[f64], f: fn(f64, f64) -> f64) -> R<Floats> {
+        if a.len() != b.len() {
+            return Err(format!("{name}: lengths {} and {}", a.len(), b.len()).into());
+        }
+        Ok(a.iter().zip(b).map(|(x, y)| f(*x, *y)).collect())
+    }
+
+    /// a s.
+    pub fn scale(a: &[f64], s: f64) -> Floats {
+        a.iter().map(|x| x * s).collect()
+    }
+
+    /// a bᵀ.
+    pub fn outer(a: &[f64], b: &[f64]) -> Rows {
+        Rows::from_fn(a.len(), b.len(), |i, j| a[i] * b[j])
+    }
+
+    /// A + B.
+    pub fn mat_add(a: &Rows, b: &Rows) -> R<Rows> {
+        if a.count != b.count || a.width != b.width {
+            return Err("mat_add: matrices of different sizes".into());
+        }
+        Ok(Rows::from_fn(a.count, a.width, |i, j| {
+            a.row(i)[j] + b.row(i)[j]
+        }))
+    }
+
+    /// A s.
+    pub fn mat_scale(a: &Rows, s: f64) -> Rows {
+        Rows::from_fn(a.count, a.width, |i, j| a.row(i)[j] * s)
+    }
+
+    /// A 3×3 matrix, or a runtime error naming `what`.
+    pub fn mat3(r: &Rows, what: &str) -> R<crate::Mat3> {
+        if r.count != 3 || r.width != 3 {
+            return Err(format!(
+                "{what}: a 3×3 matrix is needed, got {}×{}",
+                r.count, r.width
+            )
+            .into());
+        }
+        Ok(crate::Mat3::from_fn(|i, j| r.row(i)[j]))
+    }
+
+    /// §3.2's reset rule, the built-in's own code (ResetConfig::apply): Φ̂ after the reset
+    /// and the reset mask.
+    pub fn pjm_reset(
+        phi: &Rows,
+        phi_init: &Rows,
+        rule: &crate::control::ResetConfig,
+    ) -> R<(Rows, crate::control::ResetMask)> {
+        let (mut phi, phi1) = (mat3(phi, "pjm_reset")?, mat3(phi_init, "pjm_reset")?);
+        let resets = rule.apply(&mut phi, &phi1);
+        Ok((Rows::from_fn(3, 3, |i, j| phi[(i, j)]), resets))
+    }
+
+    /// `clamp(x, lo, hi)`: f64::clamp panics on lo > hi; this returns lo then, and NaN
+    /// stays NaN.
+    pub fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+        if x < lo {
+            lo
+        } else if x > hi {
+            hi
+        } else {
+            x
+        }
+    }
+
+    /// `log(x, base)`.
+    pub fn log_base(x: f64, base: f64) -> f64 {
+        libm::log(x) / libm::log(base)
+    }
+}
+
+/// Vector and matrix helpers (their arithmetic: [`la`]).
 fn register_linear_algebra(e: &mut Engine) {
-    type R<T> = Result<T, Box<EvalAltResult>>;
     e.register_fn("dot", |a: rhai::Array, b: rhai::Array| -> R<f64> {
         dot_of(&floats(&a, "dot")?, &floats(&b, "dot")?)
     });
@@ -244,99 +375,63 @@ fn register_linear_algebra(e: &mut Engine) {
         "mat_vec",
         |m: rhai::Array, v: rhai::Array| -> R<rhai::Array> {
             let v = floats(&v, "mat_vec")?;
-            let m = rows(&m, "mat_vec")?;
-            m.iter()
-                .map(|r| dot_of(r, &v).map(Dynamic::from_float))
-                .collect()
+            Ok(float_array(&la::mat_vec(&rows(&m, "mat_vec")?, &v)?))
         },
     );
     e.register_fn(
         "mat_t_vec",
         |m: rhai::Array, v: rhai::Array| -> R<rhai::Array> {
             let (m, v) = (rows(&m, "mat_t_vec")?, floats(&v, "mat_t_vec")?);
-            if m.count != v.len() {
-                return Err(format!("mat_t_vec: {} rows, vector of {}", m.count, v.len()).into());
-            }
-            (0..m.width)
-                .map(|j| dot_of(&m.col(j), &v).map(Dynamic::from_float))
-                .collect()
+            Ok(float_array(&la::mat_t_vec(&m, &v)?))
         },
     );
     e.register_fn("frobenius_sq", |m: rhai::Array| -> R<f64> {
-        // Column by column, each column's squares summed downwards (nalgebra's norm_squared).
-        let m = rows(&m, "frobenius_sq")?;
-        (0..m.width).try_fold(0.0, |s, j| {
-            let c = m.col(j);
-            Ok(s + dot_of(&c, &c)?)
-        })
+        la::frobenius_sq(&rows(&m, "frobenius_sq")?)
     });
     let zip = |name: &'static str, f: fn(f64, f64) -> f64| {
         move |a: rhai::Array, b: rhai::Array| -> R<rhai::Array> {
             let (a, b) = (floats(&a, name)?, floats(&b, name)?);
-            if a.len() != b.len() {
-                return Err(format!("{name}: lengths {} and {}", a.len(), b.len()).into());
-            }
-            Ok(float_array(a.iter().zip(b.iter()).map(|(x, y)| f(*x, *y))))
+            Ok(float_array(&la::zip(name, &a, &b, f)?))
         }
     };
     register_matrix_helpers(e);
-    e.register_fn("vec_add", zip("vec_add", |x, y| x + y));
-    e.register_fn("vec_sub", zip("vec_sub", |x, y| x - y));
-    e.register_fn("vec_mul", zip("vec_mul", |x, y| x * y));
+    for (name, f) in ZIPS {
+        e.register_fn(name, zip(name, f));
+    }
     e.register_fn("vec_scale", |a: rhai::Array, s: f64| -> R<rhai::Array> {
-        Ok(float_array(floats(&a, "vec_scale")?.iter().map(|x| x * s)))
+        Ok(float_array(&la::scale(&floats(&a, "vec_scale")?, s)))
     });
 }
 
-/// A 3×3 matrix (array of rows) from a script value, or a runtime error naming `what`.
-fn mat3(m: &rhai::Array, what: &str) -> Result<crate::Mat3, Box<EvalAltResult>> {
-    let r = rows(m, what)?;
-    if r.count != 3 || r.width != 3 {
-        return Err(format!(
-            "{what}: a 3×3 matrix is needed, got {}×{}",
-            r.count, r.width
-        )
-        .into());
-    }
-    Ok(crate::Mat3::from_fn(|i, j| r.row(i)[j]))
-}
-
-/// A script matrix (array of rows) of `count` rows of `width` numbers, element (i, j) = f(i, j).
-fn matrix_array(count: usize, width: usize, f: impl Fn(usize, usize) -> f64) -> rhai::Array {
-    (0..count)
-        .map(|i| Dynamic::from_array(float_array((0..width).map(|j| f(i, j)))))
-        .collect()
-}
+/// The element-wise helpers: name and operation.
+pub(super) const ZIPS: [(&str, Binary); 3] = [
+    ("vec_add", |x, y| x + y),
+    ("vec_sub", |x, y| x - y),
+    ("vec_mul", |x, y| x * y),
+];
 
 /// Matrix helpers for estimators written as scripts (eq 17 in three calls, §3.2's reset in
 /// one): each runs natively, element by element in the built-in's order, so a script using
 /// them reproduces the built-in MFAC bit for bit at a fraction of an interpreted loop's cost.
 fn register_matrix_helpers(e: &mut Engine) {
-    type R<T> = Result<T, Box<EvalAltResult>>;
     e.register_fn(
         "outer",
         |a: rhai::Array, b: rhai::Array| -> R<rhai::Array> {
             let (a, b) = (floats(&a, "outer")?, floats(&b, "outer")?);
-            Ok(matrix_array(a.len(), b.len(), |i, j| a[i] * b[j]))
+            Ok(matrix_array(&la::outer(&a, &b)))
         },
     );
     e.register_fn(
         "mat_add",
         |a: rhai::Array, b: rhai::Array| -> R<rhai::Array> {
             let (a, b) = (rows(&a, "mat_add")?, rows(&b, "mat_add")?);
-            if a.count != b.count || a.width != b.width {
-                return Err("mat_add: matrices of different sizes".into());
-            }
-            Ok(matrix_array(a.count, a.width, |i, j| {
-                a.row(i)[j] + b.row(i)[j]
-            }))
+            Ok(matrix_array(&la::mat_add(&a, &b)?))
         },
     );
     e.register_fn("mat_scale", |a: rhai::Array, s: f64| -> R<rhai::Array> {
-        let a = rows(&a, "mat_scale")?;
-        Ok(matrix_array(a.count, a.width, |i, j| a.row(i)[j] * s))
+        Ok(matrix_array(&la::mat_scale(&rows(&a, "mat_scale")?, s)))
     });
-    // §3.2's reset rule, the built-in's own code (ResetConfig::apply); returns #{phi, resets}.
+    // Returns #{phi, resets}.
     #[allow(clippy::too_many_arguments)]
     fn pjm_reset(
         phi: rhai::Array,
@@ -346,7 +441,7 @@ fn register_matrix_helpers(e: &mut Engine) {
         alpha: f64,
         enabled: bool,
         learn_couplings: bool,
-    ) -> Result<rhai::Map, Box<EvalAltResult>> {
+    ) -> R<rhai::Map> {
         let rule = crate::control::ResetConfig {
             beta1,
             beta2,
@@ -354,13 +449,10 @@ fn register_matrix_helpers(e: &mut Engine) {
             enabled,
             learn_couplings,
         };
-        let (mut phi, phi1) = (mat3(&phi, "pjm_reset")?, mat3(&phi_init, "pjm_reset")?);
-        let resets = rule.apply(&mut phi, &phi1);
+        let (phi, phi_init) = (rows(&phi, "pjm_reset")?, rows(&phi_init, "pjm_reset")?);
+        let (phi, resets) = la::pjm_reset(&phi, &phi_init, &rule)?;
         let mut out = rhai::Map::new();
-        out.insert(
-            "phi".into(),
-            Dynamic::from_array(matrix_array(3, 3, |i, j| phi[(i, j)])),
-        );
+        out.insert("phi".into(), Dynamic::from_array(matrix_array(&phi)));
         out.insert("resets".into(), Dynamic::from_int(resets.into()));
         Ok(out)
     }

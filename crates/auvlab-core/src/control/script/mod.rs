@@ -81,6 +81,7 @@
 //! its documented exception to the core's no-allocation rule.
 
 mod engine;
+mod fast;
 mod run;
 
 pub use engine::limits;

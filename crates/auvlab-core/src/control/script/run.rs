@@ -6,6 +6,7 @@ use std::sync::Arc;
 use rhai::{Array, Dynamic, Engine, Map, Scope, AST, FLOAT, INT};
 
 use super::engine::{self, FIXED};
+use super::fast::{self, Program, V};
 use crate::control::controller::{BuildContext, Controller, PjmView};
 use crate::control::{ControllersConfig, ResetMask};
 use crate::{Mat3, Vec3};
@@ -28,6 +29,13 @@ pub struct ScriptController {
     has_pjm: bool,
     pjm: Option<PjmView>,
     failure: Option<String>,
+    /// The body lowered for the fast path ([`super::fast`]), `None` where it stays in Rhai.
+    fast: Option<Arc<Program>>,
+    /// The fast path's variables; while it runs, `state` lives here (slot of `state` in
+    /// [`FIXED`]), not in `scope`.
+    frame: Vec<V>,
+    /// Samples the fast path handed to Rhai.
+    interpreted_samples: usize,
 }
 
 impl std::fmt::Debug for ScriptController {
@@ -177,6 +185,12 @@ impl ScriptController {
     /// compiles the script and runs its `init`; if either fails (a config that was checked
     /// only fails in `init`), the controller reports the failure at its first sample.
     pub fn new(ctx: &BuildContext, slot: usize) -> Self {
+        Self::with_fast_path(ctx, slot, true)
+    }
+
+    /// [`Self::new`], with the fast path ([`super::fast`]) or, `fast` false, every sample in
+    /// Rhai's interpreter: the reference the fast path is tested against.
+    pub fn with_fast_path(ctx: &BuildContext, slot: usize, fast: bool) -> Self {
         let spec = ctx.params.scripts.get(slot);
         let name = super::name_in(ctx.params, slot).to_string();
         let engine = Arc::new(engine::engine());
@@ -208,6 +222,9 @@ impl ScriptController {
             has_pjm: false,
             pjm: None,
             failure: None,
+            fast: None,
+            frame: Vec::new(),
+            interpreted_samples: 0,
         };
         let source = spec.map_or("", |s| s.source.as_str());
         let started = engine::compile(&c.engine, source)
@@ -215,8 +232,39 @@ impl ScriptController {
             .and_then(|ast| c.start(ast, init_ctx));
         if let Err(msg) = started {
             c.fail_with(msg);
+        } else if fast {
+            c.start_fast_path();
         }
         c
+    }
+
+    /// Lowers the body for the fast path and moves the fixed variables into its frame; a
+    /// script it cannot take (or whose state holds a type it does not carry) stays in Rhai.
+    fn start_fast_path(&mut self) {
+        let Some(program) = self.ast.as_deref().and_then(|ast| Program::lower(ast).ok()) else {
+            return;
+        };
+        let mut frame = vec![V::Unit; program.slots()];
+        for (slot, name) in FIXED.iter().enumerate() {
+            match self.scope.get(name).and_then(V::from_dynamic) {
+                Some(v) => frame[slot] = v,
+                None => return,
+            }
+        }
+        self.frame = frame;
+        self.fast = Some(Arc::new(program));
+    }
+
+    /// Whether its samples run on the fast path ([`super::fast`]) rather than in Rhai's
+    /// interpreter (a script the fast path cannot take runs in the interpreter throughout).
+    pub fn uses_fast_path(&self) -> bool {
+        self.fast.is_some()
+    }
+
+    /// How many samples so far ran in Rhai's interpreter although the fast path was on
+    /// (the fast path hands a sample over on any doubt; see [`super::fast`]).
+    pub fn interpreted_samples(&self) -> usize {
+        self.interpreted_samples
     }
 
     /// Runs `init` (if the script has one) into `state` and reads its PJM view.
@@ -262,6 +310,9 @@ impl ScriptController {
 
     /// The current `state` map of the script (for views that show a script's memory).
     pub fn state(&self) -> Option<Map> {
+        if self.fast.is_some() {
+            return self.frame[fast::STATE_SLOT].to_dynamic().try_cast::<Map>();
+        }
         self.scope
             .get("state")
             .and_then(|d| d.clone().try_cast::<Map>())
@@ -271,8 +322,72 @@ impl ScriptController {
         self.failure = Some(format!("script controller '{}': {msg}", self.name));
     }
 
-    /// One sample of the script: ū(k) or the error text.
+    /// One sample of the script: ū(k) or the error text. On the fast path unless it hands
+    /// the sample over, then in Rhai with the state as the sample found it.
     fn run(&mut self, x: &Vec3, refs: &[Vec3]) -> Result<Vec3, String> {
+        let Some(program) = self.fast.clone() else {
+            return self.interpret(x, refs);
+        };
+        let state = self.frame[fast::STATE_SLOT].clone();
+        let f = &mut self.frame;
+        let base = FIXED.len();
+        f[base] = V::Int(self.k as rhai::INT);
+        f[base + 1] = V::Float(self.k as FLOAT * self.ts);
+        set_vec(&mut f[base + 2], x);
+        set_refs(&mut f[base + 3], refs);
+        set_vec(&mut f[base + 4], &self.u_prev);
+        if let Some(out) = program.run(f) {
+            if let (Some(u), Some(pjm)) = (three_v(&out), self.pjm_fast()) {
+                self.pjm = pjm;
+                return Ok(u.zip_map(&self.u_limit, |v, lim| v.clamp(-lim, lim)));
+            }
+            // A malformed output or state: Rhai's run below gives the message.
+        }
+        self.interpreted_samples += 1;
+        self.scope.set_value("state", state.to_dynamic());
+        let out = self.interpret(x, refs);
+        let state = self.scope.get("state").and_then(V::from_dynamic);
+        match state {
+            Some(state) => self.frame[fast::STATE_SLOT] = state,
+            // The script put a value in its state the fast path does not carry.
+            None => self.fast = None,
+        }
+        out
+    }
+
+    /// The PJM view of the fast path's state, `Some(None)` without one; `None` when the
+    /// state is malformed (Rhai's run then says how).
+    fn pjm_fast(&self) -> Option<Option<PjmView>> {
+        if !self.has_pjm {
+            return Some(None);
+        }
+        let V::Map(state) = &self.frame[fast::STATE_SLOT] else {
+            return None;
+        };
+        let phi = mat3_v(state.get("phi")?)?;
+        let phi_pred = match state.get("phi_pred") {
+            Some(m) => mat3_v(m)?,
+            None => phi,
+        };
+        let f_d = match state.get("f_d") {
+            Some(v) => three_v(v)?,
+            None => Vec3::zeros(),
+        };
+        let resets = match state.get("resets") {
+            Some(V::Int(i)) => ResetMask::try_from(*i).ok().filter(|&i| i < 1 << 9)?,
+            Some(_) => return None,
+            None => 0,
+        };
+        Some(Some(PjmView {
+            phi,
+            phi_pred,
+            f_d,
+            resets,
+        }))
+    }
+
+    /// One sample in Rhai's interpreter.
+    fn interpret(&mut self, x: &Vec3, refs: &[Vec3]) -> Result<Vec3, String> {
         let ast = self.ast.clone().ok_or("the script did not start")?;
         let base = self.scope.len();
         let k = self.k;
@@ -297,6 +412,72 @@ impl ScriptController {
         }
         Ok(u.zip_map(&self.u_limit, |v, lim| v.clamp(-lim, lim)))
     }
+}
+
+fn vec_v(v: &Vec3) -> V {
+    V::Arr(v.iter().map(|&c| V::Float(c)).collect())
+}
+
+/// `*slot = vec_v(v)`, in place when the last sample's array is no longer shared.
+fn set_vec(slot: &mut V, v: &Vec3) {
+    if let V::Arr(a) = slot {
+        if let Some(a @ [_, _, _]) = Arc::get_mut(a) {
+            for (e, &c) in a.iter_mut().zip(v.iter()) {
+                *e = V::Float(c);
+            }
+            return;
+        }
+    }
+    *slot = vec_v(v);
+}
+
+/// `*slot` = the references as an array of arrays, in place where it can be (as [`set_vec`]).
+fn set_refs(slot: &mut V, refs: &[Vec3]) {
+    if let V::Arr(a) = slot {
+        if let Some(a) = Arc::get_mut(a).filter(|a| a.len() == refs.len()) {
+            for (e, r) in a.iter_mut().zip(refs) {
+                set_vec(e, r);
+            }
+            return;
+        }
+    }
+    *slot = V::Arr(refs.iter().map(vec_v).collect());
+}
+
+/// Three finite numbers, `None` otherwise (what [`three`] accepts).
+fn three_v(v: &V) -> Option<Vec3> {
+    let V::Arr(a) = v else { return None };
+    if a.len() != 3 {
+        return None;
+    }
+    let mut out = Vec3::zeros();
+    for (o, e) in out.iter_mut().zip(a.iter()) {
+        *o = match e {
+            V::Float(x) => *x,
+            V::Int(i) => *i as FLOAT,
+            _ => return None,
+        };
+        if !o.is_finite() {
+            return None;
+        }
+    }
+    Some(out)
+}
+
+/// A 3×3 array of finite numbers, `None` otherwise (what [`three_by_three`] accepts).
+fn mat3_v(v: &V) -> Option<Mat3> {
+    let V::Arr(rows) = v else { return None };
+    if rows.len() != 3 {
+        return None;
+    }
+    let mut m = Mat3::zeros();
+    for (r, row) in rows.iter().enumerate() {
+        let row = three_v(row)?;
+        for c in 0..3 {
+            m[(r, c)] = row[c];
+        }
+    }
+    Some(m)
 }
 
 impl Controller for ScriptController {
