@@ -34,8 +34,9 @@ struct EditorState {
     template: usize,
     /// Per slot: the text being edited and the config entry it started from.
     drafts: [Option<Draft>; MAX_SCRIPTS],
-    /// The last source checked and its verdict (checked again only when it changes).
-    checked: Option<(String, Result<(), ScriptError>)>,
+    /// The last source checked, its verdict and whether it runs on the fast path (checked
+    /// again only when it changes).
+    checked: Option<(String, Result<(), ScriptError>, Result<(), &'static str>)>,
     /// A script Run could not put into the config, and why (shown while it is unchanged).
     refused: Option<(ScriptSpec, String)>,
 }
@@ -108,6 +109,7 @@ fn editor_body(
     }
     let marked = marked_line(&verdict, &spec, entry.as_ref(), view, slot);
     run |= code_ui(ui, &mut spec.source, marked);
+    engine_note_ui(ui, st);
     help_ui(ui);
     if run && check_cached(st, &spec.source).is_ok() {
         // Checked as a whole before it replaces the config (a name taken by another
@@ -284,13 +286,31 @@ fn template_name(file: &str) -> String {
 /// The check of `source`, cached while it stays the same.
 fn check_cached(st: &mut EditorState, source: &str) -> Result<(), ScriptError> {
     match &st.checked {
-        Some((s, v)) if s == source => v.clone(),
+        Some((s, v, _)) if s == source => v.clone(),
         _ => {
             let v = script::check_source(source);
-            st.checked = Some((source.to_string(), v.clone()));
+            let fast = v
+                .as_ref()
+                .map_or(Ok(()), |_| script::fast_path_verdict(source));
+            st.checked = Some((source.to_string(), v.clone(), fast));
             v
         }
     }
+}
+
+/// Under the code: which engine runs the script (checked with it), so that a user whose law
+/// runs slowly sees why.
+fn engine_note_ui(ui: &mut Ui, st: &EditorState) {
+    let Some((_, Ok(()), fast)) = &st.checked else {
+        return;
+    };
+    let text = match fast {
+        Ok(()) => "Runs on the fast path (about 4× quicker than Rhai's interpreter).".to_string(),
+        Err(what) => format!(
+            "Runs in Rhai's interpreter, about 4× slower: the fast path does not take {what}."
+        ),
+    };
+    ui.label(RichText::new(text).weak().small());
 }
 
 /// The line to mark (1-based): a parse error's, else the line of the run's runtime error if the run

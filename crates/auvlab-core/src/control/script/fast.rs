@@ -289,14 +289,19 @@ struct Lowering<'a> {
     names: Vec<(&'a str, usize, bool)>,
     slots: usize,
     script_fns: Vec<(String, usize)>,
+    /// The values of the fixed variables before `state` (they never change in a run).
+    fixed: &'a [V],
 }
 
 impl Program {
     /// Lowers `ast`'s body, or says what keeps it in Rhai's interpreter.
-    pub(super) fn lower(ast: &AST) -> Result<Program, Unsupported> {
+    /// `fixed` holds the values of the [`FIXED`] variables before `state`: reads of their
+    /// elements and properties (`p.zeta`, `u_limit[0]`) are folded to constants.
+    pub(super) fn lower(ast: &AST, fixed: &[V]) -> Result<Program, Unsupported> {
         let mut l = Lowering {
             names: Vec::new(),
             slots: 0,
+            fixed,
             script_fns: ast
                 .iter_fn_def()
                 .map(|f| (f.name.to_string(), f.params.len()))
@@ -516,7 +521,11 @@ impl<'a> Lowering<'a> {
                     Step::Prop(_) => true,
                     Step::Index(n) => matches!(n, Node::Const(_) | Node::Slot(_)),
                 });
-                Node::Chain(Box::new(self.expr(base)?), steps, simple)
+                let base = self.expr(base)?;
+                match self.folded(&base, &steps) {
+                    Some(v) => Node::Const(v),
+                    None => Node::Chain(Box::new(base), steps, simple),
+                }
             }
             Expr::FnCall(f, _) => self.call(f)?,
             Expr::And(items, _) => Node::And(self.exprs(items)?),
@@ -524,6 +533,21 @@ impl<'a> Lowering<'a> {
             Expr::Stmt(b) => Node::Block(self.block(b)?),
             _ => return Err("an expression kind (method call, closure, char, interpolation, …)"),
         })
+    }
+
+    /// The value of a chain into a fixed variable through properties and constant indices,
+    /// `None` for any other chain or one that would fail (left to run time).
+    fn folded(&self, base: &Node, steps: &[Step]) -> Option<V> {
+        let Node::Slot(slot) = base else { return None };
+        let mut at = self.fixed.get(*slot)?;
+        for step in steps {
+            at = match (at, step) {
+                (V::Map(m), Step::Prop(p)) => m.get(p).unwrap_or(&V::Unit),
+                (V::Arr(a), Step::Index(Node::Const(V::Int(i)))) => &a[index(*i, a.len()).ok()?],
+                _ => return None,
+            };
+        }
+        Some(at.clone())
     }
 
     /// A chain `base[i].p…`: Rhai nests it to the right (`Index { lhs: base, rhs: Index {

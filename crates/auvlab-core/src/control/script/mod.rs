@@ -79,6 +79,18 @@
 //! bit-identical results natively and in wasm32. Unlike the built-ins, a script lane
 //! allocates on every sample (the interpreter's values and the variables above); that is
 //! its documented exception to the core's no-allocation rule.
+//!
+//! Samples run on a *fast path* where they can (`fast.rs`): the body is lowered once from
+//! Rhai's syntax tree to a tree of its own with variables resolved to slots, reads of the
+//! fixed variables (`p.zeta`) folded and arrays shared copy-on-write, about four times
+//! cheaper than Rhai's interpreter for the MFAC template. It takes the constructs a law
+//! uses; a script with others (its own functions, method calls, `switch`, …) runs in the
+//! interpreter throughout ([`ScriptController::uses_fast_path`]). On any doubt at run time
+//! (a type it does not handle, an integer overflow, an index out of range, a value near a
+//! limit, half the operation limit) it hands that sample, with the state as the sample found
+//! it, to the interpreter, so every result and every error text is Rhai's own
+//! ([`ScriptController::interpreted_samples`]); differential tests hold the two paths to
+//! the same bits.
 
 mod engine;
 mod fast;
@@ -175,6 +187,14 @@ impl std::error::Error for ScriptError {}
 /// call. The error says the line and column.
 pub fn check_source(source: &str) -> Result<(), ScriptError> {
     engine::compile(&engine::engine(), source).map(|_| ())
+}
+
+/// Whether `source` (a script that parses) runs on the fast path, or what it uses that keeps
+/// it in Rhai's interpreter (a phrase such as "a method call"); see *Determinism and cost*.
+/// For the editor, which tells the user.
+pub fn fast_path_verdict(source: &str) -> Result<(), &'static str> {
+    let ast = engine::compile(&engine::engine(), source).map_err(|_| "a parse error")?;
+    fast::Program::lower(&ast, &[]).map(|_| ())
 }
 
 /// Where a script's run failed, read back from its lane's divergence text (the result of a

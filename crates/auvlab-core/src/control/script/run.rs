@@ -241,16 +241,18 @@ impl ScriptController {
     /// Lowers the body for the fast path and moves the fixed variables into its frame; a
     /// script it cannot take (or whose state holds a type it does not carry) stays in Rhai.
     fn start_fast_path(&mut self) {
-        let Some(program) = self.ast.as_deref().and_then(|ast| Program::lower(ast).ok()) else {
-            return;
-        };
-        let mut frame = vec![V::Unit; program.slots()];
-        for (slot, name) in FIXED.iter().enumerate() {
-            match self.scope.get(name).and_then(V::from_dynamic) {
-                Some(v) => frame[slot] = v,
-                None => return,
-            }
-        }
+        let fixed: Option<Vec<V>> = FIXED
+            .iter()
+            .map(|name| self.scope.get(name).and_then(V::from_dynamic))
+            .collect();
+        let Some(fixed) = fixed else { return };
+        let lowered = self
+            .ast
+            .as_deref()
+            .map(|ast| Program::lower(ast, &fixed[..fast::STATE_SLOT]));
+        let Some(Ok(program)) = lowered else { return };
+        let mut frame = fixed;
+        frame.resize(program.slots(), V::Unit);
         self.frame = frame;
         self.fast = Some(Arc::new(program));
     }
