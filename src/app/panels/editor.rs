@@ -305,9 +305,9 @@ fn engine_note_ui(ui: &mut Ui, st: &EditorState) {
         return;
     };
     let text = match fast {
-        Ok(()) => "Runs on the fast path (about 4× quicker than Rhai's interpreter).".to_string(),
+        Ok(()) => "Runs on the fast path: about a quarter of the work of Rhai's interpreter.".to_string(),
         Err(what) => format!(
-            "Runs in Rhai's interpreter, about 4× slower: the fast path does not take {what}."
+            "Runs in Rhai's interpreter, about 4× the fast path's work: the fast path does not take {what}."
         ),
     };
     ui.label(RichText::new(text).weak().small());
