@@ -29,7 +29,8 @@ pub struct ScriptController {
     has_pjm: bool,
     pjm: Option<PjmView>,
     failure: Option<String>,
-    /// The body lowered for the fast path (the script module's *Determinism and cost*), `None` where it stays in Rhai.
+    /// The body lowered for the fast path (the script module's *Determinism and cost*),
+    /// `None` where it stays in Rhai.
     fast: Option<Arc<Program>>,
     /// The fast path's variables; while it runs, `state` lives here (slot of `state` in
     /// [`FIXED`]), not in `scope`.
@@ -188,7 +189,8 @@ impl ScriptController {
         Self::with_fast_path(ctx, slot, true)
     }
 
-    /// [`Self::new`], with the fast path (the script module's *Determinism and cost*) or, `fast` false, every sample in
+    /// [`Self::new`], with the fast path (the script module's *Determinism and cost*) or,
+    /// `fast` false, every sample in
     /// Rhai's interpreter: the reference the fast path is tested against.
     pub fn with_fast_path(ctx: &BuildContext, slot: usize, fast: bool) -> Self {
         let spec = ctx.params.scripts.get(slot);
@@ -257,14 +259,16 @@ impl ScriptController {
         self.fast = Some(Arc::new(program));
     }
 
-    /// Whether its samples run on the fast path (the script module's *Determinism and cost*) rather than in Rhai's
+    /// Whether its samples run on the fast path (the script module's *Determinism and
+    /// cost*) rather than in Rhai's
     /// interpreter (a script the fast path cannot take runs in the interpreter throughout).
     pub fn uses_fast_path(&self) -> bool {
         self.fast.is_some()
     }
 
     /// How many samples so far ran in Rhai's interpreter although the fast path was on
-    /// (the fast path hands a sample over on any doubt; see the script module's *Determinism and cost*).
+    /// (the fast path hands a sample over on any doubt; see the script module's
+    /// *Determinism and cost*).
     pub fn interpreted_samples(&self) -> usize {
         self.interpreted_samples
     }
