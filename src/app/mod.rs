@@ -69,6 +69,8 @@ pub struct AuvLabApp {
     platform: Box<dyn Platform>,
     /// The link fragment last set (to set it only when it changes).
     last_hash: String,
+    /// A result came during a drag and the link has not followed it yet.
+    link_behind: bool,
     /// The last result generation published to the page (`window.auvlabShown`).
     published_generation: u64,
     /// Whether the parameter panel on the left is open (the menu bar's *Parameters* toggles
@@ -153,6 +155,7 @@ impl AuvLabApp {
             inbox: Inbox::default(),
             platform,
             last_hash: String::new(),
+            link_behind: false,
             published_generation: 0,
             side_panel: true,
             was_presenting: false,
@@ -460,7 +463,12 @@ impl AuvLabApp {
         // No pointer button held: no drag going on, so a run owed its true Jacobian may start.
         let settled = !ctx.input(|i| i.pointer.any_down());
         let completed = self.runner.advance(settled);
-        if completed {
+        // The link follows once the pointer is released, not each result of a drag: the
+        // browser's history.replaceState took about 7 ms a result in Chromium (a profile of
+        // a λ drag), half the frame that shows it.
+        self.link_behind |= completed;
+        if self.link_behind && settled {
+            self.link_behind = false;
             self.update_link(ctx);
         }
         completed
@@ -481,7 +489,9 @@ impl AuvLabApp {
         self.refresh_pins(1);
         let dt = ctx.input(|i| i.stable_dt) as f64;
         self.runner.tick(dt.min(0.1), self.state.speed.factor());
-        if self.runner.busy() || self.runner.playing {
+        // A run on the runner's service (the browser's worker) wakes the UI when it is back:
+        // frames meanwhile would only redraw the last result.
+        if self.runner.needs_frames() || self.runner.playing {
             ctx.request_repaint();
         } else if let Some(after) = self.batch.repaint_after(ctx.input(|i| i.time)) {
             ctx.request_repaint_after(after);

@@ -9,6 +9,14 @@
 //! as much work again) is left out of a run unless a panel that shows it is open; the run
 //! with it follows once the pointer is released, so a slider drag pays only for the paths
 //! and the metrics table (issue 30).
+//!
+//! Where a [`RunService`] is attached (the browser's run worker, `web::dashboard`), runs are
+//! computed there instead, whole, while the frames only draw: the last complete result stays
+//! on screen until the next one arrives, which wakes the UI. One run is out at a time; a
+//! request made meanwhile waits, and only the newest one. Until the service is ready, or if
+//! it fails, runs are stepped in frames as above.
+
+pub mod transfer;
 
 use std::sync::Arc;
 
@@ -18,17 +26,43 @@ use crate::core::sim::{Recording, RunResult, Simulation};
 use crate::core::trajectory::Preset;
 use crate::core::valid::ValidConfig;
 
-/// Samples simulated per frame (for all controllers together): more than a paper scenario
-/// has (4,201), so that a slider drag shows its result in the frame that handles it; 40–65
-/// ms in headless Chromium with the time series and the true Jacobian, which a drag now
-/// leaves out unless the PJM tab is open (README, Benchmarks).
-/// Longer runs are stepped over several frames.
+/// Samples simulated per frame (for all controllers together) where runs are stepped in
+/// frames (in the browser until the run worker has loaded, or if it fails): more than a
+/// paper scenario has (4,201), so that a slider drag shows its result in the frame that
+/// handles it. Longer runs are stepped over several frames.
 #[cfg(target_arch = "wasm32")]
 pub const SAMPLES_PER_FRAME: usize = 4500;
 /// Samples simulated per frame (for all controllers together): more than a paper scenario
 /// has (4,201), about 20 ms of a release build.
 #[cfg(not(target_arch = "wasm32"))]
 pub const SAMPLES_PER_FRAME: usize = 10_000;
+
+/// A run computed away from the frames, as it comes back.
+pub enum Reply {
+    /// Packed ([`transfer::pack`]): the metrics as JSON text and the series.
+    Packed {
+        /// The lanes' metrics and stops (JSON text).
+        meta: String,
+        /// The series.
+        data: Box<dyn transfer::Source>,
+    },
+    /// Its metrics would not come back exactly (a NaN or an infinite one): the page computes
+    /// it itself.
+    Local,
+}
+
+/// Somewhere that computes the dashboard's runs away from the frames (the browser's run
+/// worker): it answers the runs submitted in the order they were, and wakes the UI when an
+/// answer arrives.
+pub trait RunService {
+    /// Whether it takes runs now (a worker has loaded).
+    fn ready(&self) -> bool;
+    /// Starts computing `cfg`; an error says why it cannot (the service is then dropped).
+    fn submit(&mut self, cfg: &Config) -> Result<(), String>;
+    /// The answer to the oldest submitted run, if it came; an error if the service failed
+    /// (it is then dropped, and the run is computed in frames).
+    fn take(&mut self) -> Option<Result<Reply, String>>;
+}
 
 /// A finished run, ready to draw.
 #[derive(Debug)]
@@ -89,6 +123,12 @@ pub struct Runner {
     /// Whether a pointer button is held (a slider drag, say): runs then leave the true
     /// Jacobian out even where it is shown, and the run with it follows on release.
     dragging: bool,
+    /// Where runs are computed away from the frames, if anywhere.
+    service: Option<Box<dyn RunService>>,
+    /// The run the service is computing.
+    in_flight: Option<ValidConfig>,
+    /// The newest run requested while one was in flight: it goes out when that one is back.
+    queued: Option<ValidConfig>,
 }
 
 impl Runner {
@@ -109,8 +149,37 @@ impl Runner {
         Ok(())
     }
 
-    /// Starts `cfg`, recording into the buffers of the run in progress or of the spare.
+    /// Computes runs on `service` from now on (once it is ready).
+    pub fn set_service(&mut self, service: Box<dyn RunService>) {
+        self.service = Some(service);
+    }
+
+    /// Starts `cfg` on the service if it is ready (or queues it behind the run out there),
+    /// else in frames.
     fn start(&mut self, cfg: &ValidConfig) {
+        let Some(service) = self.service.as_mut().filter(|s| s.ready()) else {
+            return self.start_local(cfg);
+        };
+        // A run in frames is dropped, as a newer request drops it there; its buffers stay.
+        if let Some(job) = self.job.take() {
+            self.spare = Some(job.into_result());
+        }
+        if self.in_flight.is_some() {
+            self.queued = Some(cfg.clone());
+            return;
+        }
+        match service.submit(cfg.config()) {
+            Ok(()) => self.in_flight = Some(cfg.clone()),
+            Err(_) => {
+                self.service = None;
+                self.start_local(cfg);
+            }
+        }
+    }
+
+    /// Starts `cfg` in frames, recording into the buffers of the run in progress or of the
+    /// spare.
+    fn start_local(&mut self, cfg: &ValidConfig) {
         let old = self.job.take().map(Simulation::into_result);
         let recording = match old.or_else(|| self.spare.take()) {
             Some(old) => Recording::Into(Box::new(old)),
@@ -137,7 +206,7 @@ impl Runner {
     /// Starts the owed run (with the true Jacobian), if any, unless a run is in progress or
     /// a drag is going on.
     fn pay_owed(&mut self) {
-        if self.job.is_none() && !self.dragging {
+        if !self.busy() && !self.dragging {
             if let Some(cfg) = self.owed.take() {
                 self.start(&cfg);
             }
@@ -149,8 +218,14 @@ impl Runner {
         self.job.as_ref().is_some_and(|j| j.samples_done() == 0)
     }
 
-    /// Whether a run is in progress.
+    /// Whether a run is in progress (in frames or on the service).
     pub fn busy(&self) -> bool {
+        self.job.is_some() || self.in_flight.is_some()
+    }
+
+    /// Whether the run in progress needs frames to go on (one stepped in frames; the
+    /// service wakes the UI itself when its answer comes).
+    pub fn needs_frames(&self) -> bool {
         self.job.is_some()
     }
 
@@ -173,6 +248,10 @@ impl Runner {
         if settled {
             self.pay_owed();
         }
+        if let Some(result) = self.poll_service() {
+            self.show(result);
+            return true;
+        }
         let Some(job) = self.job.as_mut() else {
             return false;
         };
@@ -186,11 +265,41 @@ impl Runner {
         let Some(job) = self.job.take() else {
             return false;
         };
+        self.show(job.into_result());
+        true
+    }
+
+    /// The service's answer to the run in flight, if it came and could be read; sends the
+    /// queued run out. A run the service could not give back is started in frames.
+    fn poll_service(&mut self) -> Option<RunResult> {
+        self.in_flight.as_ref()?;
+        let reply = self.service.as_mut()?.take()?;
+        let cfg = self.in_flight.take()?;
+        let result = match reply {
+            Ok(Reply::Packed { meta, data }) => {
+                transfer::unpack(&meta, &*data, cfg.config().clone(), self.spare.take()).ok()
+            }
+            Ok(Reply::Local) => None,
+            Err(_) => {
+                self.service = None;
+                None
+            }
+        };
+        // The newest request goes next; a run it supersedes is not needed any more.
+        match self.queued.take() {
+            Some(next) => self.start(&next),
+            None if result.is_none() => self.start_local(&cfg),
+            None => {}
+        }
+        result
+    }
+
+    /// Puts a finished run on screen (the cursor stays at the end if it was there).
+    fn show(&mut self, result: RunResult) {
         let old_duration = self.view.as_ref().map(|v| v.duration);
         let at_end = old_duration.is_none_or(|d| self.cursor >= d - 1e-9);
-        let duration = job.config().duration();
-        let sample_time = job.config().simulation.sample_time;
-        let result = job.into_result();
+        let duration = result.config.duration();
+        let sample_time = result.config.simulation.sample_time;
         let paper = crate::app::state::preset_of(&result.config);
         let previous = self.view.replace(Arc::new(RunView {
             result,
@@ -209,7 +318,6 @@ impl Runner {
             self.cursor.min(duration)
         };
         self.generation += 1;
-        true
     }
 
     /// Moves the cursor by `dt` seconds of real time at `factor` simulated seconds per second.
@@ -389,6 +497,103 @@ mod tests {
         while !r.advance(true) {}
         assert!(!r.truth_owed());
         assert_eq!(r.view.as_ref().unwrap().result, full);
+    }
+
+    /// A service in the test's hands: it answers (computing the run natively and packing
+    /// it, as the browser's worker does) only when told to.
+    #[derive(Default)]
+    struct Fake {
+        ready: bool,
+        submitted: Vec<Config>,
+        answered: usize,
+        /// Answers it may give now: `Ok(true)` packed, `Ok(false)` "compute it yourself".
+        answers: std::collections::VecDeque<Result<bool, String>>,
+    }
+
+    struct Handle(std::rc::Rc<std::cell::RefCell<Fake>>);
+
+    impl RunService for Handle {
+        fn ready(&self) -> bool {
+            self.0.borrow().ready
+        }
+
+        fn submit(&mut self, cfg: &Config) -> Result<(), String> {
+            self.0.borrow_mut().submitted.push(cfg.clone());
+            Ok(())
+        }
+
+        fn take(&mut self) -> Option<Result<Reply, String>> {
+            let mut f = self.0.borrow_mut();
+            let answer = f.answers.pop_front()?;
+            let cfg = f.submitted[f.answered].clone();
+            f.answered += 1;
+            Some(answer.map(|packed| {
+                if !packed {
+                    return Reply::Local;
+                }
+                let p = transfer::pack(&Simulation::new(&cfg).unwrap().run()).unwrap();
+                Reply::Packed {
+                    meta: p.meta,
+                    data: Box::new(p.data),
+                }
+            }))
+        }
+    }
+
+    #[test]
+    fn issue_30_runs_on_a_service_come_whole_in_order_and_the_newest_request_wins() {
+        let fake = std::rc::Rc::new(std::cell::RefCell::new(Fake::default()));
+        let mut r = Runner::default();
+        r.set_service(Box::new(Handle(fake.clone())));
+        let mut cfg = Config::default();
+        cfg.simulation.duration = Some(20.0);
+        let run = |c: &Config| Simulation::new(c).unwrap().run();
+        // Not ready yet: in frames, as without a service.
+        r.request(&cfg).unwrap();
+        assert!(r.needs_frames());
+        while !r.advance(true) {}
+        assert_eq!(r.view.as_ref().unwrap().result, run(&cfg));
+        assert!(fake.borrow().submitted.is_empty());
+        // Ready: the run goes out and the frames only wait (no frames asked for).
+        fake.borrow_mut().ready = true;
+        let mut first = cfg.clone();
+        first.controllers.lambda = 1.0;
+        r.request(&first).unwrap();
+        assert!(r.busy() && !r.needs_frames() && !r.unstarted());
+        assert!(!r.advance(true) && !r.advance(true));
+        assert_eq!(r.generation, 1, "a result came before the service answered");
+        // Two more requests while it is out: only the newest goes, after it.
+        let mut second = cfg.clone();
+        second.controllers.lambda = 1.5;
+        r.request(&second).unwrap();
+        let mut third = cfg.clone();
+        third.controllers.lambda = 2.0;
+        r.request(&third).unwrap();
+        assert_eq!(fake.borrow().submitted.len(), 1);
+        fake.borrow_mut().answers.push_back(Ok(true));
+        assert!(r.advance(true));
+        assert_eq!(r.view.as_ref().unwrap().result, run(&first));
+        assert_eq!(fake.borrow().submitted, vec![first.clone(), third.clone()]);
+        fake.borrow_mut().answers.push_back(Ok(true));
+        assert!(r.advance(true));
+        assert_eq!(r.view.as_ref().unwrap().result, run(&third));
+        assert!(!r.busy());
+        // A run the service cannot send exactly is computed in frames (this short one in
+        // the frame that heard so).
+        r.request(&second).unwrap();
+        assert!(!r.advance(true));
+        fake.borrow_mut().answers.push_back(Ok(false));
+        while !r.advance(true) {}
+        assert_eq!(r.view.as_ref().unwrap().result, run(&second));
+        assert_eq!(r.generation, 4);
+        // A service that fails is dropped; its run and the later ones are computed in frames.
+        r.request(&first).unwrap();
+        fake.borrow_mut().answers.push_back(Err("trapped".into()));
+        while !r.advance(true) {}
+        assert_eq!(r.view.as_ref().unwrap().result, run(&first));
+        r.request(&third).unwrap();
+        assert!(r.needs_frames());
+        assert_eq!(fake.borrow().submitted.len(), 4);
     }
 
     #[test]

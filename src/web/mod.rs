@@ -15,6 +15,9 @@
 //! `observer_lmi(configJson)` is Theorem 2's certificate of the config's observer, the
 //! `observer_lmi` object of `auvlab stability --format json`; `observer_gains(configJson)`
 //! just its gains (the LMI design alone, with `observer.gains` `"lmi"`).
+//! `dashboard_run(configJson, spare)` is what the dashboard's run worker ([`dashboard`])
+//! calls: a whole run with its series, packed (into `spare`, a `Float64Array` the page sent
+//! back, where it fits).
 //!
 //! After each frame that shows a new result, `window.auvlabShown` is
 //! `{generation, at}`: the count of results shown so far and `performance.now()` (ms) at the
@@ -31,6 +34,7 @@
 //! took and the progress refresh interval chosen from it (s; the batch panel's progress pacer
 //! in `app/panels/batch`). The browser test times a sweep with it.
 
+pub mod dashboard;
 pub mod platform;
 pub mod workers;
 
@@ -91,10 +95,15 @@ async fn start_app() -> Result<(), StartError> {
             canvas,
             eframe::WebOptions::default(),
             Box::new(|cc| {
-                Ok(Box::new(crate::app::AuvLabApp::new(
-                    cc,
-                    Box::new(platform::Browser),
-                )))
+                let mut app = crate::app::AuvLabApp::new(cc, Box::new(platform::Browser));
+                // Without the worker the dashboard's runs stay in frames, as before.
+                match dashboard::RunWorker::start(&cc.egui_ctx) {
+                    Ok(worker) => app.runner.set_service(Box::new(worker)),
+                    Err(e) => web_sys::console::warn_1(
+                        &format!("dashboard runs stay in frames: {e}").into(),
+                    ),
+                }
+                Ok(Box::new(app))
             }),
         )
         .await

@@ -171,7 +171,7 @@ impl WorkerBatch {
         let glue = glue_url(&window).ok_or(WorkerError::NoGlue)?;
         let cores = window.navigator().hardware_concurrency() as usize;
         let count = cores.clamp(1, MAX_WORKERS).min(total.max(1));
-        let url = worker_url()?;
+        let url = script_url(WORKER_JS)?;
         let mut workers = Vec::with_capacity(count);
         let options = web_sys::WorkerOptions::new();
         options.set_type(web_sys::WorkerType::Module);
@@ -314,7 +314,7 @@ fn handlers_of(shared: &Rc<RefCell<Shared>>, w: usize) -> (Handler, Handler) {
 
 /// The URL of the page's wasm-bindgen script: Trunk preloads it with
 /// `<link rel="modulepreload" href="…/auvlab-<hash>.js">`.
-fn glue_url(window: &web_sys::Window) -> Option<String> {
+pub(super) fn glue_url(window: &web_sys::Window) -> Option<String> {
     let link = window
         .document()?
         .query_selector("link[rel=modulepreload][href$='.js']")
@@ -325,9 +325,9 @@ fn glue_url(window: &web_sys::Window) -> Option<String> {
         .as_string()
 }
 
-/// A `blob:` URL of the worker's script.
-fn worker_url() -> Result<String, WorkerError> {
-    let parts = js_sys::Array::of1(&WORKER_JS.into());
+/// A `blob:` URL of a worker's script.
+pub(super) fn script_url(script: &str) -> Result<String, WorkerError> {
+    let parts = js_sys::Array::of1(&script.into());
     let options = web_sys::BlobPropertyBag::new();
     options.set_type("text/javascript");
     let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &options)
@@ -336,7 +336,8 @@ fn worker_url() -> Result<String, WorkerError> {
         .map_err(|e| WorkerError::ScriptUrl(js_message(&e)))
 }
 
-/// Why a batch's workers could not start (the batch then runs in frames).
+/// Why a batch's workers (or the dashboard's run worker) could not start (the batch then
+/// runs in frames).
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum WorkerError {
     /// Not on a page.
@@ -357,7 +358,7 @@ pub enum WorkerError {
 }
 
 /// The message of a thrown JS value (an `Error`'s `message`, or the value as text).
-fn js_message(e: &JsValue) -> String {
+pub(super) fn js_message(e: &JsValue) -> String {
     js_sys::Reflect::get(e, &"message".into())
         .ok()
         .and_then(|m| m.as_string())

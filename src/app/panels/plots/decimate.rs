@@ -276,9 +276,7 @@ fn thin_run(points: &[[f64; 2]], run: std::ops::Range<usize>, keep: &mut [bool],
         if b <= a + 1 {
             continue;
         }
-        let (far, distance) = (a + 1..b)
-            .map(|j| (j, pixel_distance(points[j], [points[a], points[b]], scale)))
-            .fold((a, -1.0), |best, d| if d.1 > best.1 { d } else { best });
+        let (far, distance) = farthest(points, a, b, scale);
         if distance > TOLERANCE_PX {
             keep[far] = true;
             todo.push((a, far));
@@ -287,7 +285,34 @@ fn thin_run(points: &[[f64; 2]], run: std::ops::Range<usize>, keep: &mut [bool],
     }
 }
 
-/// Distance on screen (pixels, `scale` per data unit) from `p` to the segment `ab`.
+/// The point between `a` and `b` (exclusive) farthest on screen (pixels, `scale` per data
+/// unit) from the segment joining them, and its distance (−1 if there is none). The segment
+/// is set up once, not for each point (the numbers are the same: the snapshots do not
+/// move); the Paths tab's reduction was most of the frame that shows a new result.
+fn farthest(points: &[[f64; 2]], a: usize, b: usize, scale: [f64; 2]) -> (usize, f64) {
+    let origin = points[a];
+    let to_px = |q: [f64; 2]| [(q[0] - origin[0]) * scale[0], (q[1] - origin[1]) * scale[1]];
+    let end = to_px(points[b]);
+    let length2 = end[0] * end[0] + end[1] * end[1];
+    let mut best = (a, -1.0);
+    for (j, &q) in points.iter().enumerate().take(b).skip(a + 1) {
+        let p = to_px(q);
+        let along = if length2 > 0.0 {
+            ((p[0] * end[0] + p[1] * end[1]) / length2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let d = (p[0] - along * end[0]).hypot(p[1] - along * end[1]);
+        if d > best.1 {
+            best = (j, d);
+        }
+    }
+    best
+}
+
+/// Distance on screen (pixels, `scale` per data unit) from `p` to the segment `ab` (the
+/// tests' independent check of [`farthest`]).
+#[cfg(test)]
 fn pixel_distance(p: [f64; 2], [a, b]: [[f64; 2]; 2], scale: [f64; 2]) -> f64 {
     let to_px = |q: [f64; 2]| [(q[0] - a[0]) * scale[0], (q[1] - a[1]) * scale[1]];
     let (p, b) = (to_px(p), to_px(b));
