@@ -36,10 +36,13 @@ struct EditorState {
     drafts: [Option<Draft>; MAX_SCRIPTS],
     /// The last source checked, its verdict and whether it runs on the fast path (checked
     /// again only when it changes).
-    checked: Option<(String, Result<(), ScriptError>, Result<(), &'static str>)>,
+    checked: Option<Checked>,
     /// A script Run could not put into the config, and why (shown while it is unchanged).
     refused: Option<(ScriptSpec, String)>,
 }
+
+/// A source, its check and its fast-path verdict ([`script::fast_path_verdict`]).
+type Checked = (String, Result<(), ScriptError>, Result<(), &'static str>);
 
 /// One slot's edit in progress.
 #[derive(Clone, Debug)]

@@ -13,8 +13,8 @@
 //! handle, an integer overflow or a division by zero, an index out of range, a value near a
 //! size limit, half the operation limit used up — *bails out*: the sample's state is put back
 //! and that sample runs in Rhai, which gives its result or its exact error message. So a
-//! result of this path is always one Rhai gives; the differential tests below and in
-//! `tests/issue_29_script_controller.rs` check it bit for bit.
+//! result of this path is always one Rhai gives; the differential tests (`fast_tests.rs`)
+//! check it bit for bit.
 //!
 //! Float comparisons copy Rhai's checked build (`unchecked` off): `a < b` is a relative test
 //! with f64 ε, not IEEE `<` (see [`compare`]).
@@ -697,6 +697,31 @@ impl Eval {
                     self.block(otherwise, frame)
                 }
             }
+            Ins::While(..) | Ins::Do(..) | Ins::ForRange(..) | Ins::ForEach(..) => {
+                self.looped(s, frame)
+            }
+            Ins::Break(e) => {
+                let v = match e {
+                    Some(e) => self.expr(e, frame)?,
+                    None => V::Unit,
+                };
+                Err(Stop::Break(v))
+            }
+            Ins::Continue => Err(Stop::Continue),
+            Ins::Return(e) => {
+                let v = match e {
+                    Some(e) => self.expr(e, frame)?,
+                    None => V::Unit,
+                };
+                Err(Stop::Return(v))
+            }
+            Ins::Block(b) => self.block(b, frame),
+        }
+    }
+
+    /// The loop statements.
+    fn looped(&mut self, s: &Ins, frame: &mut [V]) -> Out {
+        match s {
             Ins::While(cond, b) => loop {
                 if let Some(c) = cond {
                     if !self.bool_of(c, frame)? {
@@ -758,23 +783,76 @@ impl Eval {
                 }
                 Ok(V::Unit)
             }
-            Ins::Break(e) => {
-                let v = match e {
-                    Some(e) => self.expr(e, frame)?,
-                    None => V::Unit,
-                };
-                Err(Stop::Break(v))
-            }
-            Ins::Continue => Err(Stop::Continue),
-            Ins::Return(e) => {
-                let v = match e {
-                    Some(e) => self.expr(e, frame)?,
-                    None => V::Unit,
-                };
-                Err(Stop::Return(v))
-            }
-            Ins::Block(b) => self.block(b, frame),
+            _ => unreachable!("not a loop"),
         }
+    }
+
+    /// A read through a chain (see [`Node::Chain`]).
+    fn chain(&mut self, base: &Node, steps: &[Step], simple: bool, frame: &mut [V]) -> Out {
+        // Simple steps (the usual ones) are walked as they are; others' keys are
+        // evaluated first.
+        let keys = if simple {
+            Keys::new()
+        } else {
+            self.keys(steps, frame)?
+        };
+        // A variable's value is read in place, a temporary one after it is made.
+        let owned;
+        let mut at = match base {
+            Node::Slot(s) => &frame[*s],
+            other => {
+                owned = self.expr(other, frame)?;
+                &owned
+            }
+        };
+        for (n, step) in steps.iter().enumerate() {
+            let key = if simple {
+                match step {
+                    Step::Prop(p) => KeyRef::Name(p),
+                    Step::Index(Node::Const(v)) => KeyRef::of(v)?,
+                    Step::Index(Node::Slot(s)) => KeyRef::of(&frame[*s])?,
+                    Step::Index(_) => unreachable!("not simple"),
+                }
+            } else {
+                match &keys[n] {
+                    Key::At(i) => KeyRef::At(*i),
+                    Key::Name(p) => KeyRef::Name(p),
+                }
+            };
+            at = match (at, key) {
+                (V::Arr(a), KeyRef::At(i)) => &a[index(i, a.len())?],
+                (V::Map(m), KeyRef::Name(name)) => m.get(name).unwrap_or(&V::Unit),
+                _ => return Err(Stop::Bail),
+            };
+        }
+        Ok(at.clone())
+    }
+
+    /// A native call; the common arities on the stack without a collection's bookkeeping.
+    fn call(&mut self, f: Native, args: &[Node], frame: &mut [V]) -> Out {
+        match args {
+            [a] => {
+                let a = self.expr(a, frame)?;
+                native(f, &[a])
+            }
+            [a, b] => {
+                let (a, b) = (self.expr(a, frame)?, self.expr(b, frame)?);
+                native(f, &[a, b])
+            }
+            [a, b, c] => {
+                let (a, b) = (self.expr(a, frame)?, self.expr(b, frame)?);
+                let c = self.expr(c, frame)?;
+                native(f, &[a, b, c])
+            }
+            _ => {
+                let args = args
+                    .iter()
+                    .map(|e| self.expr(e, frame))
+                    .collect::<Result<SmallVec<[V; 7]>, _>>()?;
+                native(f, &args)
+            }
+        }
+        .ok_or(Stop::Bail)
     }
 
     /// The keys of a chain's steps, evaluated before the chain is walked.
@@ -865,75 +943,13 @@ impl Eval {
                 within_limits(&v)?;
                 Ok(v)
             }
-            Node::Chain(base, steps, simple) => {
-                // Simple steps (the usual ones) are walked as they are; others' keys are
-                // evaluated first.
-                let simple = *simple;
-                let keys = if simple {
-                    Keys::new()
-                } else {
-                    self.keys(steps, frame)?
-                };
-                // A variable's value is read in place, a temporary one after it is made.
-                let owned;
-                let mut at = match &**base {
-                    Node::Slot(s) => &frame[*s],
-                    other => {
-                        owned = self.expr(other, frame)?;
-                        &owned
-                    }
-                };
-                for (n, step) in steps.iter().enumerate() {
-                    let key = if simple {
-                        match step {
-                            Step::Prop(p) => KeyRef::Name(p),
-                            Step::Index(Node::Const(v)) => KeyRef::of(v)?,
-                            Step::Index(Node::Slot(s)) => KeyRef::of(&frame[*s])?,
-                            Step::Index(_) => unreachable!("not simple"),
-                        }
-                    } else {
-                        match &keys[n] {
-                            Key::At(i) => KeyRef::At(*i),
-                            Key::Name(p) => KeyRef::Name(p),
-                        }
-                    };
-                    at = match (at, key) {
-                        (V::Arr(a), KeyRef::At(i)) => &a[index(i, a.len())?],
-                        (V::Map(m), KeyRef::Name(name)) => m.get(name).unwrap_or(&V::Unit),
-                        _ => return Err(Stop::Bail),
-                    };
-                }
-                Ok(at.clone())
-            }
+            Node::Chain(base, steps, simple) => self.chain(base, steps, *simple, frame),
             Node::Bin(op, ab) => {
                 let a = self.expr(&ab[0], frame)?;
                 let b = self.expr(&ab[1], frame)?;
                 binary(*op, &a, &b)
             }
-            // The common arities on the stack without a collection's bookkeeping.
-            Node::Call(f, args) => match &args[..] {
-                [a] => {
-                    let a = self.expr(a, frame)?;
-                    native(*f, &[a])
-                }
-                [a, b] => {
-                    let (a, b) = (self.expr(a, frame)?, self.expr(b, frame)?);
-                    native(*f, &[a, b])
-                }
-                [a, b, c] => {
-                    let (a, b) = (self.expr(a, frame)?, self.expr(b, frame)?);
-                    let c = self.expr(c, frame)?;
-                    native(*f, &[a, b, c])
-                }
-                _ => {
-                    let args = args
-                        .iter()
-                        .map(|e| self.expr(e, frame))
-                        .collect::<Result<SmallVec<[V; 7]>, _>>()?;
-                    native(*f, &args)
-                }
-            }
-            .ok_or(Stop::Bail),
+            Node::Call(f, args) => self.call(*f, args, frame),
             Node::And(items) => {
                 for e in items {
                     if !self.bool_of(e, frame)? {
@@ -1222,6 +1238,3 @@ fn native(f: Native, a: &[V]) -> Option<V> {
         },
     })
 }
-
-#[cfg(test)]
-mod tests;

@@ -94,6 +94,8 @@
 
 mod engine;
 mod fast;
+#[cfg(test)]
+mod fast_tests;
 mod run;
 
 pub use engine::limits;

@@ -1,10 +1,10 @@
-//! The fast path against Rhai's interpreter, sample by sample: the same script, fed the same
-//! inputs, must give the same inputs ū (bit for bit), the same failure text and the same
-//! state, whether its samples run on the fast path or in the interpreter.
+//! The fast path (`fast.rs`) against Rhai's interpreter, sample by sample: the same script,
+//! fed the same inputs, must give the same inputs ū (bit for bit), the same failure text and
+//! the same state, whether its samples run on the fast path or in the interpreter.
 
 use proptest::prelude::*;
 
-use super::V;
+use super::fast::V;
 use crate::control::controller::{BuildContext, Controller};
 use crate::control::script::{ScriptController, ScriptSpec, TEMPLATES};
 use crate::control::ControllersConfig;
