@@ -163,55 +163,43 @@ fn in_range(src: &dyn Source, at: usize, n: usize) -> Result<(), TransferError> 
     }
 }
 
-/// Every vector of a series, in the array's order. Destructured without `..`, so that a
-/// new vector of [`Series`] does not compile until it is sent too.
+/// The vectors of a series `$s` (a `&Series` or a `&mut Series`: the bindings borrow alike),
+/// in the array's order. Destructured without `..`, so that a new vector of [`Series`] does
+/// not compile until it is sent too.
+macro_rules! series_columns {
+    ($s:expr) => {{
+        let Series {
+            t,
+            eta,
+            nu,
+            reference,
+            nu_ref,
+            tau,
+            phi,
+            phi_pred,
+            f_d,
+            believed,
+            measured,
+            error,
+            resets,
+            weights,
+            phi_true,
+        } = $s;
+        [
+            t, eta, nu, reference, nu_ref, tau, phi, phi_pred, f_d, believed, measured, error,
+            resets, weights, phi_true,
+        ]
+    }};
+}
+
+/// Every vector of a series, in the array's order.
 fn columns(s: &Series) -> [&dyn Column; 15] {
-    let Series {
-        t,
-        eta,
-        nu,
-        reference,
-        nu_ref,
-        tau,
-        phi,
-        phi_pred,
-        f_d,
-        believed,
-        measured,
-        error,
-        resets,
-        weights,
-        phi_true,
-    } = s;
-    [
-        t, eta, nu, reference, nu_ref, tau, phi, phi_pred, f_d, believed, measured, error, resets,
-        weights, phi_true,
-    ]
+    series_columns!(s)
 }
 
 /// As [`columns`], to fill.
 fn columns_mut(s: &mut Series) -> [&mut dyn Column; 15] {
-    let Series {
-        t,
-        eta,
-        nu,
-        reference,
-        nu_ref,
-        tau,
-        phi,
-        phi_pred,
-        f_d,
-        believed,
-        measured,
-        error,
-        resets,
-        weights,
-        phi_true,
-    } = s;
-    [
-        t, eta, nu, reference, nu_ref, tau, phi, phi_pred, f_d, believed, measured, error, resets,
-        weights, phi_true,
-    ]
+    series_columns!(s)
 }
 
 /// Packs `result` (but its config, which the page has: it asked for the run); `None` when
