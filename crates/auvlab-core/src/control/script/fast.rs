@@ -734,9 +734,13 @@ impl Eval {
                     break Ok(v);
                 }
             },
+            // As in Rhai, `continue` in a `do` loop runs the body again without the test.
             Ins::Do(b, c, until) => loop {
-                if let Some(v) = self.body(b, frame)? {
-                    break Ok(v);
+                match self.block(b, frame) {
+                    Ok(_) => {}
+                    Err(Stop::Continue) => continue,
+                    Err(Stop::Break(v)) => break Ok(v),
+                    Err(e) => break Err(e),
                 }
                 if self.bool_of(c, frame)? == *until {
                     break Ok(V::Unit);

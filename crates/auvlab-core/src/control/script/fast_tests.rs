@@ -24,7 +24,8 @@ fn both(source: &str, samples: usize) -> ScriptController {
     let v = VehicleConfig::t_sea_i();
     let ctx = BuildContext {
         params: &p,
-        u_limit: Vec3::new(1.0, 0.8, 0.6),
+        // Limits far out: the outputs are compared before any clamp could make them equal.
+        u_limit: Vec3::new(1e6, 1e5, 1e4),
         sample_time: 0.1,
         nu_scale: Vec3::repeat(1.0),
         tau_scale: Vec3::repeat(1.0),
@@ -89,9 +90,10 @@ const PROBES: [&str; 14] = [
      let m = 0; while m < 5 { m += 1; if m == 3 { continue; } s -= 0.01; }
      let b = loop { m -= 1; if m < 2 { break m * 2; } };
      let d = 0; do { d += 1; } until d >= 4;
-     [s, b + 0.0, d + 0.0]",
+     let e = 0; do { e += 1; if e < 3 { continue; } } while e < 0;
+     [s, b + 0.0, d + e + 0.0]",
     "let r = for i in 0..=10 { if i * i > k { break i; } };
-     [if r == () { -1.0 } else { r + 0.0 }, 0.0, 0.0]",
+     [r + 0.0, 0.0, 0.0]",
     "if k == 0 { state.acc = 0.0; state.m = [[0.0, 1.0], [2.0, 3.0]]; }
      state.acc += x[0]; state.m[1][0] = t; state.count = k;
      [state.acc, state.m[1][0], state.m[0][1]]",
@@ -114,6 +116,10 @@ fn probes_agree_with_the_interpreter() {
     for source in PROBES {
         let c = both(source, 40);
         assert!(c.uses_fast_path(), "not lowered:\n{source}");
+        // Only the ones that overflow or divide by zero on purpose leave the fast path.
+        if !source.contains("big") && !source.contains("/ 0.0") {
+            assert_eq!(c.interpreted_samples(), 0, "{source}");
+        }
     }
 }
 
